@@ -1,0 +1,1 @@
+"""wheelhop.analysis: studies, tables, plots and the command-line interface."""

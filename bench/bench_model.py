@@ -1,0 +1,24 @@
+"""Benchmark: building the symbolic model and all its Functions (issue: core package).
+
+Targets: <= 0.5 s for N = 5 and <= 5 s for N = 50.
+
+Run: ``python bench/bench_model.py``
+"""
+
+from __future__ import annotations
+
+from common import machine, report, timeit
+
+from wheelhop.model.equations import QuarterCarModel, Structure
+from wheelhop.model.export import model_functions
+
+
+def build(N: int) -> None:
+    model = QuarterCarModel(Structure(N=N))
+    model_functions(model)
+
+
+if __name__ == "__main__":
+    print(machine())
+    report("build model + Functions, N = 5", timeit(lambda: build(5), repeat=7), 0.5)
+    report("build model + Functions, N = 50", timeit(lambda: build(50), repeat=3), 5.0)

@@ -1,0 +1,1 @@
+"""wheelhop.ocp: controllers and optimal control built on wheelhop.model."""
