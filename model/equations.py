@@ -83,6 +83,8 @@ class QuarterCarModel:
         Actuator force between body and wheel [N].
     p : casadi.SX
         Parameter vector, entries named by :data:`MODEL_PARAMETERS`.
+    par : dict of casadi.SX
+        The entries of ``p`` by name.
     """
 
     def __init__(self, structure: Structure | None = None) -> None:
@@ -94,7 +96,7 @@ class QuarterCarModel:
 
         self.p = ca.vertcat(*[ca.SX.sym(name) for name in MODEL_PARAMETERS])
         par = {name: self.p[i] for i, name in enumerate(MODEL_PARAMETERS)}
-        self._par = par
+        self.par = par
         self.q = ca.SX.sym("q", self.n)
         self.qd = ca.SX.sym("qd", self.n)
         self.x = ca.vertcat(self.q, self.qd)
@@ -121,9 +123,12 @@ class QuarterCarModel:
         width = par["bL"] if self.structure.load_width == "paper" else par["b"]
         k = np.arange(1, N + 1)
         self.H = par["kS"] + par["E"] * (par["b"] * h**3 / 12.0) * ((2 * k - 1) * math.pi) ** 4 / (par["b"] * L**4)
-        mu_hat = ca.vertcat(*[2.0 * load_ratio(self.law, int(kk), self.dC2, L) / (width * L) for kk in k])
-        self.mu_if_contact = mu_hat if N else ca.SX(0, 1)
-        self.mu = self.s * self.mu_if_contact  # Eq. (27)
+        # mu_k is built on a free symbol for d_C^2 and then tied to the state; the untied form
+        # (the patch frozen at a given length) is what the paper's fixed-step procedure uses.
+        self.dC2_frozen = ca.SX.sym("dC2_frozen")
+        mu_frozen = ca.vertcat(*[2.0 * load_ratio(self.law, int(kk), self.dC2_frozen, L) / (width * L) for kk in k])
+        mu_frozen = self.s * mu_frozen if N else ca.SX(0, 1)  # Eq. (27)
+        self.mu = ca.substitute(mu_frozen, self.dC2_frozen, self.dC2)
         self.gravity_modal = 4.0 * rho * g * h / ((2 * k - 1) * math.pi) if N else np.zeros(0)
 
         self.M, self.C, self.K, self.F = self._assemble(self.mu, self.H)
@@ -134,16 +139,18 @@ class QuarterCarModel:
         suspension = k1 * (self.q[0] - self.q[1]) + c1 * (self.qd[0] - self.qd[1]) + self.u
         acc_body = (m1 * g - suspension) / m1
         acc_wheel = (m2 * g + suspension - self.Q) / m2
-        acc_beam = (self.gravity_modal - self.H * T - cS * Td + self.mu * self.tyre_force_if_contact) / (rho * h)
-        self.qdd = ca.vertcat(acc_body, acc_wheel, acc_beam) if N else ca.vertcat(acc_body, acc_wheel)
+        acc_beam = (self.gravity_modal - self.H * T - cS * Td + mu_frozen * self.tyre_force_if_contact) / (rho * h)
+        qdd_frozen = ca.vertcat(acc_body, acc_wheel, acc_beam) if N else ca.vertcat(acc_body, acc_wheel)
+        self.xdot_frozen_patch = ca.vertcat(self.qd, qdd_frozen)
+        self.xdot = ca.substitute(self.xdot_frozen_patch, self.dC2_frozen, self.dC2)
+        self.qdd = self.xdot[self.n :]
         self.body_acc = acc_body
-        self.xdot = ca.vertcat(self.qd, self.qdd)
 
     # -- Eqs. (31)-(34) -----------------------------------------------------------------------------
 
     def _assemble(self, mu: ca.SX, H: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
         """M, C, K, F of Eqs. (31)-(34) for given mu_k and H_k, with the corrected rows of C."""
-        par, N, n, s = self._par, self.N, self.n, self.s
+        par, N, n, s = self.par, self.N, self.n, self.s
         m1, k1, c1, m2, k2, c2 = (par[k] for k in ("m1", "k1", "c1", "m2", "k2", "c2"))
         rho, h, g, cS = (par[k] for k in ("rho", "h", "g", "cS"))
         sign = mode_signs(N)
@@ -178,6 +185,18 @@ class QuarterCarModel:
             [self.x, self.s, self.rC, self.rCd, self.u, self.p],
             [self.xdot],
             ["x", "s", "rC", "rCd", "u", "p"],
+            ["xdot"],
+        )
+
+    @functools.cached_property
+    def rhs_frozen_patch(self) -> ca.Function:
+        """``xdot = rhs_frozen_patch(x, s, rC, rCd, u, dC2, p)``: Eq. (29) with the patch length (hence
+        mu_k) held at sqrt(dC2) instead of following the state, as in the paper's procedure."""
+        return ca.Function(
+            "rhs_frozen_patch",
+            [self.x, self.s, self.rC, self.rCd, self.u, self.dC2_frozen, self.p],
+            [self.xdot_frozen_patch],
+            ["x", "s", "rC", "rCd", "u", "dC2", "p"],
             ["xdot"],
         )
 

@@ -318,3 +318,67 @@ def _toml_value(value: Any) -> str:
     if isinstance(value, float):
         return repr(value)
     return str(value)
+
+
+_ISO8608_CLASSES: tuple[tuple[str, float], ...] = (
+    ("A", 16e-6), ("B", 64e-6), ("C", 256e-6), ("D", 1024e-6),
+    ("E", 4096e-6), ("F", 16384e-6), ("G", 65536e-6), ("H", 262144e-6),
+)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ISO8608:
+    """ISO 8608 road-roughness classes and the settings of wheelhop's random-road generator.
+
+    G_d(n) = G_d(n0) (n / n0)^-waviness, with n0 = 0.1 cycles/m and waviness 2. Each class is
+    given by its geometric-mean G_d(n0) (A: 16e-6 m^3, ..., H: 262144e-6 m^3); the class boundaries
+    are half and twice that value. Do not mix the two up: :meth:`gd_n0` is the mean,
+    :meth:`bounds` the boundaries.
+    """
+
+    n0: float = 0.1  # [cycles/m] reference spatial frequency
+    waviness: float = 2.0  # [-]
+    band: tuple[float, float] = (0.011, 2.83)  # [cycles/m] the standard's classification band
+    dx: float = 0.05  # [m] sample spacing of generated profiles
+    lead_in: float = 5.0  # [m] raised-cosine fade-in at the start of generated profiles
+
+    def __post_init__(self) -> None:
+        for name in ("n0", "waviness", "dx"):
+            _check_number(name, getattr(self, name), _POSITIVE)
+        _check_number("lead_in", self.lead_in, _NONNEGATIVE)
+        lo, hi = self.band
+        if not 0.0 < lo < hi:
+            raise ParameterError("band", self.band, "must satisfy 0 < n_min < n_max [cycles/m]")
+        if hi > 0.5 / self.dx:
+            raise ParameterError("band", self.band, f"n_max must be <= 1/(2 dx) = {0.5 / self.dx} cycles/m")
+
+    @staticmethod
+    def classes() -> tuple[str, ...]:
+        """The class letters A-H."""
+        return tuple(c for c, _ in _ISO8608_CLASSES)
+
+    def gd_n0(self, road_class: str) -> float:
+        """Geometric-mean G_d(n0) of a class [m^3]."""
+        table = dict(_ISO8608_CLASSES)
+        key = str(road_class).upper()
+        if key not in table:
+            raise ParameterError("class", road_class, f"must be one of {', '.join(table)}")
+        return table[key]
+
+    def bounds(self, road_class: str) -> tuple[float, float]:
+        """Lower and upper class boundary of G_d(n0) [m^3]: half and twice the geometric mean
+        (class A has no lower boundary)."""
+        mean = self.gd_n0(road_class)
+        return (0.0 if str(road_class).upper() == "A" else mean / 2.0, 2.0 * mean)
+
+
+@dataclass(frozen=True)
+class ProfileDefaults(_Group):
+    """Default shapes of the road profiles the CLI builds when their options are not given.
+
+    Bumps, steps and potholes take their length, height and start from :class:`Bump`.
+    """
+
+    sine_amplitude: float = _quantity(0.01, "m", "amplitude of the sine road")
+    sine_wavelength: float = _quantity(5.0, "m", "wavelength of the sine road")
+    pothole_edge: float = _quantity(0.05, "m", "length of a pothole's sloped edges")

@@ -1,0 +1,135 @@
+"""The initial-value problem of a run, symbolically: model + road shape + contact law.
+
+The problem is parameterised by ``base = [p (model parameters), theta (road parameters), V]``, the
+actuator force u and the contact state s, so that one problem (and the solvers built on it) serves
+every parameter set, road position and speed. Solvers (:mod:`wheelhop.model.hybrid` and
+:mod:`wheelhop.model.paper_procedure`) are kept apart from it, as PyBaMM keeps its models apart
+from its solvers.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.energy import energy_function, energy_terms
+from wheelhop.model.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
+from wheelhop.model.events import ContactLaw, contact_law
+from wheelhop.model.parameters import Parameters
+from wheelhop.model.result import QUADRATURES
+from wheelhop.model.roads import RoadProfile, symbolic_road_input
+
+
+class Problem:
+    """Symbolic right-hand side, guard, integrands and output signals of a run.
+
+    Attributes
+    ----------
+    model : QuarterCarModel
+    law : ContactLaw
+    t, x, base, u, s : casadi.SX
+        Time [s], state [q; qd], base parameters [p, theta, V], actuator force [N], contact state.
+    """
+
+    def __init__(self, structure: Structure, road: RoadProfile, law: ContactLaw) -> None:
+        model = build_model(structure)
+        self.model = model
+        self.law = law
+        self.road_key = road.key
+        self.n_theta = road.theta.size
+        self.n_base = len(MODEL_PARAMETERS) + self.n_theta + 1
+        self.t = ca.SX.sym("t")
+        self.x = ca.SX.sym("x", 2 * model.n)
+        self.base = ca.SX.sym("base", self.n_base)
+        self.u = ca.SX.sym("u")
+        self.s = ca.SX.sym("s")
+        p = self.base[: len(MODEL_PARAMETERS)]
+        theta = self.base[len(MODEL_PARAMETERS) : self.n_base - 1]
+        V = self.base[self.n_base - 1]
+        self._p = p
+        # The road shape as a Function of (time, speed, road parameters), inlined on every call.
+        tt, vv, th = ca.SX.sym("t"), ca.SX.sym("V"), ca.SX.sym("theta", self.n_theta)
+        self._road = ca.Function("road", [tt, vv, th], list(symbolic_road_input(road, tt, vv, th)))
+        self._V, self._theta = V, theta
+
+        terms = energy_terms(model)
+        integrands = ca.vertcat(
+            model.body_acc**2,
+            model.Q**2,
+            1.0 - model.s,
+            terms["dissipation"],
+            terms["road_power"],
+            terms["actuator_power"],
+            terms["patch_power"],
+        )
+        if integrands.numel() != len(QUADRATURES):  # pragma: no cover - two tables kept in step
+            raise RuntimeError("the integrands and QUADRATURES disagree")
+        self._core = ca.Function(
+            "core",
+            [model.x, model.s, model.rC, model.rCd, model.u, model.p],
+            [model.xdot, law.guard(model), integrands],
+        )
+
+    def road_at(self, t_road: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """r_C and dr_C/dt [m, m/s] at road time ``t_road``."""
+        rC, rCd = self._road(t_road, self._V, self._theta)
+        return rC, rCd
+
+    def dynamics(self, t_road: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """(xdot, guard, integrands) with the road evaluated at ``t_road``."""
+        rC, rCd = self.road_at(t_road)
+        xdot, guard, quad = self._core(self.x, self.s, rC, rCd, self.u, self._p)
+        return xdot, guard, quad
+
+    def frozen_patch_dynamics(self, t_road: ca.SX, dC2: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """(xdot, integrands) with the patch length held at sqrt(dC2) (the paper's procedure)."""
+        rC, rCd = self.road_at(t_road)
+        m = self.model
+        xdot = m.rhs_frozen_patch(self.x, self.s, rC, rCd, self.u, dC2, self._p)
+        quad = self._core(self.x, self.s, rC, rCd, self.u, self._p)[2]
+        return xdot, quad
+
+    def patch_squared(self, t_road: ca.SX) -> ca.SX:
+        """d_C^2 at the state [m^2]."""
+        rC, rCd = self.road_at(t_road)
+        return self.model.outputs(self.x, self.s, rC, rCd, self.u, self._p)[6]
+
+    def guard_function(self) -> ca.Function:
+        """``guard(t, x, s, base)``, positive while the mode s holds."""
+        _, guard, _ = self.dynamics(self.t)
+        return ca.Function("guard", [self.t, self.x, self.s, self.base], [guard])
+
+    def signals(self) -> ca.Function:
+        """Output signals at output points: ``signals(t, x, s, u, base)``."""
+        m = self.model
+        rC, rCd = self.road_at(self.t)
+        args = (self.x, self.s, rC, rCd, self.u, self._p)
+        outs = m.outputs(*args)
+        qdd = m.rhs(*args)[m.n :]
+        energy = energy_function(m)(*args)[0]
+        return ca.Function(
+            "signals",
+            [self.t, self.x, self.s, self.u, self.base],
+            [qdd, outs[0], outs[1], outs[2], outs[6], outs[4], rC, rCd, energy],
+            ["t", "x", "s", "u", "base"],
+            ["qdd", "body_acc", "Q", "dz", "dC2", "wC", "rC", "rCd", "energy"],
+        )
+
+
+def base_vector(params: Parameters, road: RoadProfile, model: QuarterCarModel) -> np.ndarray:
+    """Numeric ``base = [p, theta, V]`` of a run."""
+    return np.concatenate([model.parameter_vector(params), road.theta, [params.run.V]])
+
+
+_PROBLEMS: dict[tuple[Any, ...], Problem] = {}
+
+
+def problem_for(params: Parameters, road: RoadProfile, contact: str) -> Problem:
+    """The (cached) problem of a run: one per structure, road shape and contact law."""
+    law = contact_law(contact)
+    key = (Structure.of(params), road.key, road.theta.size, law.name)
+    if key not in _PROBLEMS:
+        _PROBLEMS[key] = Problem(Structure.of(params), road, law)
+    return _PROBLEMS[key]

@@ -1,0 +1,433 @@
+"""Road profiles: height over distance, positive **up**, driven at constant speed.
+
+Each profile defines its height as a CasADi expression of the distance travelled xi [m]; its slope
+is the exact derivative of that expression (automatic differentiation), so the road input of the
+model, r_C(t) = -height(V t) and dr_C/dt = -V slope(V t), carries no numerical differentiation.
+Every profile reports its kinks (distances where the slope or curvature jumps) so the integrator
+can stop and restart there.
+
+Profiles: :class:`ParabolicBump` (the paper's Fig. 6), :class:`CosineBump`, :class:`RampedStep`,
+:class:`Pothole`, :class:`Sine`, :class:`TabularProfile` (measured data, from CSV) and ISO 8608
+random roads (:class:`ISO8608Profile`).
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import dataclasses
+import functools
+import math
+import os
+import re
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.errors import ParameterError, ProfileError
+from wheelhop.model.parameters import ISO8608, Parameters
+
+
+def _identifier(name: str) -> str:
+    """A CasADi-valid Function name derived from a profile name."""
+    return "road_" + "_".join(part for part in re.split(r"[^0-9A-Za-z]+", name) if part)
+
+
+def _positive(name: str, value: float) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value <= 0.0:
+        raise ParameterError(name, value, "must be a finite number > 0")
+    return value
+
+
+def _nonnegative(name: str, value: float) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value < 0.0:
+        raise ParameterError(name, value, "must be a finite number >= 0")
+    return value
+
+
+class RoadProfile(ABC):
+    """A road surface height over distance (positive up).
+
+    A profile is a shape with numeric parameters ``theta`` (e.g. a bump's length, height and
+    start). The shape is fixed by :attr:`key`; the parameters enter the CasADi expression as a
+    symbol, so one compiled simulator serves every bump height or position.
+    """
+
+    #: Short name used by the CLI and in results.
+    name: str = "profile"
+
+    @abstractmethod
+    def symbolic(self, xi: ca.SX, theta: ca.SX) -> ca.SX:
+        """Height [m] at distance ``xi`` [m] for parameters ``theta``, as a CasADi expression."""
+
+    @property
+    def theta(self) -> np.ndarray:
+        """Numeric values of the shape's parameters (may be empty)."""
+        return np.zeros(0)
+
+    @property
+    def key(self) -> str:
+        """What fixes the shape of the expression (not its parameter values)."""
+        return type(self).__name__
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        """Distances [m] where the slope or curvature jumps; integration restarts there."""
+        return ()
+
+    @property
+    def extent(self) -> float:
+        """Distance [m] the profile covers from xi = 0 (``inf`` if unbounded)."""
+        return math.inf
+
+    def expression(self, xi: ca.SX) -> ca.SX:
+        """Height [m] at distance ``xi`` [m] with this profile's parameter values."""
+        return self.symbolic(xi, ca.DM(self.theta))
+
+    @functools.cached_property
+    def function(self) -> ca.Function:
+        """``(height, slope) = function(xi)`` [m, -]."""
+        xi = ca.SX.sym("xi")
+        height = self.expression(xi)
+        return ca.Function(_identifier(self.name), [xi], [height, ca.jacobian(height, xi)], ["xi"], ["height", "slope"])
+
+    def height_at(self, xi: float | np.ndarray) -> np.ndarray:
+        """Height [m] at distances ``xi`` [m]."""
+        return self._evaluate(xi)[0]
+
+    def slope_at(self, xi: float | np.ndarray) -> np.ndarray:
+        """Exact slope d(height)/d(xi) [-] at distances ``xi`` [m]."""
+        return self._evaluate(xi)[1]
+
+    def _evaluate(self, xi: float | np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        xi = np.asarray(xi, dtype=float)
+        h, s = self.function(xi.reshape(1, -1))
+        return np.array(h).reshape(xi.shape), np.array(s).reshape(xi.shape)
+
+    def check_covers(self, distance: float) -> None:
+        """Raise :class:`ProfileError` if the profile ends before ``distance`` [m]."""
+        if self.extent < distance * (1.0 - 1e-12):
+            raise ProfileError(
+                f"road profile '{self.name}' covers {self.extent:.3f} m but the run needs {distance:.3f} m "
+                "(speed x tmax); shorten tmax, lower the speed or supply a longer profile"
+            )
+
+    def describe(self) -> dict[str, object]:
+        """The profile's name and defining values, for reports."""
+        return {"road": self.name}
+
+
+class _ShapeProfile(RoadProfile):
+    """A profile given by a formula; its dataclass fields are its parameters ``theta``."""
+
+    @property
+    def theta(self) -> np.ndarray:
+        return np.array([getattr(self, f.name) for f in dataclasses.fields(self) if f.init], dtype=float)  # type: ignore[arg-type]
+
+    def symbolic(self, xi: ca.SX, theta: ca.SX) -> ca.SX:
+        names = [f.name for f in dataclasses.fields(self) if f.init]  # type: ignore[arg-type]
+        return self._shape(xi, **{name: theta[i] for i, name in enumerate(names)})
+
+    @abstractmethod
+    def _shape(self, xi: ca.SX, **values: ca.SX) -> ca.SX:
+        """Height at ``xi`` from the named parameter symbols."""
+
+    def describe(self) -> dict[str, object]:
+        return {"road": self.name, **{f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}}  # type: ignore[arg-type]
+
+
+def _window(xi: ca.SX, start: ca.SX, length: ca.SX) -> ca.SX:
+    return ca.logic_and(xi >= start, xi <= start + length)
+
+
+@dataclass(frozen=True)
+class ParabolicBump(_ShapeProfile):
+    """The paper's bump (Fig. 6): ``height (1 - (2 xi'/length - 1)^2)`` for 0 <= xi' <= length.
+
+    Parameters
+    ----------
+    length : float
+        Bump length L_E along the road [m].
+    height : float
+        Bump height h_E [m].
+    start : float
+        Distance x_0 = V t_0 travelled before the bump [m].
+    """
+
+    length: float
+    height: float
+    start: float = 0.0
+    name: str = field(default="parabolic-bump", init=False)
+
+    def __post_init__(self) -> None:
+        _positive("bump length", self.length)
+        _positive("bump height", self.height)
+        _nonnegative("bump start", self.start)
+
+    @classmethod
+    def from_parameters(cls, params: Parameters) -> ParabolicBump:
+        """The bump of ``params.bump`` reached at t0 at the speed ``params.run.V``."""
+        b = params.bump
+        return cls(b.LE, b.hE, params.run.V * b.t0)
+
+    def _shape(self, xi: ca.SX, length: ca.SX, height: ca.SX, start: ca.SX) -> ca.SX:
+        e = 2.0 * (xi - start) / length - 1.0
+        return ca.if_else(_window(xi, start, length), height * (1.0 - e * e), 0.0)
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.length)
+
+
+@dataclass(frozen=True)
+class CosineBump(_ShapeProfile):
+    """A smooth bump ``height (1 - cos(2 pi xi'/length)) / 2`` for 0 <= xi' <= length [m]."""
+
+    length: float
+    height: float
+    start: float = 0.0
+    name: str = field(default="cosine-bump", init=False)
+
+    def __post_init__(self) -> None:
+        _positive("bump length", self.length)
+        _positive("bump height", self.height)
+        _nonnegative("bump start", self.start)
+
+    def _shape(self, xi: ca.SX, length: ca.SX, height: ca.SX, start: ca.SX) -> ca.SX:
+        phase = 2.0 * math.pi * (xi - start) / length
+        return ca.if_else(_window(xi, start, length), 0.5 * height * (1.0 - ca.cos(phase)), 0.0)
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.length)  # the curvature jumps
+
+
+@dataclass(frozen=True)
+class RampedStep(_ShapeProfile):
+    """A step up of ``height`` [m] (negative: down) reached over a linear ramp ``ramp`` [m] long."""
+
+    height: float
+    ramp: float
+    start: float = 0.0
+    name: str = field(default="ramped-step", init=False)
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.height) or self.height == 0.0:
+            raise ParameterError("step height", self.height, "must be a finite, nonzero number")
+        _positive("ramp length", self.ramp)
+        _nonnegative("step start", self.start)
+
+    def _shape(self, xi: ca.SX, height: ca.SX, ramp: ca.SX, start: ca.SX) -> ca.SX:
+        return height * ca.fmin(ca.fmax((xi - start) / ramp, 0.0), 1.0)
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        return (self.start, self.start + self.ramp)
+
+
+@dataclass(frozen=True)
+class Pothole(_ShapeProfile):
+    """A pothole ``depth`` [m] deep and ``length`` [m] long, with linear edges ``edge`` [m] long."""
+
+    depth: float
+    length: float
+    edge: float
+    start: float = 0.0
+    name: str = field(default="pothole", init=False)
+
+    def __post_init__(self) -> None:
+        _positive("pothole depth", self.depth)
+        _positive("pothole length", self.length)
+        _positive("pothole edge", self.edge)
+        _nonnegative("pothole start", self.start)
+        if 2.0 * self.edge > self.length:
+            raise ParameterError("pothole edge", self.edge, f"must be <= half the pothole length ({self.length / 2} m)")
+
+    def _shape(self, xi: ca.SX, depth: ca.SX, length: ca.SX, edge: ca.SX, start: ca.SX) -> ca.SX:
+        into = (xi - start) / edge
+        out = (start + length - xi) / edge
+        return -depth * ca.fmax(ca.fmin(ca.fmin(into, out), 1.0), 0.0)
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        a, L, e = self.start, self.length, self.edge
+        return (a, a + e, a + L - e, a + L)
+
+
+@dataclass(frozen=True)
+class Sine(_ShapeProfile):
+    """A sinusoidal road ``amplitude sin(2 pi (xi - start) / wavelength)`` from ``start`` on [m]."""
+
+    amplitude: float
+    wavelength: float
+    start: float = 0.0
+    name: str = field(default="sine", init=False)
+
+    def __post_init__(self) -> None:
+        _positive("sine amplitude", self.amplitude)
+        _positive("sine wavelength", self.wavelength)
+        _nonnegative("sine start", self.start)
+
+    def _shape(self, xi: ca.SX, amplitude: ca.SX, wavelength: ca.SX, start: ca.SX) -> ca.SX:
+        return ca.if_else(xi >= start, amplitude * ca.sin(2.0 * math.pi * (xi - start) / wavelength), 0.0)
+
+    @property
+    def kinks(self) -> tuple[float, ...]:
+        return (self.start,)
+
+
+class TabularProfile(RoadProfile):
+    """A profile given as samples, interpolated by a C^2 cubic spline (not-a-knot).
+
+    The spline is CasADi's ``bspline`` interpolant, so its derivative is exact. Distances are
+    shifted so the car starts at the first sample.
+
+    Parameters
+    ----------
+    distance : array
+        Strictly increasing distances [m], at least 4 of them.
+    height : array
+        Heights [m], positive up.
+    name : str
+        Name shown in results.
+    """
+
+    def __init__(self, distance: np.ndarray, height: np.ndarray, name: str = "tabular") -> None:
+        d = np.asarray(distance, dtype=float).ravel()
+        z = np.asarray(height, dtype=float).ravel()
+        if d.size != z.size:
+            raise ProfileError(f"profile '{name}': {d.size} distances but {z.size} heights")
+        if d.size < 4:
+            raise ProfileError(f"profile '{name}' has {d.size} points; a cubic spline needs at least 4")
+        bad = ~np.isfinite(d) | ~np.isfinite(z)
+        if bad.any():
+            row = int(np.argmax(bad))
+            raise ProfileError(f"profile '{name}': point {row + 1} is not a finite number (distance {d[row]}, height {z[row]})")
+        steps = np.diff(d)
+        if np.any(steps <= 0.0):
+            row = int(np.argmax(steps <= 0.0))
+            raise ProfileError(
+                f"profile '{name}': distance must increase strictly, but point {row + 2} ({d[row + 1]} m) "
+                f"follows {d[row]} m"
+            )
+        self.distance = d - d[0]
+        self.samples = z
+        self.name = name
+        self._spline = ca.interpolant(_identifier(name) + "_spline", "bspline", [self.distance], self.samples)
+
+    def symbolic(self, xi: ca.SX, theta: ca.SX) -> ca.SX:
+        return self._spline(xi)
+
+    @property
+    def key(self) -> str:
+        digest = hashlib.sha1(self.distance.tobytes() + self.samples.tobytes()).hexdigest()[:16]
+        return f"TabularProfile:{digest}"
+
+    @property
+    def extent(self) -> float:
+        return float(self.distance[-1])
+
+    def describe(self) -> dict[str, object]:
+        return {"road": self.name, "points": int(self.distance.size), "extent": self.extent}
+
+    @classmethod
+    def from_csv(cls, path: str | os.PathLike[str]) -> TabularProfile:
+        """Read a ``distance_m,height`` CSV file (header required, metres)."""
+        path = Path(path)
+        try:
+            with path.open(newline="", encoding="utf-8") as fh:
+                rows = list(csv.reader(fh))
+        except OSError as exc:
+            raise ProfileError(f"cannot read profile {path}: {exc.strerror}") from None
+        rows = [r for r in rows if r and any(cell.strip() for cell in r)]
+        if not rows:
+            raise ProfileError(f"profile {path} is empty")
+        header = [c.strip().lower() for c in rows[0]]
+        if header[:2] != ["distance_m", "height"]:
+            raise ProfileError(f"profile {path}: the header must be 'distance_m,height', got '{','.join(rows[0])}'")
+        values = []
+        for number, row in enumerate(rows[1:], start=2):
+            try:
+                values.append((float(row[0]), float(row[1])))
+            except (ValueError, IndexError):
+                raise ProfileError(f"profile {path}, line {number}: expected two numbers, got '{','.join(row)}'") from None
+        data = np.array(values, dtype=float).reshape(-1, 2)
+        return cls(data[:, 0], data[:, 1], name=path.stem)
+
+
+def iso8608_psd(road_class: str, n: np.ndarray) -> np.ndarray:
+    """ISO 8608 displacement PSD G_d(n) = G_d(n0) (n / n0)^-w [m^3] at spatial frequencies n
+    [cycles/m], with the class's geometric-mean G_d(n0) and w = 2."""
+    spec = ISO8608()
+    return spec.gd_n0(road_class) * (np.asarray(n, dtype=float) / spec.n0) ** (-spec.waviness)
+
+
+class ISO8608Profile(TabularProfile):
+    """A seeded random road of an ISO 8608 class, band-limited as the standard classifies roads.
+
+    Random-phase harmonic superposition on the FFT grid of the profile: harmonics at
+    n_i = i / length inside the band, each with amplitude sqrt(2 G_d(n_i) dn) and a uniform random
+    phase, so the profile's one-sided PSD is G_d(n) inside the band and zero outside. The first
+    ``lead_in`` metres are faded in with a raised cosine so the car leaves its static state smoothly.
+
+    Parameters
+    ----------
+    road_class : {"A", ..., "H"}
+        ISO 8608 class.
+    length : float
+        Profile length [m].
+    seed : int
+        Seed of the phases (numpy ``default_rng``).
+    spec : ISO8608, optional
+        Class table, band, sample spacing and lead-in; defaults to the standard's values.
+    """
+
+    def __init__(self, road_class: str, length: float, seed: int = 0, spec: ISO8608 | None = None) -> None:
+        spec = spec or ISO8608()
+        self.road_class = road_class.upper()
+        gd_n0 = spec.gd_n0(self.road_class)
+        self.seed = int(seed)
+        self.spec = spec
+        length = _positive("profile length", length)
+        count = int(math.ceil(length / spec.dx))
+        if count < 8:
+            raise ParameterError("profile length", length, f"must span at least 8 samples of dx = {spec.dx} m")
+        distance = np.arange(count + 1) * spec.dx
+        n = np.fft.rfftfreq(count, spec.dx)
+        inside = (n >= spec.band[0]) & (n <= spec.band[1])
+        rng = np.random.default_rng(self.seed)
+        phase = rng.uniform(0.0, 2.0 * math.pi, n.size)
+        amplitude = np.zeros(n.size)
+        dn = 1.0 / (count * spec.dx)
+        amplitude[inside] = np.sqrt(2.0 * gd_n0 * (n[inside] / spec.n0) ** (-spec.waviness) * dn)
+        z = np.fft.irfft(0.5 * count * amplitude * np.exp(1j * phase), count)
+        z = np.append(z, z[0])  # the harmonic sum is periodic: close the last interval
+        if spec.lead_in > 0.0:
+            ramp = np.clip(distance / spec.lead_in, 0.0, 1.0)
+            z *= 0.5 * (1.0 - np.cos(math.pi * ramp))
+        super().__init__(distance, z, name=f"iso8608-{self.road_class}")
+
+    def describe(self) -> dict[str, object]:
+        return {**super().describe(), "class": self.road_class, "seed": self.seed, "band": list(self.spec.band)}
+
+
+def road_input(profile: RoadProfile, V: float) -> ca.Function:
+    """``(rC, rCd) = f(t)``: the model's road input at speed ``V`` [m/s] (Eq. 9's sign: positive down)."""
+    t = ca.SX.sym("t")
+    height, slope = profile.function(V * t)
+    return ca.Function("road_input", [t], [-height, -V * slope], ["t"], ["rC", "rCd"])
+
+
+def symbolic_road_input(profile: RoadProfile, t: ca.SX, V: ca.SX, theta: ca.SX) -> tuple[ca.SX, ca.SX]:
+    """r_C and dr_C/dt as expressions of symbolic time, speed and profile parameters."""
+    xi = ca.SX.sym("xi")
+    th = ca.SX.sym("theta", theta.numel())
+    height = profile.symbolic(xi, th)
+    shape = ca.Function("road_shape", [xi, th], [height, ca.jacobian(height, xi)])
+    h, slope = shape(V * t, theta)
+    return -h, -V * slope
