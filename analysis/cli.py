@@ -13,7 +13,7 @@ from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
 from wheelhop.model.errors import WheelhopError
-from wheelhop.model.parameters import Parameters
+from wheelhop.model.parameters import Parameters, from_kmh, to_kmh
 
 EXIT_BAD_INPUT = 2
 
@@ -71,6 +71,13 @@ def _cmd_statics(args: argparse.Namespace) -> int:
     return 0
 
 
+def _setup_export(p: argparse.ArgumentParser) -> None:
+    from wheelhop.model.export import EXPORT_FORMATS
+
+    p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+
+
 def _cmd_export(args: argparse.Namespace) -> int:
     from wheelhop.model.export import export_model
 
@@ -80,23 +87,147 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _add_run_arguments(p: argparse.ArgumentParser) -> None:
+    """Options shared by the commands that simulate."""
+    p.add_argument("--speed", type=float, metavar="KMH", help="vehicle speed [km/h] (default 15)")
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes (0: rigid road)")
+    p.add_argument("--law", help="pressure law: uniform, parabola, cosine or cosine2")
+    p.add_argument("--tmax", type=float, metavar="S", help="end of the window [s]")
+    p.add_argument("--dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4")
+    p.add_argument("--method", default="idas", help="idas (default) or paper-rk4")
+    p.add_argument("--events", default="auto", help="switch detection: auto (default), casadi or chunked")
+
+
+def run_parameters(args: argparse.Namespace) -> Parameters:
+    """Parameters from ``--params``/``--set`` and the run options (--speed, --modes, ...)."""
+    params = load_parameters(args)
+    values: dict[str, Any] = {}
+    if getattr(args, "speed", None) is not None:
+        if not args.speed > 0:
+            from wheelhop.model.errors import ParameterError
+
+            raise ParameterError("--speed", args.speed, "must be > 0 km/h")
+        values["V"] = from_kmh(args.speed)
+    for option, name in (("modes", "N"), ("law", "law"), ("tmax", "tmax"), ("dt", "dt")):
+        if getattr(args, option, None) is not None:
+            values[name] = getattr(args, option)
+    return params.with_values(**values) if values else params
+
+
+def _setup_simulate(p: argparse.ArgumentParser) -> None:
+    from wheelhop.analysis.road_options import add_road_arguments
+
+    _add_run_arguments(p)
+    p.add_argument("--contact", default="unilateral", help="unilateral (default), paper or bonded")
+    p.add_argument("--save", metavar="FILE", help="write the result to .npz or .csv")
+    add_road_arguments(p)
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.road_options import road_from_args
+    from wheelhop.model.hybrid import SolverOptions
+    from wheelhop.model.simulate import simulate
+
+    params = run_parameters(args)
+    road = road_from_args(args, params)
+    options = SolverOptions(events=args.events)
+    result = simulate(params, road, contact=args.contact, method=args.method, options=options)
+    if args.save:
+        result.save(args.save)
+    summary = result.summary()
+    if args.json:
+        print_json(summary)
+    else:
+        print(f"{road.name} at {to_kmh(params.run.V):.1f} km/h, N = {params.run.N}, {args.contact} contact, {args.method}")
+        for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "Q_min", "travel_max", "lift_offs"):
+            print(f"  {key:>10} = {summary[key]:.6g}")
+        for e in summary["events"]:
+            print(f"  {e['kind']:>10} at t = {e['t']:.6f} s")
+    if args.plot:
+        from wheelhop.analysis.plots import save_figure, simulation_figure
+
+        bonded = result if args.contact == "bonded" else simulate(params, road, contact="bonded", method=args.method, options=options)
+        save_figure(simulation_figure(result, bonded), args.plot)
+    return 0
+
+
+def _setup_table1(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--method", default="idas", help="idas (default) or paper-rk4")
+
+
+def _cmd_table1(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.table1 import WHY_YES_DIFFERS, format_table, table1
+
+    params = load_parameters(args)
+    rows = table1(params, method=args.method)
+    if args.json:
+        print_json({"rows": [r.as_dict() for r in rows], "note": WHY_YES_DIFFERS})
+    else:
+        print(format_table(rows))
+    if args.plot:
+        from wheelhop.analysis.plots import save_figure, table1_figure
+
+        save_figure(table1_figure(rows), args.plot)
+    return 0
+
+
+def _setup_convergence(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--max-modes", type=int, default=20, metavar="N", help="largest N (default 20)")
+    p.add_argument("--speed", type=float, metavar="KMH", help="vehicle speed [km/h] (default 15)")
+    p.add_argument("--contact", default="unilateral", help="unilateral (default) or paper")
+
+
+def _cmd_convergence(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.convergence import convergence
+
+    params = run_parameters(args)
+    if args.max_modes < 1:
+        from wheelhop.model.errors import ParameterError
+
+        raise ParameterError("--max-modes", args.max_modes, "must be >= 1")
+    paper_N = Parameters().run.N
+    rows = convergence(params, range(1, args.max_modes + 1), contact=args.contact)
+    if args.json:
+        print_json({"rows": rows, "reference_N": args.max_modes, "paper_N": paper_N})
+    else:
+        print(f"convergence in N at {to_kmh(params.run.V):.1f} km/h ({args.contact}); change against N = {args.max_modes}")
+        print(f"{'N':>3} {'T_LC s':>9} {'acc RMS':>9} {'Q RMS N':>9} {'acc NO':>9} {'Q NO':>9}   change: T_LC, acc, Q")
+        for r in rows:
+            c = r["change_vs_reference"]
+            mark = "  <- paper" if r["N"] == paper_N else ""
+            print(
+                f"{r['N']:3d} {r['t_lc']:9.5f} {r['acc_rms']:9.5f} {r['Q_rms']:9.1f} {r['acc_rms_no']:9.5f} {r['Q_rms_no']:9.1f}"
+                f"   {c['t_lc']:+.2e} {c['acc_rms']:+.2e} {c['Q_rms']:+.2e}{mark}"
+            )
+    if args.plot:
+        from wheelhop.analysis.plots import convergence_figure, save_figure
+
+        save_figure(convergence_figure(rows, args.max_modes, paper_N), args.plot)
+    return 0
+
+
+Handler = Callable[[argparse.Namespace], int]
+Setup = Callable[[argparse.ArgumentParser], None]
+
+COMMANDS: list[tuple[str, str, Handler, Setup | None, dict[str, bool]]] = [
+    ("table1", "the paper's Table 1 and Figs. 7-8, beside the printed values", _cmd_table1, _setup_table1, {}),
+    ("simulate", "simulate one run with loss of contact", _cmd_simulate, _setup_simulate, {}),
+    ("convergence", "T_LC and RMS values for N = 1..20 beam modes", _cmd_convergence, _setup_convergence, {}),
+    ("statics", "static equilibrium, Eqs. (35)-(37)", _cmd_statics, None, {}),
+    ("export", "export the symbolic model (casadi, c, npz, mat, json, txt)", _cmd_export, _setup_export, {"json_out": False, "plot": False}),
+]
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of the ``wheelhop`` command."""
     parser = _Parser(prog="wheelhop", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    commands: list[tuple[str, str, Callable[[argparse.Namespace], int], dict[str, bool]]] = [
-        ("statics", "static equilibrium, Eqs. (35)-(37)", _cmd_statics, {}),
-        ("export", "export the symbolic model (casadi, c, npz, mat, json, txt)", _cmd_export, {"json_out": False, "plot": False}),
-    ]
-    for name, help_text, handler, common in commands:
+    for name, help_text, handler, setup, common in COMMANDS:
         p = sub.add_parser(name, help=help_text, description=help_text)
         _add_common(p, **common)
+        if setup is not None:
+            setup(p)
         p.set_defaults(handler=handler)
-        if name == "export":
-            from wheelhop.model.export import EXPORT_FORMATS
-
-            p.add_argument("--format", required=True, choices=EXPORT_FORMATS)
-            p.add_argument("--out", required=True, metavar="DIR", help="output folder")
     return parser
 
 

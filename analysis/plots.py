@@ -17,7 +17,8 @@ from matplotlib.figure import Figure  # noqa: E402
 from wheelhop.model.atomic import write_with_atomic  # noqa: E402
 from wheelhop.model.contact import pressure_law  # noqa: E402
 from wheelhop.model.errors import ParameterError  # noqa: E402
-from wheelhop.model.parameters import Parameters  # noqa: E402
+from wheelhop.model.parameters import Parameters, to_kmh  # noqa: E402
+from wheelhop.model.result import SimulationResult  # noqa: E402
 from wheelhop.model.statics import StaticState  # noqa: E402
 
 _FORMATS = {"png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp"}
@@ -53,5 +54,130 @@ def statics_figure(params: Parameters, state: StaticState) -> Figure:
     ax_patch.set_ylabel("contact pressure p [kPa]")
     ax_patch.set_title(f"'{law.name}' law, dC0 = {1e3 * state.dC0:.1f} mm")
     ax_patch.set_ylim(bottom=0.0)
+    fig.tight_layout()
+    return fig
+
+
+def _shade_flight(ax, result: SimulationResult) -> None:
+    """Shade the flight intervals of ``result``."""
+    t = result.switches
+    starts = [e.t for e in t if e.name == "lift-off"]
+    ends = [e.t for e in t if e.name == "touch-down"]
+    for k, start in enumerate(starts):
+        end = next((e for e in ends if e > start), result.t[-1])
+        ax.axvspan(start, end, color="C3", alpha=0.15, lw=0, label="flight" if k == 0 else None)
+
+
+def time_histories(axes, results: dict[str, SimulationResult], window: tuple[float, float] | None = None) -> None:
+    """Body acceleration (paper's Fig. 7) and tyre force (Fig. 8) over time on two axes."""
+    ax_acc, ax_Q = axes
+    shaded = False
+    for k, (label, r) in enumerate(results.items()):
+        ax_acc.plot(r.t, r.body_acc, lw=1.0, color=f"C{k}", label=label)
+        ax_Q.plot(r.t, 1e-3 * r.Q, lw=1.0, color=f"C{k}", label=label)
+        if r.switches and not shaded:
+            _shade_flight(ax_acc, r)
+            _shade_flight(ax_Q, r)
+            shaded = True
+    V = next(iter(results.values())).params.run.V
+    ax_acc.set_ylabel("body acceleration d2u1/dt2 [m/s^2] (down +)")
+    ax_acc.set_title(f"Fig. 7: body acceleration, V = {to_kmh(V):.0f} km/h")
+    ax_Q.set_ylabel("tyre force Q [kN]")
+    ax_Q.set_title(f"Fig. 8: contact force, V = {to_kmh(V):.0f} km/h")
+    for ax in axes:
+        ax.set_xlabel("t [s]")
+        ax.legend(loc="upper right", fontsize=8)
+        if window:
+            ax.set_xlim(*window)
+
+
+def road_field(ax, result: SimulationResult, window: tuple[float, float] | None = None):
+    """The road deflection w(x, t) as an image (x along the beam, t up)."""
+    x, w = result.beam_field(points=201)
+    keep = slice(None) if window is None else (result.t >= window[0]) & (result.t <= window[1])
+    t = result.t[keep]
+    image = ax.pcolormesh(x, t, 1e3 * w[:, keep].T, shading="auto", cmap="viridis")
+    ax.set_xlabel("x along the beam [m]")
+    ax.set_ylabel("t [s]")
+    ax.set_title(f"road deflection w(x, t), N = {result.params.run.N}")
+    ax.figure.colorbar(image, ax=ax, label="w [mm] (down +)")
+    return image
+
+
+def _event_window(result: SimulationResult) -> tuple[float, float]:
+    t0 = result.params.bump.t0
+    return (max(0.0, t0 - 0.2), min(result.t[-1], t0 + 1.5))
+
+
+def simulation_figure(result: SimulationResult, bonded: SimulationResult | None = None) -> Figure:
+    """Figs. 7 and 8 (with and without loss of contact, flight shaded) and w(x, t)."""
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.5))
+    runs = {f"{result.contact} contact": result}
+    if bonded is not None and bonded is not result:
+        runs["no loss of contact (bonded)"] = bonded
+    window = _event_window(result)
+    time_histories(axes[:2], runs, window)
+    if result.params.run.N:
+        road_field(axes[2], result, window)
+    else:
+        axes[2].plot(result.t, 1e3 * (result.q[:, 0] - result.q[:, 1]), label="suspension travel")
+        axes[2].plot(result.t, 1e3 * result.dz, label="tyre deflection dz")
+        axes[2].set_xlim(*window)
+        axes[2].set_xlabel("t [s]")
+        axes[2].set_ylabel("[mm]")
+        axes[2].legend(fontsize=8)
+        axes[2].set_title("rigid road (N = 0)")
+    fig.tight_layout()
+    return fig
+
+
+def table1_figure(rows, highlight_kmh: float = 15.0) -> Figure:
+    """Table 1 against speed, and Figs. 7-8 at ``highlight_kmh``."""
+    fig = plt.figure(figsize=(16, 9))
+    grid = fig.add_gridspec(2, 6)
+    ax_acc, ax_Q, ax_t = (fig.add_subplot(grid[0, 2 * i : 2 * i + 2]) for i in range(3))
+    speeds = [r.paper.speed_kmh for r in rows]
+    d = [r.as_dict() for r in rows]
+    for ax, key, paper_key, unit, scale in (
+        (ax_acc, "acc_rms", "acc_rms", "m/s^2", 1.0),
+        (ax_Q, "Q_rms", "Q_rms", "kN", 1e-3),
+    ):
+        ax.plot(speeds, [scale * x[f"{key}_no"] for x in d], "o-", color="C1", label="NO: wheelhop (bonded)")
+        ax.plot(speeds, [scale * x["paper"][f"{paper_key}_no"] for x in d], "s--", color="C1", mfc="none", label="NO: paper")
+        ax.plot(speeds, [scale * x[f"{key}_yes"] for x in d], "o-", color="C0", label="YES: wheelhop unilateral")
+        ax.plot(speeds, [scale * x[f"{key}_yes_paper_rule"] for x in d], "^-", color="C2", label="YES: wheelhop paper rule")
+        ax.plot(speeds, [scale * x["paper"][f"{paper_key}_yes"] for x in d], "s--", color="C0", mfc="none", label="YES: paper")
+        ax.set_xlabel("V [km/h]")
+        ax.set_ylabel(f"RMS [{unit}]")
+        ax.legend(fontsize=7)
+    ax_acc.set_title("Table 1: body acceleration RMS")
+    ax_Q.set_title("Table 1: tyre force RMS")
+    ax_t.plot(speeds, [x["t_lc"] for x in d], "o-", color="C0", label="wheelhop unilateral")
+    ax_t.plot(speeds, [x["t_lc_paper_rule"] for x in d], "^-", color="C2", label="wheelhop paper rule")
+    ax_t.plot(speeds, [x["paper"]["t_lc"] for x in d], "s--", color="C0", mfc="none", label="paper")
+    ax_t.set_xlabel("V [km/h]")
+    ax_t.set_ylabel("T_LC [s]")
+    ax_t.set_title("Table 1: time without contact")
+    ax_t.legend(fontsize=7)
+    pick = min(rows, key=lambda r: abs(r.paper.speed_kmh - highlight_kmh))
+    axes = [fig.add_subplot(grid[1, 0:3]), fig.add_subplot(grid[1, 3:6])]
+    time_histories(axes, {"with loss of contact (unilateral)": pick.yes, "without (bonded)": pick.no}, _event_window(pick.yes))
+    fig.tight_layout()
+    return fig
+
+
+def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure:
+    """T_LC and RMS values against the number of beam modes N."""
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4))
+    N = [r["N"] for r in rows]
+    for ax, key, label in ((axes[0], "t_lc", "T_LC [s]"), (axes[1], "acc_rms", "acc RMS [m/s^2]"), (axes[2], "Q_rms", "Q RMS [N]")):
+        ax.plot(N, [r[key] for r in rows], "o-", label="with loss of contact")
+        if key != "t_lc":
+            ax.plot(N, [r[f"{key}_no"] for r in rows], "s-", label="bonded")
+        ax.axvline(paper_N, color="0.5", ls=":", label=f"paper's N = {paper_N}")
+        ax.set_xlabel("beam modes N")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=8)
+    axes[0].set_title(f"convergence in N (reference N = {reference})")
     fig.tight_layout()
     return fig

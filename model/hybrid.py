@@ -83,7 +83,7 @@ class SolverOptions:
     events: str = "auto"
     chunk: int = 100
     event_tol: float = 1e-10
-    max_events: int = 200
+    max_events: int = 10_000
     chatter_events: int = 20
     chatter_window: float = 1e-3
     max_num_steps: int = 100_000
@@ -133,7 +133,6 @@ class _Integrators:
         x, t = problem.x, problem.t
         xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + _ROAD_INSET), t1 - _ROAD_INSET))
         self.guard = ca.Function("guard", [t, x, P], [guard])
-        self.signals = problem.signals()
 
         sub = lambda e, at: ca.substitute(e, t, at)  # noqa: E731
         # Grid integrator: time tau in [0, n dt], absolute time t0 + tau.
@@ -176,6 +175,8 @@ class _Integrators:
             "abstol": self.options.atol,
             "max_num_steps": self.options.max_num_steps,
             "disable_internal_warnings": True,
+            # LAPACK's dense LU: 1.7x faster than the default QR at N = 50, the same at N = 5.
+            "linear_solver": "lapacklu",
         }
         if max_step is not None:
             opts["max_step_size"] = max_step
@@ -384,13 +385,13 @@ class _Run:
         logged = -1.0  # CasADi's first crossing time, if it ran and saw one
         res = None
         if events == "casadi" and self.law.switching:
-            res = self.call(self.ig.events(n), x0=np.append(x0, -1.0), p=P)
+            res = self.call(self.ig.events(n), quiet=True, x0=np.append(x0, -1.0), p=P)
             logged = float(res["xf"][nx, -1])
         else:
             res = self.call(self.ig.grid(n), x0=x0, p=P)
         X = np.array(res["xf"])[:nx]
         Qc = q0[:, None] + np.array(res["qf"])
-        times = t0 + self.dt * np.arange(1, n + 1)
+        times = self.dt * (round(t0 / self.dt) + np.arange(1, n + 1))
         j = n  # index of the first output point where the guard is not positive
         if self.law.switching:
             g = np.array(self.ig.guard(times[None, :], X, P)).ravel()
@@ -454,7 +455,7 @@ class _Run:
         self.record(0.0, self.x, self.qacc)
         for stop, name in [*self.stops(), (self.tmax, "end")]:
             self.advance(stop)
-            self.t = stop
+            self.t = self.out_t[-1] = stop  # snap the rounding of k * dt
             if name == "end":
                 break
             # The point just recorded is the left limit; add the right one.
@@ -468,31 +469,14 @@ class _Run:
         return self.assemble()
 
     def assemble(self) -> SimulationResult:
-        t = np.array(self.out_t)
-        X = np.array(self.out_x)
-        s = np.array(self.out_s)
-        u = np.array(self.out_u)
-        sig = self.ig.signals(np.array(self.out_teval)[None, :], X.T, s[None, :], u[None, :], self.base)
-        qdd, acc, Q, dz, dC2, wC, rC, rCd, energy = (np.array(v) for v in sig)
-        bad = ~(np.isfinite(X).all(axis=1) & np.isfinite(acc.ravel()) & np.isfinite(Q.ravel()))
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise SolverError("non-finite values in the solution", float(t[i]), "contact" if s[i] > 0.5 else "flight")
-        return SimulationResult(
-            t=t,
-            x=X,
-            qdd=qdd.T,
-            s=s,
-            u=u,
-            rC=rC.ravel(),
-            rCd=rCd.ravel(),
-            body_acc=acc.ravel(),
-            Q=Q.ravel(),
-            dz=dz.ravel(),
-            dC=np.sqrt(np.maximum(dC2.ravel(), 0.0)),
-            wC=wC.ravel(),
-            cumulative=np.array(self.out_q),
-            energy=energy.ravel(),
+        return self.ig.problem.result(
+            np.array(self.out_t),
+            np.array(self.out_x),
+            np.array(self.out_s),
+            np.array(self.out_u),
+            np.array(self.out_q),
+            self.base,
+            t_road=np.array(self.out_teval),
             events=self.events,
             params=self.params,
             contact=self.law.name,

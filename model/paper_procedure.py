@@ -118,24 +118,13 @@ def simulate_paper_rk4(params: Parameters, road: RoadProfile | None = None, cont
     out = np.array(cols)
     t = np.array(t_out)
     X, cumulative, s = out[:, :nx], out[:, nx : nx + nq], out[:, -1]
-    u = np.zeros(t.size)
-    sig = problem.signals()(t[None, :], X.T, s[None, :], u[None, :], base)
-    qdd, acc, Q, dz, dC2, wC, rC, rCd, energy = (np.array(v) for v in sig)
-    return SimulationResult(
-        t=t,
-        x=X,
-        qdd=qdd.T,
-        s=s,
-        u=u,
-        rC=rC.ravel(),
-        rCd=rCd.ravel(),
-        body_acc=acc.ravel(),
-        Q=Q.ravel(),
-        dz=dz.ravel(),
-        dC=np.sqrt(np.maximum(dC2.ravel(), 0.0)),
-        wC=wC.ravel(),
-        cumulative=cumulative,
-        energy=energy.ravel(),
+    return problem.result(
+        t,
+        X,
+        s,
+        np.zeros(t.size),
+        cumulative,
+        base,
         events=events,
         params=params,
         contact=contact,

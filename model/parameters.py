@@ -112,7 +112,7 @@ class Run:
     """Run settings: horizon, speed, output step and the model's structural choices."""
 
     tmax: float = _quantity(5.0, "s", "end of the simulated window [0, tmax]")
-    V: float = _quantity(15.0 / 3.6, "m/s", "vehicle speed")
+    V: float = _quantity(15.0 / 3.6, "m/s", "vehicle speed (15 km/h)")
     dt: float = _quantity(1e-3, "s", "output step")
     N: int = field(default=5, metadata={"unit": "-", "doc": "number of beam modes (0: rigid road)"})
     law: str = field(default="uniform", metadata={"unit": "-", "doc": "pressure law over the patch"})
@@ -382,3 +382,13 @@ class ProfileDefaults(_Group):
     sine_amplitude: float = _quantity(0.01, "m", "amplitude of the sine road")
     sine_wavelength: float = _quantity(5.0, "m", "wavelength of the sine road")
     pothole_edge: float = _quantity(0.05, "m", "length of a pothole's sloped edges")
+
+
+def from_kmh(speed_kmh: float) -> float:
+    """Speed in m/s from km/h."""
+    return float(speed_kmh) / 3.6
+
+
+def to_kmh(speed: float) -> float:
+    """Speed in km/h from m/s."""
+    return float(speed) * 3.6

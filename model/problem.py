@@ -9,6 +9,7 @@ from its solvers.
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import casadi as ca
@@ -16,9 +17,10 @@ import numpy as np
 
 from wheelhop.model.energy import energy_function, energy_terms
 from wheelhop.model.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
+from wheelhop.model.errors import SolverError
 from wheelhop.model.events import ContactLaw, contact_law
 from wheelhop.model.parameters import Parameters
-from wheelhop.model.result import QUADRATURES
+from wheelhop.model.result import QUADRATURES, SimulationResult
 from wheelhop.model.roads import RoadProfile, symbolic_road_input
 
 
@@ -112,10 +114,66 @@ class Problem:
         return ca.Function(
             "signals",
             [self.t, self.x, self.s, self.u, self.base],
-            [qdd, outs[0], outs[1], outs[2], outs[6], outs[4], rC, rCd, energy],
+            [qdd, outs[0], outs[1], outs[2], outs[6], outs[4], rC, rCd, energy, outs[7]],
             ["t", "x", "s", "u", "base"],
-            ["qdd", "body_acc", "Q", "dz", "dC2", "wC", "rC", "rCd", "energy"],
+            ["qdd", "body_acc", "Q", "dz", "dC2", "wC", "rC", "rCd", "energy", "tyre_force_if_contact"],
         )
+
+
+    def result(
+        self,
+        t: np.ndarray,
+        X: np.ndarray,
+        s: np.ndarray,
+        u: np.ndarray,
+        cumulative: np.ndarray,
+        base: np.ndarray,
+        t_road: np.ndarray | None = None,
+        **info: Any,
+    ) -> SimulationResult:
+        """A :class:`SimulationResult` from output points, with every signal evaluated.
+
+        Parameters
+        ----------
+        t : (nt,) times; X : (nt, 2n) states; s, u : (nt,) mode and actuator force;
+        cumulative : (nt, nq) integrals; base : the run's base parameters;
+        t_road : (nt,) times at which to evaluate the road (left and right limits at kinks);
+        info : the remaining fields of :class:`SimulationResult` (events, params, contact, ...).
+
+        Raises
+        ------
+        SolverError
+            If any state or signal is not finite.
+        """
+        t_road = t if t_road is None else t_road
+        values = self._signals(t_road[None, :], X.T, s[None, :], u[None, :], base)
+        qdd, acc, Q, dz, dC2, wC, rC, rCd, energy, Qc = (np.array(v) for v in values)
+        bad = ~(np.isfinite(X).all(axis=1) & np.isfinite(acc.ravel()) & np.isfinite(Q.ravel()))
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise SolverError("non-finite values in the solution", float(t[i]), "contact" if s[i] > 0.5 else "flight")
+        return SimulationResult(
+            t=t,
+            x=X,
+            qdd=qdd.T,
+            s=s,
+            u=u,
+            rC=rC.ravel(),
+            rCd=rCd.ravel(),
+            body_acc=acc.ravel(),
+            Q=Q.ravel(),
+            dz=dz.ravel(),
+            dC=np.sqrt(np.maximum(dC2.ravel(), 0.0)),
+            wC=wC.ravel(),
+            tyre_force_if_contact=Qc.ravel(),
+            cumulative=cumulative,
+            energy=energy.ravel(),
+            **info,
+        )
+
+    @functools.cached_property
+    def _signals(self) -> ca.Function:
+        return self.signals()
 
 
 def base_vector(params: Parameters, road: RoadProfile, model: QuarterCarModel) -> np.ndarray:

@@ -8,6 +8,7 @@ around) with a proper exception. Neither should reach a user's terminal or a ``-
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import sys
 from collections.abc import Iterator
@@ -15,13 +16,15 @@ from collections.abc import Iterator
 
 @contextlib.contextmanager
 def native_stderr_silenced() -> Iterator[None]:
-    """Redirect file descriptor 2 to the null device for the duration of the block."""
+    """Send file descriptor 2, and Python's ``sys.stderr`` (through which CasADi's Python build
+    logs), to the null device for the duration of the block."""
     sys.stderr.flush()
     saved = os.dup(2)
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
         os.dup2(devnull, 2)
-        yield
+        with contextlib.redirect_stderr(io.StringIO()):
+            yield
     finally:
         os.dup2(saved, 2)
         os.close(saved)

@@ -54,6 +54,8 @@ class SimulationResult:
     body_acc, Q, dz, dC, wC : ndarray, shape (nt,)
         Body acceleration [m/s^2], tyre force [N], tyre deflection [m], patch length [m], beam
         deflection under the patch [m].
+    tyre_force_if_contact : ndarray, shape (nt,)
+        k2 dz + c2 dz' [N]: the tyre force in contact, and what the contact guards test in flight.
     cumulative : ndarray, shape (nt, len(QUADRATURES))
         Integrals of :data:`QUADRATURES` from 0 to each output time.
     energy : ndarray, shape (nt,)
@@ -84,6 +86,7 @@ class SimulationResult:
     dz: np.ndarray
     dC: np.ndarray
     wC: np.ndarray
+    tyre_force_if_contact: np.ndarray
     cumulative: np.ndarray
     energy: np.ndarray
     events: list[Event]
@@ -232,7 +235,7 @@ class SimulationResult:
             cols[f"d{name}"] = self.qd[:, i]
         for i, name in enumerate(names):
             cols[f"dd{name}"] = self.qdd[:, i]
-        cols.update(body_acc=self.body_acc, Q=self.Q, dz=self.dz, dC=self.dC, wC=self.wC, rC=self.rC, rCd=self.rCd, u=self.u)
+        cols.update(body_acc=self.body_acc, Q=self.Q, Q_if_contact=self.tyre_force_if_contact, dz=self.dz, dC=self.dC, wC=self.wC, rC=self.rC, rCd=self.rCd, u=self.u)
         cols["energy"] = self.energy
         for i, name in enumerate(QUADRATURES):
             cols[f"int_{name}"] = self.cumulative[:, i]
@@ -244,8 +247,13 @@ class SimulationResult:
         path = Path(path)
         suffix = path.suffix.lower()
         if suffix == ".npz":
-            events = np.array([(e.t, e.kind.value, e.name) for e in self.events], dtype=object)
-            arrays = {**self.columns(), "events": events, "parameters_toml": np.array(self.params.to_toml())}
+            arrays = {
+                **self.columns(),
+                "event_t": np.array([e.t for e in self.events], dtype=float),
+                "event_kind": np.array([e.kind.value for e in self.events], dtype=str),
+                "event_name": np.array([e.name for e in self.events], dtype=str),
+                "parameters_toml": np.array(self.params.to_toml()),
+            }
             write_with_atomic(path, lambda tmp: np.savez_compressed(tmp, **arrays), ".npz")
         elif suffix == ".csv":
             buffer = io.StringIO()

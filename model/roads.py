@@ -337,7 +337,7 @@ class TabularProfile(RoadProfile):
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str]) -> TabularProfile:
-        """Read a ``distance_m,height`` CSV file (header required, metres)."""
+        """Read a ``distance_m,height_m`` CSV file (header required, metres)."""
         path = Path(path)
         try:
             with path.open(newline="", encoding="utf-8") as fh:
@@ -348,8 +348,8 @@ class TabularProfile(RoadProfile):
         if not rows:
             raise ProfileError(f"profile {path} is empty")
         header = [c.strip().lower() for c in rows[0]]
-        if header[:2] != ["distance_m", "height"]:
-            raise ProfileError(f"profile {path}: the header must be 'distance_m,height', got '{','.join(rows[0])}'")
+        if header[:2] != ["distance_m", "height_m"]:
+            raise ProfileError(f"profile {path}: the header must be 'distance_m,height_m', got '{','.join(rows[0])}'")
         values = []
         for number, row in enumerate(rows[1:], start=2):
             try:

@@ -65,3 +65,65 @@ def test_bad_input_gives_one_line(args: list[str], message: str) -> None:
 def test_export_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["export", "--format", "txt", "--out", str(tmp_path), "--set", "N=1"]) == 0
     assert Path(capsys.readouterr().out.strip()).read_text().startswith("wheelhop symbolic model: N = 1")
+
+
+def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["simulate", "--json", "--speed", "20", "--save", str(tmp_path / "r.npz"), "--plot", str(tmp_path / "r.png")]
+    assert main(args) == 0
+    data = json.loads(capsys.readouterr().out)
+    for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "lift_offs", "events", "parameters"):
+        assert key in data
+    assert data["parameters"]["V"] == pytest.approx(20 / 3.6)
+    assert {e["kind"] for e in data["events"]} == {"lift-off", "touch-down"}
+    assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
+    assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])
+def test_simulate_roads(road: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["simulate", "--json", "--tmax", "2", "--modes", "2", *road]) == 0
+    assert json.loads(capsys.readouterr().out)["road"]["road"] in {"sine", "pothole", "ramped-step", "cosine-bump"}
+
+
+def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import numpy as np
+
+    x = np.arange(0.0, 12.0, 0.1)
+    (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.01 * np.sin(a)}" for a in x) + "\n")
+    assert main(["simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv")]) == 0
+    assert json.loads(capsys.readouterr().out)["road"]["points"] == x.size
+
+
+def test_table1_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["table1", "--json"]) == 0
+    rows = json.loads(capsys.readouterr().out)["rows"]
+    assert len(rows) == 6
+    for key in ("speed_kmh", "acc_rms_yes", "acc_rms_no", "Q_rms_yes", "Q_rms_no", "t_lc", "paper"):
+        assert key in rows[0]
+
+
+def test_convergence_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["convergence", "--json", "--max-modes", "3"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert [r["N"] for r in data["rows"]] == [1, 2, 3] and data["paper_N"] == 5
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["simulate", "--speed", "0"], "--speed = 0.0: must be > 0 km/h"),
+        (["simulate", "--contact", "glued"], "contact = 'glued': must be one of unilateral, paper, bonded"),
+        (["simulate", "--law", "flat"], "law = 'flat': must be one of"),
+        (["simulate", "--road", "cobbles"], "--road = 'cobbles': must be one of"),
+        (["simulate", "--road", "csv"], "--profile: is required with --road csv"),
+        (["simulate", "--road", "csv", "--profile", "/nonexistent.csv"], "cannot read profile"),
+        (["simulate", "--modes", "-2"], "N = -2: must be an integer >= 0"),
+        (["simulate", "--save", "out.xlsx", "--tmax", "0.1"], "must end in .npz or .csv"),
+        (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
+    ],
+)
+def test_simulate_bad_input_one_line(args: list[str], message: str) -> None:
+    result = run_cli(*args)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr

@@ -1,0 +1,71 @@
+"""Benchmarks of the hybrid simulation (issue: simulation and Table 1).
+
+Targets:
+- the paper's case (N = 5, 15 km/h, 5 s, 1 ms output, unilateral law): <= 0.15 s median, in-process;
+- Table 1 (12 runs: six speeds, with and without loss of contact): <= 2 s;
+- N = 50: <= 3 s;
+- the plain scipy solve_ivp implementation (baseline_solve_ivp.py) at least 20x slower, same run;
+- a 60 s ISO 8608 run at 1 ms output: peak memory <= 300 MB.
+
+Run: ``python bench/bench_simulate.py``
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+
+from baseline_solve_ivp import simulate_baseline
+from common import machine, report, timeit
+
+from wheelhop.model.parameters import Parameters, from_kmh
+from wheelhop.model.simulate import simulate
+
+MEMORY_PROBE = """
+import resource, json
+from wheelhop.model.parameters import Parameters, from_kmh
+from wheelhop.model.roads import ISO8608Profile
+from wheelhop.model.simulate import simulate
+p = Parameters().with_values(V=from_kmh(60), tmax=60.0)
+road = ISO8608Profile("C", p.run.V * p.run.tmax + 1.0, seed=1)
+r = simulate(p, road, contact="unilateral")
+print(json.dumps({"points": int(r.t.size), "lift_offs": r.lift_offs,
+                  "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def main() -> None:
+    print(machine())
+    paper = Parameters()
+    t = time.perf_counter()
+    simulate(paper)
+    print(f"{'paper case, first call (builds the integrators)':<55} {time.perf_counter() - t:9.4f} s")
+    case = timeit(lambda: simulate(paper), repeat=11)
+    report("paper case, unilateral (warm)", case, 0.15)
+    report("paper case, bonded (warm)", timeit(lambda: simulate(paper, contact="bonded"), repeat=11))
+
+    def table1_runs() -> None:
+        for kmh in (5, 10, 15, 20, 25, 30):
+            p = paper.with_values(V=from_kmh(kmh))
+            simulate(p, contact="bonded")
+            simulate(p, contact="unilateral")
+
+    report("Table 1, 12 runs", timeit(table1_runs, repeat=3), 2.0)
+    big = paper.with_values(N=50)
+    report("N = 50, unilateral", timeit(lambda: simulate(big), repeat=3), 3.0)
+
+    for method, label in (("RK45", "solve_ivp RK45"), ("DOP853", "solve_ivp DOP853"), ("LSODA", "solve_ivp LSODA")):
+        base = timeit(lambda: simulate_baseline(paper, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
+        report(f"baseline {label}, same tolerances", base)
+        print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x  (target >= 20x)")
+
+    probe = subprocess.run([sys.executable, "-c", MEMORY_PROBE], capture_output=True, text=True, check=True)
+    mem = json.loads(probe.stdout.strip().splitlines()[-1])
+    verdict = "OK" if mem["peak_mb"] <= 300 else "MISSED"
+    print(f"{'60 s ISO 8608 class C at 60 km/h, 1 ms output':<55} peak {mem['peak_mb']:.0f} MB over {mem['points']} points  target <= 300 MB  {verdict}")
+
+
+if __name__ == "__main__":
+    main()

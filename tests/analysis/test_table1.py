@@ -1,0 +1,34 @@
+"""Table 1: acceptance of the "NO" columns against the paper's printed values."""
+
+from __future__ import annotations
+
+import pytest
+
+from wheelhop.analysis.table1 import NO_TOLERANCE, PAPER_TABLE1, format_table, table1
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return table1()
+
+
+def test_no_columns_reproduce_the_paper(rows) -> None:
+    """Within 1 % (acceleration RMS) and 3 % (force RMS) at every speed."""
+    for r in rows:
+        d = r.as_dict()
+        assert abs(d["relative_error"]["acc_rms_no"]) <= NO_TOLERANCE["acc_rms"], d["speed_kmh"]
+        assert abs(d["relative_error"]["Q_rms_no"]) <= NO_TOLERANCE["Q_rms"], d["speed_kmh"]
+        assert r.no_within_tolerance
+
+
+def test_rows_carry_both_contact_laws_and_the_papers_values(rows) -> None:
+    assert [r.paper.speed_kmh for r in rows] == [5, 10, 15, 20, 25, 30]
+    for r, printed in zip(rows, PAPER_TABLE1):
+        d = r.as_dict()
+        assert d["paper"]["t_lc"] == printed.t_lc
+        assert d["t_lc"] > 0 and d["t_lc_paper_rule"] > 0  # the wheel leaves the road at every speed
+        assert r.no.t_lc == 0.0 and r.no.Q_min < 0.0  # bonded: the tyre goes into tension
+        assert r.yes.Q_min > -1e-3 and r.yes_paper_rule.Q_min > -1e-3  # unilateral: it never pulls
+    text = format_table(rows)
+    assert "within 1% (acceleration) and 3% (force) of the paper at every speed: yes" in text
+    assert "cannot be reproduced" in text
