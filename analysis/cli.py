@@ -8,9 +8,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
+
+import numpy as np
 
 from wheelhop.model.errors import WheelhopError
 from wheelhop.model.parameters import Parameters, from_kmh, to_kmh
@@ -206,6 +209,142 @@ def _cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
+def _setup_modes(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes (0: rigid road)")
+    p.add_argument("--flight", action="store_true", help="linearise the flight mode (s = 0) instead of contact")
+
+
+def _cmd_modes(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.modes import modes
+    from wheelhop.model.linearise import linearise
+
+    params = run_parameters(args)
+    found = modes(linearise(params, contact=not args.flight), params)
+    if args.json:
+        print_json({"modes": [m.as_dict() for m in found], "contact": not args.flight, "N": params.run.N})
+        return 0
+    print(f"modes of the linear model about the static state ({'flight' if args.flight else 'contact'}), N = {params.run.N}")
+    print(f"{'label':<17} {'f_n Hz':>9} {'zeta':>8} {'tau s':>9} {'beam share':>10}")
+    for m in found:
+        f = f"{m.f_hz:9.3f}" if m.f_hz is not None else f"{'real':>9}"
+        tau = f"{m.time_constant_s:9.5f}" if m.time_constant_s is not None else f"{'':>9}"
+        zeta = f"{m.zeta:8.4f}" if m.zeta is not None else f"{'-':>8}"
+        print(f"{m.label:<17} {f} {zeta} {tau} {m.beam_share:10.3f}")
+    return 0
+
+
+def _setup_bode(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--speed", type=float, metavar="KMH", help="speed for the wavelength axis [km/h] (default 15)")
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes of the deformable road")
+    p.add_argument("--fmin", type=float, default=0.1, help="lowest frequency [Hz] (default 0.1)")
+    p.add_argument("--fmax", type=float, default=100.0, help="highest frequency [Hz] (default 100)")
+    p.add_argument("--points", type=int, default=1000, help="number of frequencies (default 1000)")
+    p.add_argument("--load-width", action="store_true", help="also show the consistent load width against the paper's")
+
+
+def _cmd_bode(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.frequency import frequency_response, magnitude_phase
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.linearise import linearise
+
+    params = run_parameters(args)
+    if not 0 < args.fmin < args.fmax:
+        raise ParameterError("--fmin/--fmax", (args.fmin, args.fmax), "must satisfy 0 < fmin < fmax [Hz]")
+    if args.points < 2:
+        raise ParameterError("--points", args.points, "must be >= 2")
+    f = np.geomspace(args.fmin, args.fmax, args.points)
+    variants = {f"deformable road, N = {params.run.N}": params, "rigid road": params.with_values(N=0)}
+    if args.load_width:
+        other = "consistent" if params.run.load_width == "paper" else "paper"
+        variants[f"deformable road, {other} load width"] = params.with_values(load_width=other)
+    outputs = ("body_acc", "Q_dyn", "travel", "tyre_deflection")
+    responses = {name: frequency_response(linearise(p), f, outputs) for name, p in variants.items()}
+    if args.json:
+        payload = {
+            "f_hz": f.tolist(),
+            "speed_kmh": to_kmh(params.run.V),
+            "wavelength_m": (params.run.V / f).tolist(),
+            "input": "road height z_r [m], positive up",
+            "units": {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflection": "m/m"},
+            "systems": {
+                name: {out: dict(zip(("magnitude", "phase_deg"), (v.tolist() for v in magnitude_phase(H)))) for out, H in resp.items()}
+                for name, resp in responses.items()
+            },
+        }
+        print_json(payload)
+    else:
+        print(f"frequency responses from road height, {args.fmin:g}-{args.fmax:g} Hz ({args.points} points)")
+        for name, resp in responses.items():
+            peaks = ", ".join(f"{out} peak {np.abs(H).max():.4g} at {f[np.argmax(np.abs(H))]:.3g} Hz" for out, H in resp.items())
+            print(f"  {name}: {peaks}")
+    if args.plot:
+        from wheelhop.analysis.plots import bode_figure, save_figure
+
+        save_figure(bode_figure(f, responses, params.run.V), args.plot)
+    return 0
+
+
+def _setup_random_road(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--class", dest="road_class", default="C", help="ISO 8608 class A-H (default C)")
+    p.add_argument("--speed", type=float, metavar="KMH", help="speed [km/h] (default 15)")
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes")
+    p.add_argument("--runs", type=int, default=4, help="Monte Carlo runs (default 4)")
+    p.add_argument("--duration", type=float, default=30.0, help="analysed seconds per run (default 30)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first profile")
+
+
+def _cmd_random_road(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.random_road import random_road_study
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.parameters import ISO8608
+
+    params = run_parameters(args)
+    ISO8608().gd_n0(args.road_class)
+    if args.runs < 1:
+        raise ParameterError("--runs", args.runs, "must be >= 1")
+    if not args.duration > 0:
+        raise ParameterError("--duration", args.duration, "must be > 0 s")
+    study = random_road_study(params, args.road_class, args.runs, args.duration, args.seed)
+    if args.json:
+        print_json(study)
+    else:
+        mc = study["monte_carlo"]
+        print(f"ISO 8608 class {study['class']} at {study['speed_kmh']:.1f} km/h, band {study['band_hz'][0]:.3f}-{study['band_hz'][1]:.2f} Hz")
+        print(f"{'output':<16} {'Lyapunov':>11} {'band integral':>14} {'Monte Carlo (bonded)':>26}")
+        pm = lambda v: "" if v is None else f" +- {v:.2g}"  # noqa: E731
+        for key in ("body_acc", "Q_dyn"):
+            print(f"{key:<16} {study['rms_lyapunov'][key]:11.5g} {study['rms_band_integral'][key]:14.5g} "
+                  f"{mc['rms_bonded'][key]:14.5g}{pm(mc['rms_bonded_sem'][key])}")  # fmt: skip
+        for key in ("travel", "tyre_deflection", "wC"):
+            print(f"{key:<16} {study['rms_lyapunov'][key]:11.5g} {study['rms_band_integral'][key]:14.5g}")
+        print(f"fraction of time in flight: Gaussian estimate P(Q < 0) = {study['p_loss_of_contact']:.4f}, "
+              f"simulated (unilateral, {mc['runs']} x {mc['duration_s']:g} s) = {mc['flight_fraction']:.4f}{pm(mc['flight_fraction_sem'])}")  # fmt: skip
+    if args.plot:
+        from wheelhop.analysis.plots import random_road_figure, save_figure
+
+        save_figure(random_road_figure(params, study), args.plot)
+    return 0
+
+
+def _setup_iri(p: argparse.ArgumentParser) -> None:
+    p.add_argument("profile", metavar="PROFILE.csv", help="measured profile, columns distance_m,height_m")
+    p.add_argument("--segment", type=float, metavar="M", help="also report the IRI of segments this long [m]")
+
+
+def _cmd_iri(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.iri import iri
+    from wheelhop.model.roads import read_profile_csv
+
+    result = iri(*read_profile_csv(args.profile), segment=args.segment)
+    if args.json:
+        print_json(result.as_dict())
+    else:
+        print(f"IRI = {result.iri:.4f} m/km over {result.length:.2f} m")
+        for s in result.segments:
+            print(f"  {s['start_m']:10.2f} - {s['end_m']:10.2f} m: {s['iri']:.4f} m/km")
+    return 0
+
+
 Handler = Callable[[argparse.Namespace], int]
 Setup = Callable[[argparse.ArgumentParser], None]
 
@@ -213,6 +352,10 @@ COMMANDS: list[tuple[str, str, Handler, Setup | None, dict[str, bool]]] = [
     ("table1", "the paper's Table 1 and Figs. 7-8, beside the printed values", _cmd_table1, _setup_table1, {}),
     ("simulate", "simulate one run with loss of contact", _cmd_simulate, _setup_simulate, {}),
     ("convergence", "T_LC and RMS values for N = 1..20 beam modes", _cmd_convergence, _setup_convergence, {}),
+    ("modes", "natural frequencies, damping and mode shapes of the linear model", _cmd_modes, _setup_modes, {"plot": False}),
+    ("bode", "frequency responses from road height, rigid and deformable road", _cmd_bode, _setup_bode, {}),
+    ("random-road", "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo", _cmd_random_road, _setup_random_road, {}),
+    ("iri", "International Roughness Index (ASTM E1926) of a measured profile", _cmd_iri, _setup_iri, {"plot": False}),
     ("statics", "static equilibrium, Eqs. (35)-(37)", _cmd_statics, None, {}),
     ("export", "export the symbolic model (casadi, c, npz, mat, json, txt)", _cmd_export, _setup_export, {"json_out": False, "plot": False}),
 ]
@@ -240,6 +383,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except WheelhopError as exc:
         print(f"wheelhop {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:
+        # The reader went away (e.g. "| head"): not an error of ours; keep Python from complaining.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except OSError as exc:
         print(f"wheelhop {args.command}: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
         return EXIT_BAD_INPUT

@@ -181,3 +181,59 @@ def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure
     axes[0].set_title(f"convergence in N (reference N = {reference})")
     fig.tight_layout()
     return fig
+
+
+def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], speed: float) -> Figure:
+    """Magnitude and phase from road height to each output, the systems overlaid; the top axis
+    gives the road wavelength at ``speed`` [m/s]."""
+    outputs = list(next(iter(responses.values())))
+    units = {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflection": "m/m", "wC": "m/m"}
+    fig, axes = plt.subplots(2, len(outputs), figsize=(4.2 * len(outputs), 7), sharex=True)
+    for j, out in enumerate(outputs):
+        for k, (name, resp) in enumerate(responses.items()):
+            H = resp[out]
+            axes[0, j].loglog(f_hz, np.abs(H), color=f"C{k}", lw=1.2, label=name)
+            axes[1, j].semilogx(f_hz, np.degrees(np.unwrap(np.angle(H))), color=f"C{k}", lw=1.2)
+        axes[0, j].set_title(f"road height -> {out}")
+        axes[0, j].set_ylabel(f"|H| [{units.get(out, '')}]")
+        axes[1, j].set_ylabel("phase [deg]")
+        axes[1, j].set_xlabel("f [Hz]")
+        top = axes[0, j].secondary_xaxis("top", functions=(lambda f: speed / np.maximum(f, 1e-12), lambda lam: speed / np.maximum(lam, 1e-12)))
+        top.set_xlabel(f"wavelength [m] at {to_kmh(speed):.0f} km/h")
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def random_road_figure(params: Parameters, study: dict) -> Figure:
+    """Response PSDs of the linear model on an ISO 8608 road, and RMS values beside Monte Carlo."""
+    from wheelhop.analysis.random_road import RoadSpectrum, response_psd
+    from wheelhop.model.linearise import linearise
+
+    road = RoadSpectrum(study["class"], params.run.V)
+    lo, hi = road.band_hz
+    f = np.geomspace(lo / 3, hi * 3, 800)
+    psd = response_psd(linearise(params), road, f, ("body_acc", "Q_dyn"))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for ax, key, unit in ((axes[0], "body_acc", "(m/s^2)^2/Hz"), (axes[1], "Q_dyn", "N^2/Hz")):
+        ax.loglog(f[psd[key] > 0], psd[key][psd[key] > 0])
+        ax.axvspan(lo, hi, color="0.9", zorder=0, label="ISO 8608 band")
+        ax.set_xlabel("f [Hz]")
+        ax.set_ylabel(f"PSD [{unit}]")
+        ax.set_title(f"{key}: class {study['class']}, {study['speed_kmh']:.0f} km/h")
+        ax.legend(fontsize=8)
+    mc = study["monte_carlo"]
+    labels = ["body_acc", "Q_dyn"]
+    x = np.arange(2)
+    ly = [study["rms_lyapunov"][k] / study["rms_band_integral"][k] for k in labels]
+    sim = [mc["rms_bonded"][k] / study["rms_band_integral"][k] for k in labels]
+    err = [(mc["rms_bonded_sem"][k] or 0.0) / study["rms_band_integral"][k] for k in labels]
+    axes[2].bar(x - 0.2, ly, 0.4, label="Lyapunov")
+    axes[2].bar(x + 0.2, sim, 0.4, yerr=err, label=f"Monte Carlo, {mc['runs']} runs")
+    axes[2].axhline(1.0, color="0.3", lw=0.8)
+    axes[2].set_xticks(x, labels)
+    axes[2].set_ylabel("RMS / band-integral RMS")
+    axes[2].set_title(f"P(Q<0) = {study['p_loss_of_contact']:.3f}; simulated flight fraction {mc['flight_fraction']:.3f}")
+    axes[2].legend(fontsize=8)
+    fig.tight_layout()
+    return fig

@@ -392,3 +392,22 @@ def from_kmh(speed_kmh: float) -> float:
 def to_kmh(speed: float) -> float:
     """Speed in km/h from m/s."""
     return float(speed) * 3.6
+
+
+@dataclass(frozen=True)
+class GoldenCar(_Group):
+    """The IRI reference quarter car of ASTM E1926, per unit sprung mass, and its procedure.
+
+    kt, ks [1/s^2]: tyre and suspension stiffness over sprung mass; mu [-]: unsprung over sprung
+    mass; cs [1/s]: suspension damping over sprung mass; speed [m/s] (80 km/h); the profile is
+    smoothed by a moving average ``base`` long and the car starts on the average slope of the
+    first ``initial_length``.
+    """
+
+    kt: float = _quantity(653.0, "1/s^2", "tyre stiffness / sprung mass")
+    ks: float = _quantity(63.3, "1/s^2", "suspension stiffness / sprung mass")
+    mu: float = _quantity(0.15, "-", "unsprung mass / sprung mass")
+    cs: float = _quantity(6.0, "1/s", "suspension damping / sprung mass")
+    speed: float = _quantity(80.0 / 3.6, "m/s", "simulated speed (80 km/h)")
+    base: float = _quantity(0.25, "m", "moving-average base length")
+    initial_length: float = _quantity(11.0, "m", "length whose average slope starts the car")

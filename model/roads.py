@@ -281,6 +281,54 @@ class Sine(_ShapeProfile):
         return (self.start,)
 
 
+def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: int = 4) -> tuple[np.ndarray, np.ndarray]:
+    """Validate profile samples: matching sizes, at least ``minimum`` points, finite values and
+    strictly increasing distance. Returns them as float arrays."""
+    d = np.asarray(distance, dtype=float).ravel()
+    z = np.asarray(height, dtype=float).ravel()
+    if d.size != z.size:
+        raise ProfileError(f"profile '{name}': {d.size} distances but {z.size} heights")
+    if d.size < minimum:
+        raise ProfileError(f"profile '{name}' has {d.size} points; at least {minimum} are needed")
+    bad = ~np.isfinite(d) | ~np.isfinite(z)
+    if bad.any():
+        row = int(np.argmax(bad))
+        raise ProfileError(f"profile '{name}': point {row + 1} is not a finite number (distance {d[row]}, height {z[row]})")
+    steps = np.diff(d)
+    if np.any(steps <= 0.0):
+        row = int(np.argmax(steps <= 0.0))
+        raise ProfileError(
+            f"profile '{name}': distance must increase strictly, but point {row + 2} ({d[row + 1]} m) follows {d[row]} m"
+        )
+    return d, z
+
+
+def read_profile_csv(path: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Distances and heights [m] from a ``distance_m,height_m`` CSV file (header required)."""
+    path = Path(path)
+    try:
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as exc:
+        raise ProfileError(f"cannot read profile {path}: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ProfileError(f"profile {path} is not a UTF-8 text file") from None
+    rows = [r for r in rows if r and any(cell.strip() for cell in r)]
+    if not rows:
+        raise ProfileError(f"profile {path} is empty")
+    header = [c.strip().lower() for c in rows[0]]
+    if header[:2] != ["distance_m", "height_m"]:
+        raise ProfileError(f"profile {path}: the header must be 'distance_m,height_m', got '{','.join(rows[0])}'")
+    values = []
+    for number, row in enumerate(rows[1:], start=2):
+        try:
+            values.append((float(row[0]), float(row[1])))
+        except (ValueError, IndexError):
+            raise ProfileError(f"profile {path}, line {number}: expected two numbers, got '{','.join(row)}'") from None
+    data = np.array(values, dtype=float).reshape(-1, 2)
+    return data[:, 0], data[:, 1]
+
+
 class TabularProfile(RoadProfile):
     """A profile given as samples, interpolated by a C^2 cubic spline (not-a-knot).
 
@@ -298,23 +346,7 @@ class TabularProfile(RoadProfile):
     """
 
     def __init__(self, distance: np.ndarray, height: np.ndarray, name: str = "tabular") -> None:
-        d = np.asarray(distance, dtype=float).ravel()
-        z = np.asarray(height, dtype=float).ravel()
-        if d.size != z.size:
-            raise ProfileError(f"profile '{name}': {d.size} distances but {z.size} heights")
-        if d.size < 4:
-            raise ProfileError(f"profile '{name}' has {d.size} points; a cubic spline needs at least 4")
-        bad = ~np.isfinite(d) | ~np.isfinite(z)
-        if bad.any():
-            row = int(np.argmax(bad))
-            raise ProfileError(f"profile '{name}': point {row + 1} is not a finite number (distance {d[row]}, height {z[row]})")
-        steps = np.diff(d)
-        if np.any(steps <= 0.0):
-            row = int(np.argmax(steps <= 0.0))
-            raise ProfileError(
-                f"profile '{name}': distance must increase strictly, but point {row + 2} ({d[row + 1]} m) "
-                f"follows {d[row]} m"
-            )
+        d, z = check_samples(distance, height, name)
         self.distance = d - d[0]
         self.samples = z
         self.name = name
@@ -338,26 +370,8 @@ class TabularProfile(RoadProfile):
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str]) -> TabularProfile:
         """Read a ``distance_m,height_m`` CSV file (header required, metres)."""
-        path = Path(path)
-        try:
-            with path.open(newline="", encoding="utf-8") as fh:
-                rows = list(csv.reader(fh))
-        except OSError as exc:
-            raise ProfileError(f"cannot read profile {path}: {exc.strerror}") from None
-        rows = [r for r in rows if r and any(cell.strip() for cell in r)]
-        if not rows:
-            raise ProfileError(f"profile {path} is empty")
-        header = [c.strip().lower() for c in rows[0]]
-        if header[:2] != ["distance_m", "height_m"]:
-            raise ProfileError(f"profile {path}: the header must be 'distance_m,height_m', got '{','.join(rows[0])}'")
-        values = []
-        for number, row in enumerate(rows[1:], start=2):
-            try:
-                values.append((float(row[0]), float(row[1])))
-            except (ValueError, IndexError):
-                raise ProfileError(f"profile {path}, line {number}: expected two numbers, got '{','.join(row)}'") from None
-        data = np.array(values, dtype=float).reshape(-1, 2)
-        return cls(data[:, 0], data[:, 1], name=path.stem)
+        distance, height = read_profile_csv(path)
+        return cls(distance, height, name=Path(path).stem)
 
 
 def iso8608_psd(road_class: str, n: np.ndarray) -> np.ndarray:

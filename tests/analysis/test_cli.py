@@ -127,3 +127,65 @@ def test_simulate_bad_input_one_line(args: list[str], message: str) -> None:
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["modes", "--json"]) == 0
+    found = json.loads(capsys.readouterr().out)["modes"]
+    for m in found:
+        assert {"label", "f_hz", "zeta"} <= set(m)
+        if m["real"]:
+            assert m["zeta"] >= 1.0 and m["time_constant_s"] > 0 and m["f_hz"] is None
+    assert [m["label"] for m in found].count("wheel hop") == 2
+
+
+def test_bode_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bode", "--json", "--points", "50", "--load-width", "--plot", str(tmp_path / "b.png")]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert len(data["f_hz"]) == 50 and len(data["systems"]) == 3
+    first = next(iter(data["systems"].values()))
+    assert set(first) == {"body_acc", "Q_dyn", "travel", "tyre_deflection"}
+    assert len(first["body_acc"]["magnitude"]) == 50
+    assert (tmp_path / "b.png").stat().st_size > 0
+
+
+def test_random_road_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["random-road", "--class", "B", "--speed", "40", "--runs", "1", "--duration", "4", "--modes", "0", "--json"]
+    assert main([*args, "--plot", str(tmp_path / "r.png")]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["class"] == "B" and data["rms_lyapunov"]["body_acc"] > 0
+    assert 0.0 <= data["p_loss_of_contact"] < 1.0 and 0.0 <= data["monte_carlo"]["flight_fraction"] < 1.0
+
+
+def test_iri_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import numpy as np
+
+    x = np.arange(0.0, 200.0, 0.25)
+    (tmp_path / "road.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.003 * np.sin(a / 2)}" for a in x) + "\n")
+    assert main(["iri", str(tmp_path / "road.csv"), "--segment", "50", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["iri"] > 0 and len(data["segments"]) == 4
+
+
+@pytest.mark.parametrize(
+    "args,message",
+    [
+        (["random-road", "--class", "Z"], "class = 'Z': must be one of A, B, C, D, E, F, G, H"),
+        (["random-road", "--speed", "-60"], "--speed = -60.0: must be > 0 km/h"),
+        (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
+        (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),
+        (["iri", "/nonexistent.csv"], "cannot read profile"),
+        (["modes", "--modes", "-1"], "N = -1: must be an integer >= 0"),
+    ],
+)
+def test_linear_commands_bad_input(args: list[str], message: str) -> None:
+    result = run_cli(*args)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], result.stderr
+
+
+def test_iri_malformed_profile(tmp_path: Path) -> None:
+    (tmp_path / "bad.csv").write_text("distance_m,height_m\n0,0\n0.25,x\n")
+    result = run_cli("iri", str(tmp_path / "bad.csv"))
+    assert result.returncode == 2 and "line 3: expected two numbers" in result.stderr

@@ -125,7 +125,7 @@ def test_csv_profile(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     "rows,message",
     [
-        (["0,0", "1,0", "2,0"], "has 3 points; a cubic spline needs at least 4"),
+        (["0,0", "1,0", "2,0"], "has 3 points; at least 4 are needed"),
         (["0,0", "1,0", "1,0.1", "2,0", "3,0"], r"distance must increase strictly, but point 3 \(1.0 m\) follows 1.0 m"),
         (["0,0", "1,nan", "2,0", "3,0"], "point 2 is not a finite number"),
         (["0,0", "1,x", "2,0", "3,0"], "line 3: expected two numbers"),
