@@ -345,6 +345,53 @@ def _cmd_iri(args: argparse.Namespace) -> int:
     return 0
 
 
+def _setup_preview(p: argparse.ArgumentParser) -> None:
+    from wheelhop.ocp.controllers import CONTROLLERS
+
+    p.add_argument("--speed", type=float, metavar="KMH", help="vehicle speed [km/h] (default 15)")
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes")
+    p.add_argument("--controller", action="append", metavar="NAME", help=f"one of {', '.join(CONTROLLERS)} (repeatable; default all)")
+    p.add_argument("--u-max", type=float, metavar="N", help="actuator force limit [N] (default 5000)")
+    p.add_argument("--travel-max", type=float, metavar="M", help="suspension travel limit [m] (default 0.10)")
+    p.add_argument("--q-min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (default 500)")
+
+
+def _cmd_preview(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from wheelhop.analysis.preview import preview_study
+    from wheelhop.model.parameters import ControlLimits
+    from wheelhop.ocp.controllers import CONTROLLERS
+
+    params = run_parameters(args)
+    changes = {k: v for k, v in (("u_max", args.u_max), ("travel_max", args.travel_max), ("Q_min", args.q_min)) if v is not None}
+    limits = dataclasses.replace(ControlLimits(), **changes)
+    rows, runs = preview_study(params, args.controller or CONTROLLERS, limits=limits)
+    if args.json:
+        print_json({"controllers": rows, "speed_kmh": to_kmh(params.run.V), "limits": dataclasses.asdict(limits)})
+    else:
+        print(f"preview control over the bump at {to_kmh(params.run.V):.1f} km/h; |u| <= {limits.u_max:g} N, "
+              f"|travel| <= {limits.travel_max:g} m, Q >= {limits.Q_min:g} N")  # fmt: skip
+        print(f"{'controller':<12} {'acc RMS':>8} {'acc peak':>9} {'Q min N':>9} {'T_LC s':>8} {'travel m':>9} {'|u| max N':>10} {'energy J':>9}")
+        for r in rows:
+            if r.get("status") == "infeasible":
+                print(f"{r['controller']:<12} infeasible: {r['reason']}")
+                continue
+            print(f"{r['controller']:<12} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['Q_min']:9.0f} {r['t_lc']:8.4f} "
+                  f"{r['travel_max']:9.4f} {r['u_max']:10.0f} {r['energy']:9.1f}")  # fmt: skip
+            if "replay_check" in r:
+                c = r["replay_check"]
+                kind = "hybrid OCP (flight allowed)" if r["hybrid"] else "OCP keeping contact"
+                err = "-" if c["event_time_error_s"] is None else f"{1e3 * c['event_time_error_s']:.2f} ms"
+                print(f"{'':<12} {kind}; replay: switch times {err}, displacements {1e3 * c['displacement_error_m']:.3f} mm: "
+                      f"{'passed' if c['passed'] else 'NOT within 1 ms / 1 mm'}")  # fmt: skip
+    if args.plot:
+        from wheelhop.analysis.plots import preview_figure, save_figure
+
+        save_figure(preview_figure(runs), args.plot)
+    return 0
+
+
 Handler = Callable[[argparse.Namespace], int]
 Setup = Callable[[argparse.ArgumentParser], None]
 
@@ -355,6 +402,7 @@ COMMANDS: list[tuple[str, str, Handler, Setup | None, dict[str, bool]]] = [
     ("modes", "natural frequencies, damping and mode shapes of the linear model", _cmd_modes, _setup_modes, {"plot": False}),
     ("bode", "frequency responses from road height, rigid and deformable road", _cmd_bode, _setup_bode, {}),
     ("random-road", "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo", _cmd_random_road, _setup_random_road, {}),
+    ("preview", "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, OCP", _cmd_preview, _setup_preview, {}),
     ("iri", "International Roughness Index (ASTM E1926) of a measured profile", _cmd_iri, _setup_iri, {"plot": False}),
     ("statics", "static equilibrium, Eqs. (35)-(37)", _cmd_statics, None, {}),
     ("export", "export the symbolic model (casadi, c, npz, mat, json, txt)", _cmd_export, _setup_export, {"json_out": False, "plot": False}),

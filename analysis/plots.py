@@ -237,3 +237,23 @@ def random_road_figure(params: Parameters, study: dict) -> Figure:
     axes[2].legend(fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
+    """Body acceleration, tyre force and actuator force over time for each controller."""
+    fig, axes = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
+    window = _event_window(next(iter(runs.values())))
+    for k, (name, r) in enumerate(runs.items()):
+        axes[0].plot(r.t, r.body_acc, lw=1.0, color=f"C{k}", label=name)
+        axes[1].plot(r.t, 1e-3 * r.Q, lw=1.0, color=f"C{k}", label=name)
+        axes[2].plot(r.t, 1e-3 * r.u, lw=1.0, color=f"C{k}", label=name)
+    axes[0].set_ylabel("body acceleration [m/s^2]")
+    axes[1].set_ylabel("tyre force Q [kN]")
+    axes[2].set_ylabel("actuator force u [kN]")
+    axes[2].set_xlabel("t [s]")
+    axes[0].set_title("preview control across the bump")
+    for ax in axes:
+        ax.set_xlim(*window)
+        ax.legend(fontsize=8, ncol=3)
+    fig.tight_layout()
+    return fig

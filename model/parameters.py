@@ -411,3 +411,39 @@ class GoldenCar(_Group):
     speed: float = _quantity(80.0 / 3.6, "m/s", "simulated speed (80 km/h)")
     base: float = _quantity(0.25, "m", "moving-average base length")
     initial_length: float = _quantity(11.0, "m", "length whose average slope starts the car")
+
+
+@dataclass(frozen=True)
+class ControlLimits(_Group):
+    """Limits of the active suspension: actuator force, suspension travel and tyre force.
+
+    The actuator force u acts between body and wheel in parallel with k1 and c1.
+    """
+
+    u_max: float = _quantity(5000.0, "N", "largest |actuator force|")
+    travel_max: float = _quantity(0.10, "m", "largest |suspension travel| from the static state")
+    Q_min: float = _quantity(500.0, "N", "smallest tyre force that counts as keeping the wheel on the road", _NONNEGATIVE)
+
+
+@dataclass(frozen=True)
+class ControlWeights(_Group):
+    """Weights of the control objective J = integral(acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt
+    + w_T (E(x_end) - E(x0)) (E the mechanical energy of wheelhop.model.energy)."""
+
+    w_u: float = _quantity(1e-8, "(m/s^2)^2/N^2", "weight of the actuator force", _NONNEGATIVE)
+    w_Q: float = _quantity(1e-9, "(m/s^2)^2/N^2", "weight of the tyre-load variation", _NONNEGATIVE)
+    w_T: float = _quantity(0.1, "(m/s^2)^2 s/J", "weight of the energy left at the end of the horizon", _NONNEGATIVE)
+
+
+@dataclass(frozen=True)
+class ControllerSettings(_Group):
+    """Settings of the preview OCP, the MPC and the baseline controllers."""
+
+    ocp_dt: float = _quantity(0.005, "s", "interval of the full-preview OCP")
+    ocp_lead: float = _quantity(0.5, "s", "time before the bump at which the OCP horizon starts")
+    ocp_horizon: float = _quantity(1.5, "s", "length of the OCP horizon")
+    sample_time: float = _quantity(0.01, "s", "sample time of the discrete controllers (LQR, preview LQR, MPC)")
+    mpc_horizon: float = _quantity(0.5, "s", "prediction horizon of the MPC")
+    preview: float = _quantity(0.5, "s", "road preview of the preview LQR")
+    skyhook_zeta: float = _quantity(0.7, "-", "skyhook damping ratio on the body mode, c_sky = 2 zeta sqrt(k1 m1)")
+    contact_smoothing: float = _quantity(20.0, "N", "final smoothing width of the contact force in the hybrid OCP")

@@ -2,7 +2,8 @@
 
 CasADi prints "Event support is experimental" whenever an integrator with events is built, and
 SUNDIALS prints its own diagnostics before an error that wheelhop catches and reports (or works
-around) with a proper exception. Neither should reach a user's terminal or a ``--json`` pipe.
+around) with a proper exception, and qpOASES prints a licence banner on its first solve. None of
+it should reach a user's terminal or a ``--json`` pipe.
 """
 
 from __future__ import annotations
@@ -15,17 +16,22 @@ from collections.abc import Iterator
 
 
 @contextlib.contextmanager
-def native_stderr_silenced() -> Iterator[None]:
+def native_stderr_silenced(stdout: bool = False) -> Iterator[None]:
     """Send file descriptor 2, and Python's ``sys.stderr`` (through which CasADi's Python build
-    logs), to the null device for the duration of the block."""
+    logs), to the null device for the duration of the block; with ``stdout``, file descriptor 1 too
+    (qpOASES prints its banner there)."""
+    fds = (1, 2) if stdout else (2,)
+    sys.stdout.flush()
     sys.stderr.flush()
-    saved = os.dup(2)
+    saved = {fd: os.dup(fd) for fd in fds}
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
-        os.dup2(devnull, 2)
+        for fd in fds:
+            os.dup2(devnull, fd)
         with contextlib.redirect_stderr(io.StringIO()):
             yield
     finally:
-        os.dup2(saved, 2)
-        os.close(saved)
+        for fd, copy in saved.items():
+            os.dup2(copy, fd)
+            os.close(copy)
         os.close(devnull)

@@ -189,3 +189,19 @@ def test_iri_malformed_profile(tmp_path: Path) -> None:
     (tmp_path / "bad.csv").write_text("distance_m,height_m\n0,0\n0.25,x\n")
     result = run_cli("iri", str(tmp_path / "bad.csv"))
     assert result.returncode == 2 and "line 3: expected two numbers" in result.stderr
+
+
+def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    args = ["preview", "--json", "--modes", "0", "--controller", "passive", "--controller", "skyhook", "--controller", "ocp"]
+    assert main([*args, "--plot", str(tmp_path / "p.png")]) == 0
+    data = json.loads(capsys.readouterr().out)
+    rows = {r["controller"]: r for r in data["controllers"]}
+    for key in ("acc_rms", "acc_peak", "Q_min", "t_lc", "travel_max", "u_max", "energy"):
+        assert key in rows["passive"] and key in rows["skyhook"]
+    # Default limits on the rigid road: contact cannot be kept, so the hybrid OCP is reported with
+    # its replay check.
+    assert rows["ocp"]["status"] == "solved" and rows["ocp"]["hybrid"]
+    assert rows["ocp"]["keeping_contact"].startswith("infeasible") and "replay_check" in rows["ocp"]
+    assert (tmp_path / "p.png").stat().st_size > 0
+    result = run_cli("preview", "--controller", "pid")
+    assert result.returncode == 2 and "--controller = 'pid': must be one of" in result.stderr
