@@ -392,6 +392,87 @@ def _cmd_preview(args: argparse.Namespace) -> int:
     return 0
 
 
+def _road_spec(args: argparse.Namespace) -> dict[str, Any]:
+    """The road options as a plain dict, for worker processes."""
+    keys = ("road", "height", "length", "start", "amplitude", "wavelength", "road_class", "seed", "profile")
+    return {k: getattr(args, k) for k in keys}
+
+
+def _setup_sweep(p: argparse.ArgumentParser) -> None:
+    from wheelhop.analysis.road_options import add_road_arguments
+
+    _add_run_arguments(p)
+    p.add_argument("--contact", default="unilateral", help="unilateral (default), paper or bonded")
+    p.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:STEP",
+                   help="a parameter (or speed, km/h) to vary: START:STOP:STEP, a,b,c, or LOW:HIGH with --samples")  # fmt: skip
+    p.add_argument("--samples", type=int, help="a seeded random design of this many runs over the --vary ranges")
+    p.add_argument("--design-seed", type=int, default=0, help="seed of the random design (default 0)")
+    p.add_argument("--out", required=True, metavar="FILE.csv", help="results, one row per run (resumable)")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (needs wheelhop[dask])")
+    p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
+    add_road_arguments(p)
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.sweep import parse_axis, sweep
+
+    params = run_parameters(args)
+    axes = [parse_axis(text, random=args.samples is not None) for text in args.vary]
+    run = {"contact": args.contact, "method": args.method, "events": args.events, "compiled": args.compiled, "road": _road_spec(args)}
+    rows = list(sweep(params, axes, args.out, args.samples, args.design_seed, run, args.workers, args.scheduler))
+    failed = [r for r in rows if r["status"] != "ok"]
+    if args.json:
+        print_json({"out": args.out, "new_runs": len(rows), "failed": len(failed), "rows": rows})
+    else:
+        print(f"{len(rows)} new runs written to {args.out} ({len(failed)} failed)")
+        for r in failed[:5]:
+            print(f"  run {r['id']} failed: {r['error']}")
+    return 0
+
+
+def _setup_liftoff_map(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--speeds", default="5:30:5", metavar="START:STOP:STEP", help="speeds [km/h] (default 5:30:5)")
+    p.add_argument("--param", default="hE", help="second axis: hE (default) or any parameter, e.g. c2")
+    p.add_argument("--range", dest="values", metavar="START:STOP:STEP", help="values of --param (default 0.01:0.20:0.01 for hE)")
+    p.add_argument("--tol", type=float, default=1e-3, help="bisection tolerance of the onset (default 0.001, i.e. 1 mm for hE)")
+    p.add_argument("--modes", type=int, metavar="N", help="number of beam modes")
+    p.add_argument("--contact", default="unilateral", help="unilateral (default) or paper")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster")
+    p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
+
+
+def _cmd_liftoff_map(args: argparse.Namespace) -> int:
+    from wheelhop.analysis.liftoff_map import liftoff_map
+    from wheelhop.analysis.sweep import parse_axis
+
+    params = run_parameters(args)
+    speeds = parse_axis(f"speed={args.speeds}", random=False).values
+    default = "0.01:0.20:0.01" if args.param == "hE" else None
+    if args.values is None and default is None:
+        from wheelhop.model.errors import ParameterError
+
+        raise ParameterError("--range", None, f"is required with --param {args.param}")
+    values = parse_axis(f"{args.param}={args.values or default}", random=False).values
+    run = {"contact": args.contact, "compiled": args.compiled}
+    found = liftoff_map(params, speeds, args.param, values, args.tol, run, args.workers, args.scheduler)
+    if args.json:
+        print_json(found)
+    else:
+        print(f"lift-off onset in {args.param} (bisection to {args.tol:g}), {args.contact} contact")
+        for o in found["onset"]:
+            value = "-" if o["onset"] is None else f"{o['onset']:.4g}"
+            print(f"  {o['speed_kmh']:6.1f} km/h: onset {args.param} = {value}   ({o['note']})")
+        if found["failures"]:
+            print(f"  {len(found['failures'])} grid runs failed; first: {found['failures'][0]['error']}")
+    if args.plot:
+        from wheelhop.analysis.plots import liftoff_map_figure, save_figure
+
+        save_figure(liftoff_map_figure(found), args.plot)
+    return 0
+
+
 Handler = Callable[[argparse.Namespace], int]
 Setup = Callable[[argparse.ArgumentParser], None]
 
@@ -404,6 +485,8 @@ COMMANDS: list[tuple[str, str, Handler, Setup | None, dict[str, bool]]] = [
     ("random-road", "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo", _cmd_random_road, _setup_random_road, {}),
     ("preview", "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, OCP", _cmd_preview, _setup_preview, {}),
     ("iri", "International Roughness Index (ASTM E1926) of a measured profile", _cmd_iri, _setup_iri, {"plot": False}),
+    ("sweep", "many runs over a grid or a random design, in parallel, resumable", _cmd_sweep, _setup_sweep, {"plot": False}),
+    ("liftoff-map", "where the wheel leaves the road over speed and bump height (or another parameter)", _cmd_liftoff_map, _setup_liftoff_map, {}),
     ("statics", "static equilibrium, Eqs. (35)-(37)", _cmd_statics, None, {}),
     ("export", "export the symbolic model (casadi, c, npz, mat, json, txt)", _cmd_export, _setup_export, {"json_out": False, "plot": False}),
 ]

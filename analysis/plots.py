@@ -257,3 +257,23 @@ def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
         ax.legend(fontsize=8, ncol=3)
     fig.tight_layout()
     return fig
+
+
+def liftoff_map_figure(found: dict) -> Figure:
+    """T_LC and the number of lift-offs over (speed, parameter), with the onset curve."""
+    speeds = np.array(found["speeds_kmh"])
+    values = np.array(found["values"])
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8))
+    onset_v = [o["speed_kmh"] for o in found["onset"] if o["onset"] is not None]
+    onset_y = [o["onset"] for o in found["onset"] if o["onset"] is not None]
+    for ax, key, label in ((axes[0], "t_lc", "T_LC [s]"), (axes[1], "lift_offs", "lift-offs")):
+        data = np.array([[np.nan if x is None else x for x in row] for row in found[key]], dtype=float)
+        image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap="magma")
+        fig.colorbar(image, ax=ax, label=label)
+        ax.plot(onset_v, onset_y, "c-o", lw=2, label=f"onset (bisection to {found['tolerance']:g})")
+        ax.set_xlabel("V [km/h]")
+        ax.set_ylabel(found["name"])
+        ax.set_title(f"{label} over speed and {found['name']}")
+        ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    return fig

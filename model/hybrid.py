@@ -37,6 +37,7 @@ from typing import Any, Protocol
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.compiled import compile_functions
 from wheelhop.model.equations import QuarterCarModel
 from wheelhop.model.errors import ChatteringError, ParameterError, SolverError
 from wheelhop.model.events import SWITCH_NAMES, Event, EventKind, contact_law
@@ -76,6 +77,13 @@ class SolverOptions:
         With ``events="auto"``, a chunk whose guard comes below this fraction of the static tyre
         load is handed to CasADi's event detection; elsewhere no switch is possible and the
         output-grid check suffices. CasADi's detection doubles the cost of a chunk.
+    compiled : bool
+        The compiled fast path: fixed-step RK4 (``substeps`` per output step, chosen from the
+        model's fastest eigenvalue when None) generated as C, compiled and cached on disk
+        (:mod:`wheelhop.model.compiled`), with the chunked switch detection. For stiff models
+        (many beam modes) the explicit steps become many and IDAS is the better choice.
+    substeps : int or None
+        RK4 steps per output step on the compiled path.
     """
 
     rtol: float = 1e-8
@@ -88,6 +96,8 @@ class SolverOptions:
     chatter_window: float = 1e-3
     max_num_steps: int = 100_000
     screen: float = 0.25
+    compiled: bool = False
+    substeps: int | None = None
 
     def __post_init__(self) -> None:
         for name in ("rtol", "atol", "event_tol", "chatter_window", "screen"):
@@ -100,6 +110,10 @@ class SolverOptions:
                 raise ParameterError(name, value, "must be an integer >= 1")
         if self.events not in EVENT_MODES:
             raise ParameterError("events", self.events, f"must be one of {', '.join(EVENT_MODES)}")
+        if self.compiled and self.events == "casadi":
+            raise ParameterError("events", self.events, "the compiled path locates switches itself: use 'auto' or 'chunked'")
+        if self.substeps is not None and (isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1):
+            raise ParameterError("substeps", self.substeps, "must be an integer >= 1")
 
 
 class Actuator(Protocol):
@@ -168,6 +182,9 @@ class _Integrators:
         self.step = ca.integrator("step", "idas", step_dae, 0.0, 1.0, self._idas_options(None))
         self._grid: dict[int, ca.Function] = {}
         self._events: dict[int, ca.Function] = {}
+        self.signals = problem.signal_function
+
+    supports_events = True
 
     def _idas_options(self, max_step: float | None) -> dict[str, Any]:
         opts: dict[str, Any] = {
@@ -200,22 +217,134 @@ class _Integrators:
         return self._events[n]
 
 
-_CACHE: dict[tuple[Any, ...], _Integrators] = {}
+class _CompiledSteppers:
+    """The compiled fast path: the same calls as :class:`_Integrators` (``grid(n)``, ``step``,
+    ``guard``), made of fixed-step RK4 generated as C and compiled once per model."""
+
+    supports_events = False
+
+    def __init__(self, problem: Problem, dt: float, options: SolverOptions, substeps: int) -> None:
+        self.problem = problem
+        self.model = problem.model
+        self.dt = dt
+        self.options = options
+        self.substeps = substeps
+        nx = problem.x.numel()
+        self.nx = nx
+        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
+        P = ca.vertcat(problem.base, problem.u, problem.s, t0, t1)
+        x, t = problem.x, problem.t
+        xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + _ROAD_INSET), t1 - _ROAD_INSET))
+        nq = quad.numel()
+        f = ca.Function("rate", [x, t, P], [xdot, quad])
+
+        def rk4(xk: ca.SX, tk: ca.SX, h: ca.SX, count: int) -> tuple[ca.SX, ca.SX]:
+            dq = ca.SX.zeros(nq)
+            step = h / count
+            for i in range(count):
+                ti = tk + i * step
+                k1, j1 = f(xk, ti, P)
+                k2, j2 = f(xk + step / 2 * k1, ti + step / 2, P)
+                k3, j3 = f(xk + step / 2 * k2, ti + step / 2, P)
+                k4, j4 = f(xk + step * k3, ti + step, P)
+                xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                dq = dq + step / 6 * (j1 + 2 * j2 + 2 * j3 + j4)
+            return xk, dq
+
+        # One output step, as an accumulator over (x, q, t).
+        xq = ca.SX.sym("xq", nx + nq + 1)
+        x_next, dq = rk4(xq[:nx], xq[nx + nq], ca.SX(dt), substeps)
+        advance = ca.Function("advance", [xq, P], [ca.vertcat(x_next, xq[nx : nx + nq] + dq, xq[nx + nq] + dt)])
+        chunk = options.chunk
+        x0 = ca.MX.sym("x0", nx)
+        Pm = ca.MX.sym("p", P.numel())
+        start = ca.vertcat(x0, ca.MX.zeros(nq), Pm[P.numel() - 2])
+        functions = []
+        # Chunks of the full size and of every power of two below it: any shorter stretch is
+        # then a few calls (its binary digits).
+        self.sizes = sorted({chunk} | {1 << k for k in range(chunk.bit_length()) if 1 << k < chunk}, reverse=True)
+        for n in self.sizes:
+            out = advance.mapaccum(f"acc{n}", n)(start, Pm)
+            functions.append(ca.Function(f"grid_{n}", [x0, Pm], [out[:nx, :], out[nx : nx + nq, :]], ["x0", "p"], ["xf", "qf"]))
+        # A single step of variable length h (root finding, steps to stops).
+        h = ca.SX.sym("h")
+        xs = ca.SX.sym("xs", nx)
+        x_h, dq_h = rk4(xs, t0, h, substeps)
+        functions.append(ca.Function("step_h", [xs, ca.vertcat(P, h)], [x_h, dq_h], ["x0", "p"], ["xf", "qf"]))
+        functions.append(ca.Function("guard_c", [t, x, P], [guard]))
+        signals = problem.signal_function
+        functions.append(ca.Function("signals_c", signals.sx_in(), signals.call(signals.sx_in()), signals.name_in(), signals.name_out()))
+        label = f"wheelhop_N{self.model.N}_{substeps}"
+        compiled = compile_functions(functions, label)
+        self._grids = {n: compiled[f"grid_{n}"] for n in self.sizes}
+        self.step = compiled["step_h"]
+        self.guard = compiled["guard_c"]
+        self.signals = compiled["signals_c"]
+        self.chunk = chunk
+
+    def grid(self, n: int) -> Any:
+        """A callable for n output steps: one compiled chunk, or a few in sequence."""
+        if n in self._grids:
+            return self._grids[n]
+        parts = [k for k in self.sizes if k < self.chunk and n & k]
+        return _Sequence([self._grids[k] for k in parts], self.dt, n)
+
+    def events(self, n: int) -> ca.Function:  # pragma: no cover - guarded by supports_events
+        raise ParameterError("events", "casadi", "is not available on the compiled path")
+
+
+class _Sequence:
+    """Compiled chunks called one after the other, like one integrator (x0, p) -> {xf, qf}."""
+
+    def __init__(self, parts: list[ca.Function], dt: float, n: int) -> None:
+        self.parts, self.dt, self.n = parts, dt, n
+
+    def name(self) -> str:
+        return f"grid_{self.n}_composite"
+
+    def __call__(self, x0: np.ndarray, p: np.ndarray) -> dict[str, np.ndarray]:
+        xs, qs = [], []
+        x, q = np.asarray(x0, dtype=float), 0.0
+        P = np.array(p, dtype=float)
+        for part in self.parts:
+            r = part(x, P)
+            X, Q = np.array(r[0]), q + np.array(r[1])
+            xs.append(X)
+            qs.append(Q)
+            x, q = X[:, -1], Q[:, -1:]
+            P[-2] += self.dt * X.shape[1]  # the next part starts where this one ended
+        return {"xf": np.column_stack(xs), "qf": np.column_stack(qs)}
+
+
+def rk4_substeps(params: Parameters, dt: float) -> int:
+    """RK4 steps per output step keeping h |lambda|_max <= 0.25 (a power of two)."""
+    from wheelhop.model.linearise import linearise, mechanical_part
+
+    fastest = float(np.max(np.abs(np.linalg.eigvals(mechanical_part(linearise(params))))))
+    need = max(1, math.ceil(dt * fastest / 0.25))
+    return 1 << (need - 1).bit_length()
+
+
+_CACHE: dict[tuple[Any, ...], _Integrators | _CompiledSteppers] = {}
 _CACHE_SIZE = 16
 
 
-def integrators_for(params: Parameters, road: RoadProfile, contact: str, options: SolverOptions) -> _Integrators:
+def integrators_for(params: Parameters, road: RoadProfile, contact: str, options: SolverOptions) -> _Integrators | _CompiledSteppers:
     """The integrator set for a run, built once per problem and settings.
 
     Parameter values (physical, road, speed) are inputs of the integrators, so runs that differ
     only in them share one set.
     """
     problem = problem_for(params, road, contact)
-    key = (id(problem), params.run.dt, options)
+    substeps = (options.substeps or rk4_substeps(params, params.run.dt)) if options.compiled else 0
+    key = (id(problem), params.run.dt, options, substeps)
     if key not in _CACHE:
         if len(_CACHE) >= _CACHE_SIZE:
             _CACHE.pop(next(iter(_CACHE)))
-        _CACHE[key] = _Integrators(problem, params.run.dt, options)
+        if options.compiled:
+            _CACHE[key] = _CompiledSteppers(problem, params.run.dt, options, substeps)
+        else:
+            _CACHE[key] = _Integrators(problem, params.run.dt, options)
     return _CACHE[key]
 
 
@@ -253,12 +382,9 @@ class _Run:
         self.u = 0.0
         self.qacc = np.zeros(len(QUADRATURES))
         # Output points: time, road-evaluation time, state, mode, actuator force, integrals.
-        self.out_t: list[float] = []
-        self.out_teval: list[float] = []
-        self.out_x: list[np.ndarray] = []
-        self.out_s: list[float] = []
-        self.out_u: list[float] = []
-        self.out_q: list[np.ndarray] = []
+        # Output points, in blocks: times, road-evaluation times, states (n, nx), modes, actuator
+        # forces and integrals (n, nq).
+        self.blocks: list[tuple[np.ndarray, np.ndarray, np.ndarray, float, float, np.ndarray]] = []
 
     # -- bookkeeping -----------------------------------------------------------------------------
 
@@ -269,12 +395,19 @@ class _Run:
         return np.concatenate([self.base, [self.u, self.s, t0, t1]])
 
     def record(self, t: float, x: np.ndarray, q: np.ndarray, t_eval: float | None = None) -> None:
-        self.out_t.append(t)
-        self.out_teval.append(t if t_eval is None else t_eval)
-        self.out_x.append(x)
-        self.out_s.append(self.s)
-        self.out_u.append(self.u)
-        self.out_q.append(q)
+        """One output point."""
+        self.record_block(np.array([t]), np.asarray(x)[:, None], np.asarray(q)[:, None], np.array([t if t_eval is None else t_eval]))
+
+    def record_block(self, t: np.ndarray, X: np.ndarray, Q: np.ndarray, t_eval: np.ndarray | None = None) -> None:
+        """Output points at times t with states X (nx, n) and integrals Q (nq, n)."""
+        self.blocks.append((t, t if t_eval is None else t_eval, X.T, self.s, self.u, Q.T))
+
+    def snap_last(self, t: float, t_eval: float) -> None:
+        """Set the time of the last output point (the rounding of k dt at a stop) and its road time."""
+        times, evals, *rest = self.blocks[-1]
+        times, evals = times.copy(), evals.copy()
+        times[-1], evals[-1] = t, t_eval
+        self.blocks[-1] = (times, evals, *rest)
 
     def call(self, fn: ca.Function, quiet: bool = False, **kwargs: Any) -> dict[str, ca.DM]:
         self.stats["integrator_calls"] += 1
@@ -381,7 +514,7 @@ class _Run:
         t1 = t0 + n * self.dt
         P = self.P(t0, t1)
         nx = self.ig.nx
-        events = self.options.events
+        events = self.options.events if self.ig.supports_events else "chunked"
         logged = -1.0  # CasADi's first crossing time, if it ran and saw one
         res = None
         if events == "casadi" and self.law.switching:
@@ -415,8 +548,8 @@ class _Run:
                 if events == "casadi":
                     raise SolverError("CasADi's event detection missed a switch", times[j], self.mode_name())
                 self.stats["fallback_chunks"] += 1
-        for i in range(j):
-            self.record(times[i], X[:, i], Qc[:, i])
+        if j:
+            self.record_block(times[:j], X[:, :j], Qc[:, :j])
         if j == n:
             self.t, self.x, self.qacc = times[-1], X[:, -1], Qc[:, -1]
             return
@@ -455,11 +588,12 @@ class _Run:
         self.record(0.0, self.x, self.qacc)
         for stop, name in [*self.stops(), (self.tmax, "end")]:
             self.advance(stop)
-            self.t = self.out_t[-1] = stop  # snap the rounding of k * dt
+            self.t = stop
             if name == "end":
+                self.snap_last(stop, stop)  # the rounding of k * dt
                 break
             # The point just recorded is the left limit; add the right one.
-            self.out_teval[-1] = stop - _ROAD_INSET
+            self.snap_last(stop, stop - _ROAD_INSET)
             if name == "road kink":
                 self.events.append(Event(stop, EventKind.DISCONTINUITY, name))
             if self.actuator is not None:
@@ -469,14 +603,17 @@ class _Run:
         return self.assemble()
 
     def assemble(self) -> SimulationResult:
+        t = np.concatenate([b[0] for b in self.blocks])
+        sizes = [b[0].size for b in self.blocks]
         return self.ig.problem.result(
-            np.array(self.out_t),
-            np.array(self.out_x),
-            np.array(self.out_s),
-            np.array(self.out_u),
-            np.array(self.out_q),
+            t,
+            np.concatenate([b[2] for b in self.blocks]),
+            np.repeat([b[3] for b in self.blocks], sizes),
+            np.repeat([b[4] for b in self.blocks], sizes),
+            np.concatenate([b[5] for b in self.blocks]),
             self.base,
-            t_road=np.array(self.out_teval),
+            t_road=np.concatenate([b[1] for b in self.blocks]),
+            signals=self.ig.signals,
             events=self.events,
             params=self.params,
             contact=self.law.name,

@@ -129,6 +129,7 @@ class Problem:
         cumulative: np.ndarray,
         base: np.ndarray,
         t_road: np.ndarray | None = None,
+        signals: ca.Function | None = None,
         **info: Any,
     ) -> SimulationResult:
         """A :class:`SimulationResult` from output points, with every signal evaluated.
@@ -138,6 +139,7 @@ class Problem:
         t : (nt,) times; X : (nt, 2n) states; s, u : (nt,) mode and actuator force;
         cumulative : (nt, nq) integrals; base : the run's base parameters;
         t_road : (nt,) times at which to evaluate the road (left and right limits at kinks);
+        signals : a compiled equivalent of :attr:`signal_function`, if any;
         info : the remaining fields of :class:`SimulationResult` (events, params, contact, ...).
 
         Raises
@@ -146,7 +148,7 @@ class Problem:
             If any state or signal is not finite.
         """
         t_road = t if t_road is None else t_road
-        values = self._signals(t_road[None, :], X.T, s[None, :], u[None, :], base)
+        values = (signals or self.signal_function)(t_road[None, :], X.T, s[None, :], u[None, :], base)
         qdd, acc, Q, dz, dC2, wC, rC, rCd, energy, Qc = (np.array(v) for v in values)
         bad = ~(np.isfinite(X).all(axis=1) & np.isfinite(acc.ravel()) & np.isfinite(Q.ravel()))
         if bad.any():
@@ -172,7 +174,8 @@ class Problem:
         )
 
     @functools.cached_property
-    def _signals(self) -> ca.Function:
+    def signal_function(self) -> ca.Function:
+        """:meth:`signals`, built once."""
         return self.signals()
 
 
