@@ -33,7 +33,7 @@ class QuarterCarNumpy:
     """Eq. (29) in plain numpy for the uniform law: xdot = f(t, x, s)."""
 
     def __init__(self, params: Parameters) -> None:
-        v, r, b = params.vehicle, params.road, params.bump
+        r, b = params.road, params.bump
         self.p = params
         self.N = params.run.N
         self.V = params.run.V

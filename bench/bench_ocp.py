@@ -45,7 +45,7 @@ def main() -> None:
     road = ParabolicBump.from_parameters(paper)
     mpc = MPC(paper, road)
     t = time.perf_counter()
-    closed = simulate(paper, road, actuator=mpc)
+    simulate(paper, road, actuator=mpc)
     wall = time.perf_counter() - t
     print(f"MPC step median {1e3 * np.median(mpc.stats.solve_times):.2f} ms (target <= 10 ms); "
           f"5 s closed loop {wall:.2f} s (target <= 15 s)")  # fmt: skip

@@ -20,11 +20,13 @@ import time
 from baseline_solve_ivp import simulate_baseline
 from common import machine, report, timeit
 
+from wheelhop.model.hybrid import SolverOptions
 from wheelhop.model.parameters import Parameters, from_kmh
 from wheelhop.model.simulate import simulate
 
 MEMORY_PROBE = """
 import resource, json
+from wheelhop.model.hybrid import SolverOptions
 from wheelhop.model.parameters import Parameters, from_kmh
 from wheelhop.model.roads import ISO8608Profile
 from wheelhop.model.simulate import simulate
@@ -44,6 +46,10 @@ def main() -> None:
     print(f"{'paper case, first call (builds the integrators)':<55} {time.perf_counter() - t:9.4f} s")
     case = timeit(lambda: simulate(paper), repeat=11)
     report("paper case, unilateral (warm)", case, 0.15)
+    compiled = SolverOptions(compiled=True)
+    simulate(paper, options=compiled)  # compile or load the library
+    fast = timeit(lambda: simulate(paper, options=compiled), repeat=11)
+    report("paper case, unilateral, compiled path", fast)
     report("paper case, bonded (warm)", timeit(lambda: simulate(paper, contact="bonded"), repeat=11))
 
     def table1_runs() -> None:
@@ -59,7 +65,8 @@ def main() -> None:
     for method, label in (("RK45", "solve_ivp RK45"), ("DOP853", "solve_ivp DOP853"), ("LSODA", "solve_ivp LSODA")):
         base = timeit(lambda: simulate_baseline(paper, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
         report(f"baseline {label}, same tolerances", base)
-        print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x  (target >= 20x)")
+        print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x plain IDAS, "
+              f"{base['median'] / fast['median']:.1f}x compiled  (target >= 20x)")  # fmt: skip
 
     probe = subprocess.run([sys.executable, "-c", MEMORY_PROBE], capture_output=True, text=True, check=True)
     mem = json.loads(probe.stdout.strip().splitlines()[-1])

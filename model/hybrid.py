@@ -1,10 +1,11 @@
 """The hybrid simulator: IDAS integration of Eq. (29) with the contact state as a mode.
 
-The state is [q; dq/dt; s]. s has zero derivative and is flipped by switch events (see
-:mod:`wheelhop.model.events`). Time is advanced in chunks of output steps; each chunk is one call
-of a CasADi IDAS integrator whose parameters carry everything that may vary from run to run
-(physical parameters, road parameters, speed, actuator force), so the integrators are built once
-per model structure and reused.
+The contact state s is a mode: it is held during each integrator call (an input of the call) and
+flipped at switch events (see :mod:`wheelhop.model.events`). Time is advanced in chunks of output
+steps; each chunk is one call of a CasADi IDAS integrator whose parameters carry everything that
+may vary from run to run (physical parameters, road parameters, speed, actuator force, s), so the
+integrators are built once per model structure and reused. The compiled fast path
+(:mod:`wheelhop.model.fastpath`) offers the same calls.
 
 Switches are found in one of two ways (``SolverOptions.events``):
 
@@ -37,10 +38,12 @@ from typing import Any, Protocol
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.compiled import compile_functions
+from wheelhop.model.buffered import Blocks, Buffered
 from wheelhop.model.equations import QuarterCarModel
 from wheelhop.model.errors import ChatteringError, ParameterError, SolverError
 from wheelhop.model.events import SWITCH_NAMES, Event, EventKind, contact_law
+from wheelhop.model.fastpath import ROAD_INSET as _ROAD_INSET
+from wheelhop.model.fastpath import SIGNAL_BLOCK, CompiledSteppers, rk4_substeps
 from wheelhop.model.parameters import Parameters
 from wheelhop.model.problem import Problem, base_vector, problem_for
 from wheelhop.model.quiet import native_stderr_silenced
@@ -49,8 +52,6 @@ from wheelhop.model.roads import ParabolicBump, RoadProfile
 from wheelhop.model.statics import static_state
 
 EVENT_MODES = ("auto", "casadi", "chunked")
-# The road is evaluated this far [s] inside each call's interval (see the module docstring).
-_ROAD_INSET = 1e-13
 
 
 @dataclass(frozen=True)
@@ -146,7 +147,8 @@ class _Integrators:
         P = ca.vertcat(problem.base, problem.u, problem.s, t0, t1)
         x, t = problem.x, problem.t
         xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + _ROAD_INSET), t1 - _ROAD_INSET))
-        self.guard = ca.Function("guard", [t, x, P], [guard])
+        guard_fn = ca.Function("guard", [t, x, P], [guard])
+        self.guard = Blocks(Buffered(guard_fn.map("guard_block", "serial", options.chunk, [2], [])), Buffered(guard_fn), options.chunk, shared=(2,))
 
         sub = lambda e, at: ca.substitute(e, t, at)  # noqa: E731
         # Grid integrator: time tau in [0, n dt], absolute time t0 + tau.
@@ -179,10 +181,11 @@ class _Integrators:
         h = ca.SX.sym("h")
         at = t0 + h * sigma
         step_dae = {"x": x, "p": ca.vertcat(P, h), "t": sigma, "ode": h * sub(xdot, at), "quad": h * sub(quad, at)}
-        self.step = ca.integrator("step", "idas", step_dae, 0.0, 1.0, self._idas_options(None))
-        self._grid: dict[int, ca.Function] = {}
-        self._events: dict[int, ca.Function] = {}
-        self.signals = problem.signal_function
+        self.step = Buffered(ca.integrator("step", "idas", step_dae, 0.0, 1.0, self._idas_options(None)))
+        self._grid: dict[int, Buffered] = {}
+        self._events: dict[int, Buffered] = {}
+        signals = problem.signal_function
+        self.signals = Blocks(Buffered(signals.map("signals_block", "serial", SIGNAL_BLOCK, [4], [])), None, SIGNAL_BLOCK, shared=(4,))
 
     supports_events = True
 
@@ -199,137 +202,29 @@ class _Integrators:
             opts["max_step_size"] = max_step
         return opts
 
-    def grid(self, n: int) -> ca.Function:
+    def grid(self, n: int) -> Buffered:
         """Integrator over n output steps, without event detection."""
         if n not in self._grid:
             times = self.dt * np.arange(1, n + 1)
-            self._grid[n] = ca.integrator(f"grid{n}", "idas", self._grid_dae, 0.0, times, self._idas_options(self.dt))
+            self._grid[n] = Buffered(ca.integrator(f"grid{n}", "idas", self._grid_dae, 0.0, times, self._idas_options(self.dt)))
         return self._grid[n]
 
-    def events(self, n: int) -> ca.Function:
+    def events(self, n: int) -> Buffered:
         """Integrator over n output steps with CasADi's event detection."""
         if n not in self._events:
             times = self.dt * np.arange(1, n + 1)
             opts = self._idas_options(self.dt)
             opts.update(transition=self._transition, max_events=1000, event_tol=self.options.event_tol)
             with native_stderr_silenced():
-                self._events[n] = ca.integrator(f"events{n}", "idas", self._event_dae, 0.0, times, opts)
+                self._events[n] = Buffered(ca.integrator(f"events{n}", "idas", self._event_dae, 0.0, times, opts))
         return self._events[n]
 
 
-class _CompiledSteppers:
-    """The compiled fast path: the same calls as :class:`_Integrators` (``grid(n)``, ``step``,
-    ``guard``), made of fixed-step RK4 generated as C and compiled once per model."""
-
-    supports_events = False
-
-    def __init__(self, problem: Problem, dt: float, options: SolverOptions, substeps: int) -> None:
-        self.problem = problem
-        self.model = problem.model
-        self.dt = dt
-        self.options = options
-        self.substeps = substeps
-        nx = problem.x.numel()
-        self.nx = nx
-        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
-        P = ca.vertcat(problem.base, problem.u, problem.s, t0, t1)
-        x, t = problem.x, problem.t
-        xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + _ROAD_INSET), t1 - _ROAD_INSET))
-        nq = quad.numel()
-        f = ca.Function("rate", [x, t, P], [xdot, quad])
-
-        def rk4(xk: ca.SX, tk: ca.SX, h: ca.SX, count: int) -> tuple[ca.SX, ca.SX]:
-            dq = ca.SX.zeros(nq)
-            step = h / count
-            for i in range(count):
-                ti = tk + i * step
-                k1, j1 = f(xk, ti, P)
-                k2, j2 = f(xk + step / 2 * k1, ti + step / 2, P)
-                k3, j3 = f(xk + step / 2 * k2, ti + step / 2, P)
-                k4, j4 = f(xk + step * k3, ti + step, P)
-                xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-                dq = dq + step / 6 * (j1 + 2 * j2 + 2 * j3 + j4)
-            return xk, dq
-
-        # One output step, as an accumulator over (x, q, t).
-        xq = ca.SX.sym("xq", nx + nq + 1)
-        x_next, dq = rk4(xq[:nx], xq[nx + nq], ca.SX(dt), substeps)
-        advance = ca.Function("advance", [xq, P], [ca.vertcat(x_next, xq[nx : nx + nq] + dq, xq[nx + nq] + dt)])
-        chunk = options.chunk
-        x0 = ca.MX.sym("x0", nx)
-        Pm = ca.MX.sym("p", P.numel())
-        start = ca.vertcat(x0, ca.MX.zeros(nq), Pm[P.numel() - 2])
-        functions = []
-        # Chunks of the full size and of every power of two below it: any shorter stretch is
-        # then a few calls (its binary digits).
-        self.sizes = sorted({chunk} | {1 << k for k in range(chunk.bit_length()) if 1 << k < chunk}, reverse=True)
-        for n in self.sizes:
-            out = advance.mapaccum(f"acc{n}", n)(start, Pm)
-            functions.append(ca.Function(f"grid_{n}", [x0, Pm], [out[:nx, :], out[nx : nx + nq, :]], ["x0", "p"], ["xf", "qf"]))
-        # A single step of variable length h (root finding, steps to stops).
-        h = ca.SX.sym("h")
-        xs = ca.SX.sym("xs", nx)
-        x_h, dq_h = rk4(xs, t0, h, substeps)
-        functions.append(ca.Function("step_h", [xs, ca.vertcat(P, h)], [x_h, dq_h], ["x0", "p"], ["xf", "qf"]))
-        functions.append(ca.Function("guard_c", [t, x, P], [guard]))
-        signals = problem.signal_function
-        functions.append(ca.Function("signals_c", signals.sx_in(), signals.call(signals.sx_in()), signals.name_in(), signals.name_out()))
-        label = f"wheelhop_N{self.model.N}_{substeps}"
-        compiled = compile_functions(functions, label)
-        self._grids = {n: compiled[f"grid_{n}"] for n in self.sizes}
-        self.step = compiled["step_h"]
-        self.guard = compiled["guard_c"]
-        self.signals = compiled["signals_c"]
-        self.chunk = chunk
-
-    def grid(self, n: int) -> Any:
-        """A callable for n output steps: one compiled chunk, or a few in sequence."""
-        if n in self._grids:
-            return self._grids[n]
-        parts = [k for k in self.sizes if k < self.chunk and n & k]
-        return _Sequence([self._grids[k] for k in parts], self.dt, n)
-
-    def events(self, n: int) -> ca.Function:  # pragma: no cover - guarded by supports_events
-        raise ParameterError("events", "casadi", "is not available on the compiled path")
-
-
-class _Sequence:
-    """Compiled chunks called one after the other, like one integrator (x0, p) -> {xf, qf}."""
-
-    def __init__(self, parts: list[ca.Function], dt: float, n: int) -> None:
-        self.parts, self.dt, self.n = parts, dt, n
-
-    def name(self) -> str:
-        return f"grid_{self.n}_composite"
-
-    def __call__(self, x0: np.ndarray, p: np.ndarray) -> dict[str, np.ndarray]:
-        xs, qs = [], []
-        x, q = np.asarray(x0, dtype=float), 0.0
-        P = np.array(p, dtype=float)
-        for part in self.parts:
-            r = part(x, P)
-            X, Q = np.array(r[0]), q + np.array(r[1])
-            xs.append(X)
-            qs.append(Q)
-            x, q = X[:, -1], Q[:, -1:]
-            P[-2] += self.dt * X.shape[1]  # the next part starts where this one ended
-        return {"xf": np.column_stack(xs), "qf": np.column_stack(qs)}
-
-
-def rk4_substeps(params: Parameters, dt: float) -> int:
-    """RK4 steps per output step keeping h |lambda|_max <= 0.25 (a power of two)."""
-    from wheelhop.model.linearise import linearise, mechanical_part
-
-    fastest = float(np.max(np.abs(np.linalg.eigvals(mechanical_part(linearise(params))))))
-    need = max(1, math.ceil(dt * fastest / 0.25))
-    return 1 << (need - 1).bit_length()
-
-
-_CACHE: dict[tuple[Any, ...], _Integrators | _CompiledSteppers] = {}
+_CACHE: dict[tuple[Any, ...], _Integrators | CompiledSteppers] = {}
 _CACHE_SIZE = 16
 
 
-def integrators_for(params: Parameters, road: RoadProfile, contact: str, options: SolverOptions) -> _Integrators | _CompiledSteppers:
+def integrators_for(params: Parameters, road: RoadProfile, contact: str, options: SolverOptions) -> _Integrators | CompiledSteppers:
     """The integrator set for a run, built once per problem and settings.
 
     Parameter values (physical, road, speed) are inputs of the integrators, so runs that differ
@@ -342,7 +237,7 @@ def integrators_for(params: Parameters, road: RoadProfile, contact: str, options
         if len(_CACHE) >= _CACHE_SIZE:
             _CACHE.pop(next(iter(_CACHE)))
         if options.compiled:
-            _CACHE[key] = _CompiledSteppers(problem, params.run.dt, options, substeps)
+            _CACHE[key] = CompiledSteppers(problem, params.run.dt, substeps, options.chunk)
         else:
             _CACHE[key] = _Integrators(problem, params.run.dt, options)
     return _CACHE[key]
@@ -409,7 +304,7 @@ class _Run:
         times[-1], evals[-1] = t, t_eval
         self.blocks[-1] = (times, evals, *rest)
 
-    def call(self, fn: ca.Function, quiet: bool = False, **kwargs: Any) -> dict[str, ca.DM]:
+    def call(self, fn: Any, quiet: bool = False, **kwargs: Any) -> dict[str, np.ndarray]:
         self.stats["integrator_calls"] += 1
         try:
             if quiet:

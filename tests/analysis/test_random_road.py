@@ -83,5 +83,5 @@ def test_bad_class(sixty: Parameters) -> None:
     from wheelhop.model.errors import ParameterError
 
     with pytest.raises(ParameterError, match="class = 'J'"):
-        RoadSpectrum("J", sixty.run.V).velocity_psd
+        _ = RoadSpectrum("J", sixty.run.V).velocity_psd
     assert ISO8608().classes() == tuple("ABCDEFGH")
