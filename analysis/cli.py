@@ -99,6 +99,7 @@ def _add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4")
     p.add_argument("--method", default="idas", help="idas (default) or paper-rk4")
     p.add_argument("--events", default="auto", help="switch detection: auto (default), casadi or chunked")
+    p.add_argument("--compiled", action="store_true", help="the compiled fast path (fixed-step RK4 in C, cached)")
 
 
 def run_parameters(args: argparse.Namespace) -> Parameters:
@@ -133,7 +134,7 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
 
     params = run_parameters(args)
     road = road_from_args(args, params)
-    options = SolverOptions(events=args.events)
+    options = SolverOptions(events=args.events, compiled=args.compiled)
     result = simulate(params, road, contact=args.contact, method=args.method, options=options)
     if args.save:
         result.save(args.save)
@@ -410,7 +411,6 @@ def _setup_sweep(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", required=True, metavar="FILE.csv", help="results, one row per run (resumable)")
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (needs wheelhop[dask])")
-    p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
     add_road_arguments(p)
 
 
