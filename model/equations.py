@@ -23,8 +23,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.contact import load_ratio, patch_length_squared, pressure_law
-from wheelhop.model.errors import ParameterError
-from wheelhop.model.parameters import LOAD_WIDTH_FORMS, Parameters
+from wheelhop.model.parameters import Parameters, check_structure
 
 #: Physical parameters the symbolic model depends on, in the order of its parameter vector ``p``.
 MODEL_PARAMETERS: tuple[str, ...] = (
@@ -42,11 +41,7 @@ class Structure:
     load_width: str = "paper"
 
     def __post_init__(self) -> None:
-        if isinstance(self.N, bool) or not isinstance(self.N, int) or self.N < 0:
-            raise ParameterError("N", self.N, "must be an integer >= 0 (0 means a rigid road)")
-        pressure_law(self.law)
-        if self.load_width not in LOAD_WIDTH_FORMS:
-            raise ParameterError("load_width", self.load_width, f"must be one of {', '.join(LOAD_WIDTH_FORMS)}")
+        check_structure(self.N, self.law, self.load_width)
 
     @classmethod
     def of(cls, params: Parameters) -> Structure:

@@ -123,14 +123,19 @@ class Run:
     def __post_init__(self) -> None:
         for name in ("tmax", "V", "dt"):
             object.__setattr__(self, name, _check_number(name, getattr(self, name), _POSITIVE))
-        if isinstance(self.N, bool) or not isinstance(self.N, int) or self.N < 0:
-            raise ParameterError("N", self.N, "must be an integer >= 0 (0 means a rigid road)")
-        if self.law not in PRESSURE_LAWS:
-            raise ParameterError("law", self.law, f"must be one of {', '.join(PRESSURE_LAWS)}")
-        if self.load_width not in LOAD_WIDTH_FORMS:
-            raise ParameterError("load_width", self.load_width, f"must be one of {', '.join(LOAD_WIDTH_FORMS)}")
+        check_structure(self.N, self.law, self.load_width)
         if self.dt > self.tmax:
             raise ParameterError("dt", self.dt, f"must be <= tmax = {self.tmax}")
+
+
+def check_structure(N: Any, law: Any, load_width: Any) -> None:
+    """The rules on the model's structure: N >= 0 beam modes, a known pressure law and load width."""
+    if isinstance(N, bool) or not isinstance(N, int) or N < 0:
+        raise ParameterError("N", N, "must be an integer >= 0 (0 means a rigid road)")
+    if law not in PRESSURE_LAWS:
+        raise ParameterError("law", law, f"must be one of {', '.join(PRESSURE_LAWS)}")
+    if load_width not in LOAD_WIDTH_FORMS:
+        raise ParameterError("load_width", load_width, f"must be one of {', '.join(LOAD_WIDTH_FORMS)}")
 
 
 _GROUPS: dict[str, type] = {"vehicle": Vehicle, "road": Road, "bump": Bump, "run": Run}

@@ -82,11 +82,6 @@ class Plant:
         self.travel0 = float(st.q0[0] - st.q0[1])
         self.E0 = float(self.energy(self.x0))
 
-    def kinks(self) -> tuple[float, ...]:
-        """Times [s] where the road rate jumps."""
-        V = self.params.run.V
-        return tuple(k / V for k in self.road.kinks)
-
     def evaluate(self, X: np.ndarray, U: np.ndarray, t: np.ndarray, eps: float = 1.0) -> dict[str, np.ndarray]:
         """Outputs at states X (nx, n), forces U (n,) and times t (n,)."""
         values = self.outputs(X, np.asarray(U)[None, :], np.asarray(t)[None, :], eps)

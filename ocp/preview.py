@@ -105,9 +105,6 @@ class PreviewResult:
     def hybrid(self) -> bool:
         return self.contact_model == "smooth"
 
-    def actuator(self) -> PiecewiseConstantForce:
-        return PiecewiseConstantForce(self.solution.t[:-1], self.solution.U[0], self.solution.t[-1])
-
 
 def _predicted_events(plant: Plant, sol: OCPSolution, eps: float) -> list[tuple[float, str]]:
     """Switches of the OCP trajectory: sign changes of min(k2 dz, Q) (contact iff positive),
