@@ -20,10 +20,6 @@ from wheelhop.model.linearise import linearise, mechanical_part
 from wheelhop.model.parameters import Parameters
 from wheelhop.model.problem import Problem
 
-# The road is evaluated this far [s] inside each call's interval, so that no step sees the far
-# side of a kink at the interval's ends (shared with the IDAS path).
-ROAD_INSET = 1e-13
-
 
 class CompiledSteppers:
 
@@ -39,10 +35,9 @@ class CompiledSteppers:
         self.substeps = substeps
         nx = problem.x.numel()
         self.nx = nx
-        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
-        P = ca.vertcat(problem.base, problem.u, problem.s, t0, t1)
+        P, xdot, guard, quad = problem.interval_dynamics()
         x, t = problem.x, problem.t
-        xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + ROAD_INSET), t1 - ROAD_INSET))
+        t0 = P[P.numel() - 2]
         nq = quad.numel()
         f = ca.Function("rate", [x, t, P], [xdot, quad])
 

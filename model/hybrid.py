@@ -42,9 +42,9 @@ from wheelhop.model.buffered import Blocks, Buffered
 from wheelhop.model.equations import QuarterCarModel
 from wheelhop.model.errors import ChatteringError, ParameterError, SolverError
 from wheelhop.model.events import SWITCH_NAMES, Event, EventKind, contact_law
-from wheelhop.model.fastpath import ROAD_INSET as _ROAD_INSET
 from wheelhop.model.fastpath import SIGNAL_BLOCK, CompiledSteppers, rk4_substeps
 from wheelhop.model.parameters import Parameters
+from wheelhop.model.problem import ROAD_INSET as _ROAD_INSET
 from wheelhop.model.problem import Problem, base_vector, problem_for
 from wheelhop.model.quiet import native_stderr_silenced
 from wheelhop.model.result import QUADRATURES, SimulationResult
@@ -143,10 +143,9 @@ class _Integrators:
         self.options = options
         nx = problem.x.numel()
         self.nx = nx
-        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
-        P = ca.vertcat(problem.base, problem.u, problem.s, t0, t1)
+        P, xdot, guard, quad = problem.interval_dynamics()
         x, t = problem.x, problem.t
-        xdot, guard, quad = problem.dynamics(ca.fmin(ca.fmax(t, t0 + _ROAD_INSET), t1 - _ROAD_INSET))
+        t0 = P[P.numel() - 2]
         guard_fn = ca.Function("guard", [t, x, P], [guard])
         self.guard = Blocks(Buffered(guard_fn.map("guard_block", "serial", options.chunk, [2], [])), Buffered(guard_fn), options.chunk, shared=(2,))
 

@@ -24,6 +24,10 @@ from wheelhop.model.result import QUADRATURES, SimulationResult
 from wheelhop.model.roads import RoadProfile, symbolic_road_input
 
 
+#: The road is evaluated this far [s] inside each solver call's interval.
+ROAD_INSET = 1e-13
+
+
 class Problem:
     """Symbolic right-hand side, guard, integrands and output signals of a run.
 
@@ -84,6 +88,18 @@ class Problem:
         rC, rCd = self.road_at(t_road)
         xdot, guard, quad = self._core(self.x, self.s, rC, rCd, self.u, self._p)
         return xdot, guard, quad
+
+    def interval_dynamics(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """The dynamics as the solvers call them, over one call's interval [t0, t1].
+
+        Returns P = [base, u, s, t0, t1] and (xdot, guard, integrands) in the symbols t, x and P,
+        with the road evaluated strictly inside the interval (:data:`ROAD_INSET`), so that no
+        step sees the far side of a kink at the interval's ends.
+        """
+        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
+        P = ca.vertcat(self.base, self.u, self.s, t0, t1)
+        xdot, guard, quad = self.dynamics(ca.fmin(ca.fmax(self.t, t0 + ROAD_INSET), t1 - ROAD_INSET))
+        return P, xdot, guard, quad
 
     def frozen_patch_dynamics(self, t_road: ca.SX, dC2: ca.SX) -> tuple[ca.SX, ca.SX]:
         """(xdot, integrands) with the patch length held at sqrt(dC2) (the paper's procedure)."""
