@@ -1,1 +1,2 @@
-"""wheelhop.analysis: studies, tables, plots and the command-line interface."""
+"""wheelhop.analysis: the studies (:mod:`wheelhop.analysis.studies`) and, apart from them, the
+command line (:mod:`wheelhop.analysis.cli`)."""

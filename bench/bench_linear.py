@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 from common import machine, report, timeit
 
-from wheelhop.analysis.frequency import frequency_response
-from wheelhop.analysis.iri import iri
-from wheelhop.analysis.modes import modes
-from wheelhop.analysis.random_road import RoadSpectrum, rms_lyapunov
+from wheelhop.analysis.studies.frequency import frequency_response
+from wheelhop.analysis.studies.iri import iri
+from wheelhop.analysis.studies.modes import modes
+from wheelhop.analysis.studies.random_road import RoadSpectrum, rms_lyapunov
+from wheelhop.model import Parameters, from_kmh
 from wheelhop.model.linearise import linearise
-from wheelhop.model.parameters import Parameters, from_kmh
 
 
 def main() -> None:
@@ -32,9 +32,8 @@ def main() -> None:
         frequency_response(sys, f)
 
     report("linearise + modes + 1000-point response, N = 5", timeit(linear_chain, repeat=7), 0.5)
-    p60 = params.with_values(V=from_kmh(60))
-    sys = linearise(p60)
-    road = RoadSpectrum("C", p60.run.V)
+    sys = linearise(params)
+    road = RoadSpectrum("C", from_kmh(60))
     report("Lyapunov RMS (class C, 60 km/h, N = 5)", timeit(lambda: rms_lyapunov(sys, road), repeat=21), 0.05)
     x = np.arange(0.0, 1000.0 + 0.125, 0.25)
     z = np.cumsum(np.random.default_rng(0).normal(0.0, 1e-3, x.size))

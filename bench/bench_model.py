@@ -9,8 +9,8 @@ from __future__ import annotations
 
 from common import machine, report, timeit
 
-from wheelhop.model.equations import QuarterCarModel, Structure
 from wheelhop.model.export import model_functions
+from wheelhop.model.physics.equations import QuarterCarModel, Structure
 
 
 def build(N: int) -> None:

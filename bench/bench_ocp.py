@@ -16,22 +16,21 @@ import time
 import numpy as np
 from common import machine
 
-from wheelhop.analysis.preview import control_cost, run_controller
+from wheelhop.analysis.studies.preview import control_cost, run_controller
+from wheelhop.model import Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.model.errors import InfeasibleError
-from wheelhop.model.parameters import ControlLimits, ControllerSettings, ControlWeights, Parameters, from_kmh
-from wheelhop.model.roads import ParabolicBump
-from wheelhop.model.simulate import simulate
-from wheelhop.ocp.controllers import MPC
-from wheelhop.ocp.preview import solve_full_preview
+from wheelhop.ocp.controllers.mpc import MPC
+from wheelhop.ocp.optimal.preview import solve_full_preview
+from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
 
 
-def timed_ocp(params: Parameters, limits: ControlLimits) -> None:
+def timed_ocp(params: Parameters, structure: Structure, limits: ControlLimits) -> None:
     best = None
     for _ in range(3):
-        r = solve_full_preview(params, limits=limits, hybrid="never")
+        r = solve_full_preview(params, structure=structure, limits=limits, hybrid="never")
         t = r.solves[0]["solve_time_s"]
         best = t if best is None else min(best, t)
-    print(f"OCP 1.5 s at 5 ms, N = {params.run.N}, u_max {limits.u_max:g} N: solve {best:.3f} s, "
+    print(f"OCP 1.5 s at 5 ms, N = {structure.N}, u_max {limits.u_max:g} N: solve {best:.3f} s, "
           f"{r.solves[0]['iterations']} iterations  (target <= 0.5 s)")  # fmt: skip
 
 
@@ -40,9 +39,9 @@ def main() -> None:
     paper = Parameters()
     weights, settings = ControlWeights(), ControllerSettings()
     for N in (0, 5):
-        timed_ocp(paper.with_values(N=N), ControlLimits(u_max=15e3))
+        timed_ocp(paper, Structure(N=N), ControlLimits(u_max=15e3))
 
-    road = ParabolicBump.from_parameters(paper)
+    road, structure = Scenario(), Structure()
     mpc = MPC(paper, road)
     t = time.perf_counter()
     simulate(paper, road, actuator=mpc)
@@ -54,8 +53,8 @@ def main() -> None:
     print(f"\n15 km/h, passive: acc RMS {passive.acc_rms:.3f} m/s^2, T_LC {passive.t_lc:.4f} s, cost {control_cost(passive, weights):.2f}")
     for limits in (ControlLimits(), ControlLimits(u_max=15e3)):
         label = f"u_max {limits.u_max:g} N, travel {limits.travel_max:g} m"
-        _, ocp = run_controller("ocp", paper, road, limits, weights, settings)
-        _, m = run_controller("mpc", paper, road, limits, weights, settings)
+        _, ocp = run_controller("ocp", paper, road, structure, limits, weights, settings)
+        _, m = run_controller("mpc", paper, road, structure, limits, weights, settings)
         if ocp.get("status") == "infeasible":
             print(f"{label}: OCP infeasible ({ocp['reason'][:120]}); MPC acc RMS {m['acc_rms']:.3f}, cost {m['cost']:.2f}")
             continue
@@ -66,10 +65,9 @@ def main() -> None:
 
     print("\nsix speeds, default limits:")
     for kmh in (5, 10, 15, 20, 25, 30):
-        p = paper.with_values(V=from_kmh(kmh))
         t = time.perf_counter()
         try:
-            r = solve_full_preview(p)
+            r = solve_full_preview(paper, Scenario(V=from_kmh(kmh)))
             c = r.check
             err = "-" if not np.isfinite(c.event_time_error) else f"{1e3 * c.event_time_error:.2f} ms"
             print(f"{kmh:3d} km/h: {'hybrid OCP' if r.hybrid else 'contact kept'}; T_LC {r.replay.t_lc:.4f} s; acc RMS {r.replay.acc_rms:.3f}; "

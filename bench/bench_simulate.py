@@ -17,22 +17,17 @@ import subprocess
 import sys
 import time
 
-from baseline_solve_ivp import simulate_baseline
 from common import machine, report, timeit
+from reference_solve_ivp import simulate_baseline
 
-from wheelhop.model.hybrid import SolverOptions
-from wheelhop.model.parameters import Parameters, from_kmh
-from wheelhop.model.simulate import simulate
+from wheelhop.model import CompiledRK4, Parameters, Scenario, Structure, from_kmh, simulate
 
 MEMORY_PROBE = """
 import resource, json
-from wheelhop.model.hybrid import SolverOptions
-from wheelhop.model.parameters import Parameters, from_kmh
-from wheelhop.model.roads import ISO8608Profile
-from wheelhop.model.simulate import simulate
-p = Parameters().with_values(V=from_kmh(60), tmax=60.0)
-road = ISO8608Profile("C", p.run.V * p.run.tmax + 1.0, seed=1)
-r = simulate(p, road, contact="unilateral")
+from wheelhop.model import Scenario, from_kmh, simulate
+from wheelhop.model.physics.iso8608 import ISO8608Profile
+V = from_kmh(60)
+r = simulate(None, Scenario(V=V, tmax=60.0, road=ISO8608Profile("C", V * 60.0 + 1.0, seed=1)), contact="unilateral")
 print(json.dumps({"points": int(r.t.size), "lift_offs": r.lift_offs,
                   "peak_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
 """
@@ -46,24 +41,24 @@ def main() -> None:
     print(f"{'paper case, first call (builds the integrators)':<55} {time.perf_counter() - t:9.4f} s")
     case = timeit(lambda: simulate(paper), repeat=11)
     report("paper case, unilateral (warm)", case, 0.15)
-    compiled = SolverOptions(compiled=True)
-    simulate(paper, options=compiled)  # compile or load the library
-    fast = timeit(lambda: simulate(paper, options=compiled), repeat=11)
+    compiled = CompiledRK4()
+    simulate(paper, solver=compiled)  # compile or load the library
+    fast = timeit(lambda: simulate(paper, solver=compiled), repeat=11)
     report("paper case, unilateral, compiled path", fast)
     report("paper case, bonded (warm)", timeit(lambda: simulate(paper, contact="bonded"), repeat=11))
 
     def table1_runs() -> None:
         for kmh in (5, 10, 15, 20, 25, 30):
-            p = paper.with_values(V=from_kmh(kmh))
-            simulate(p, contact="bonded")
-            simulate(p, contact="unilateral")
+            scenario = Scenario(V=from_kmh(kmh))
+            simulate(paper, scenario, contact="bonded")
+            simulate(paper, scenario, contact="unilateral")
 
     report("Table 1, 12 runs", timeit(table1_runs, repeat=3), 2.0)
-    big = paper.with_values(N=50)
-    report("N = 50, unilateral", timeit(lambda: simulate(big), repeat=3), 3.0)
+    big = Structure(N=50)
+    report("N = 50, unilateral", timeit(lambda: simulate(paper, structure=big), repeat=3), 3.0)
 
     for method, label in (("RK45", "solve_ivp RK45"), ("DOP853", "solve_ivp DOP853"), ("LSODA", "solve_ivp LSODA")):
-        base = timeit(lambda: simulate_baseline(paper, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
+        base = timeit(lambda: simulate_baseline(paper, Scenario(), 5, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
         report(f"baseline {label}, same tolerances", base)
         print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x plain IDAS, "
               f"{base['median'] / fast['median']:.1f}x compiled  (target >= 20x)")  # fmt: skip

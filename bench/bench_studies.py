@@ -15,10 +15,9 @@ from pathlib import Path
 
 from common import machine, report, timeit
 
-from wheelhop.analysis.sweep import Axis, sweep
-from wheelhop.model.hybrid import SolverOptions
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.simulate import simulate
+from wheelhop.analysis.studies.parallel import RunSetup
+from wheelhop.analysis.studies.sweep import Axis, plan_sweep, sweep
+from wheelhop.model import CompiledRK4, IDAS, Parameters, simulate
 
 
 def timed_sweep(runs: int, compiled: bool, scheduler: str | None = None) -> float:
@@ -27,8 +26,9 @@ def timed_sweep(runs: int, compiled: bool, scheduler: str | None = None) -> floa
     axis = Axis("speed", tuple(15.0 + 1e-6 * k for k in range(runs)))
     with tempfile.TemporaryDirectory() as tmp:
         started = time.perf_counter()
-        rows = list(sweep(Parameters(), [axis], Path(tmp) / "s.csv", run={"compiled": compiled}, workers=2,
-                          scheduler=scheduler, show_progress=False))  # fmt: skip
+        setup = RunSetup(solver=CompiledRK4() if compiled else IDAS())
+        plan = plan_sweep(setup, [axis], Path(tmp) / "s.csv", workers=2, scheduler=scheduler)
+        rows = list(sweep(plan, show_progress=False))
         elapsed = time.perf_counter() - started
     failed = sum(r["status"] != "ok" for r in rows)
     print(f"{runs} runs, 2 workers, {'compiled' if compiled else 'plain'}{', Dask' if scheduler else ''}: {elapsed:.1f} s ({failed} failed)")
@@ -38,9 +38,9 @@ def timed_sweep(runs: int, compiled: bool, scheduler: str | None = None) -> floa
 def main() -> None:
     print(machine())
     paper = Parameters()
-    simulate(paper, options=SolverOptions(compiled=True))  # compile (or load) once
+    simulate(paper, solver=CompiledRK4())  # compile (or load) once
     plain = timeit(lambda: simulate(paper), repeat=11)
-    fast = timeit(lambda: simulate(paper, options=SolverOptions(compiled=True)), repeat=11)
+    fast = timeit(lambda: simulate(paper, solver=CompiledRK4()), repeat=11)
     report("paper case, plain IDAS path", plain)
     report("paper case, compiled path", fast)
     print(f"{'':<55} ratio {plain['median'] / fast['median']:.2f}x (target >= 3x)")

@@ -5,8 +5,14 @@ from __future__ import annotations
 import os
 import platform
 import statistics
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
+
+# The independent solve_ivp implementation lives with the tests (tests/reference_solve_ivp.py); the
+# benchmarks use it as their speed baseline.
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 
 def machine() -> str:

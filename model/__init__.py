@@ -1,34 +1,101 @@
-"""wheelhop.model: parameters, road profiles, contact geometry, the symbolic equations, statics,
-the hybrid simulator, linearisation and export."""
+"""wheelhop.model: the physics of the vehicle on its deformable road and how it evolves.
 
-from wheelhop.model.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
-from wheelhop.model.errors import (
-    ChatteringError,
-    InfeasibleError,
-    ParameterError,
-    ProfileError,
-    SolverError,
-    WheelhopError,
-)
-from wheelhop.model.parameters import Bump, Parameters, Road, Run, Vehicle
-from wheelhop.model.statics import StaticState, static_state
+- :mod:`wheelhop.model.physics`: parameters, the symbolic equations, contact, road profiles,
+  statics, energy;
+- :mod:`wheelhop.model.scenario`: what a run drives (road, speed, horizon, output step);
+- :mod:`wheelhop.model.solvers`: the one symbolic problem, the solvers (IDAS, compiled RK4, the
+  paper's procedure), events and results;
+- :mod:`wheelhop.model.linearise`, :mod:`wheelhop.model.export`: the linear model and the export
+  of the symbolic one.
+"""
+
+_LAZY = {
+    "Bonded": "wheelhop.model.physics.contact",
+    "Bump": "wheelhop.model.scenario",
+    "CONTACT_LAWS": "wheelhop.model.physics.contact",
+    "Cache": "wheelhop.model.cache",
+    "ChatteringError": "wheelhop.model.errors",
+    "CompiledRK4": "wheelhop.model.solvers.rk4",
+    "CompilerError": "wheelhop.model.errors",
+    "ContactLaw": "wheelhop.model.physics.contact",
+    "ContactState": "wheelhop.model.physics.contact",
+    "IDAS": "wheelhop.model.solvers.idas",
+    "InfeasibleError": "wheelhop.model.errors",
+    "MODEL_PARAMETERS": "wheelhop.model.physics.equations",
+    "PaperRK4": "wheelhop.model.solvers.paper",
+    "PaperRule": "wheelhop.model.physics.contact",
+    "ParameterError": "wheelhop.model.errors",
+    "Parameters": "wheelhop.model.physics.parameters",
+    "ProfileError": "wheelhop.model.errors",
+    "QuarterCarModel": "wheelhop.model.physics.equations",
+    "Road": "wheelhop.model.physics.parameters",
+    "Scenario": "wheelhop.model.scenario",
+    "SimulationResult": "wheelhop.model.solvers.result",
+    "Solver": "wheelhop.model.solvers.base",
+    "SolverError": "wheelhop.model.errors",
+    "StaticState": "wheelhop.model.physics.statics",
+    "Structure": "wheelhop.model.physics.equations",
+    "Unilateral": "wheelhop.model.physics.contact",
+    "Vehicle": "wheelhop.model.physics.parameters",
+    "WheelhopError": "wheelhop.model.errors",
+    "build_model": "wheelhop.model.physics.equations",
+    "default_cache": "wheelhop.model.cache",
+    "from_kmh": "wheelhop.model.physics.parameters",
+    "simulate": "wheelhop.model.solvers.simulate",
+    "static_state": "wheelhop.model.physics.statics",
+    "to_kmh": "wheelhop.model.physics.parameters",
+}
+
+
+def __getattr__(name: str) -> object:
+    """Import the public names on first use, so that ``import wheelhop.model.errors`` (and the
+    CLI's ``--help``) does not load CasADi."""
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'wheelhop.model' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
+
 
 __all__ = [
+    "CONTACT_LAWS",
     "MODEL_PARAMETERS",
+    "IDAS",
+    "Bonded",
     "Bump",
+    "Cache",
     "ChatteringError",
+    "CompiledRK4",
+    "CompilerError",
+    "ContactLaw",
+    "ContactState",
     "InfeasibleError",
+    "PaperRK4",
+    "PaperRule",
     "ParameterError",
     "Parameters",
     "ProfileError",
     "QuarterCarModel",
     "Road",
-    "Run",
+    "Scenario",
+    "SimulationResult",
+    "Solver",
     "SolverError",
     "StaticState",
     "Structure",
+    "Unilateral",
     "Vehicle",
     "WheelhopError",
     "build_model",
+    "default_cache",
+    "from_kmh",
+    "simulate",
     "static_state",
+    "to_kmh",
 ]

@@ -60,3 +60,7 @@ class ChatteringError(SolverError):
 
 class InfeasibleError(WheelhopError, RuntimeError):
     """An optimal control problem has no solution that satisfies its constraints."""
+
+
+class CompilerError(WheelhopError, RuntimeError):
+    """No C compiler, the generated code did not compile, or a compile exceeded its budget."""

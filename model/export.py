@@ -27,11 +27,11 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.atomic import write_bytes_atomic, write_text_atomic, write_with_atomic
-from wheelhop.model.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.statics import static_state
+from wheelhop.model.files import write_bytes_atomic, write_text_atomic, write_with_atomic
+from wheelhop.model.physics.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.statics import static_state
 
 EXPORT_FORMATS = ("casadi", "c", "npz", "mat", "json", "txt")
 C_BASENAME = "wheelhop_model"
@@ -42,7 +42,7 @@ def model_functions(model: QuarterCarModel) -> dict[str, ca.Function]:
     return {**model.matrices, "rhs": model.rhs, "outputs": model.outputs}
 
 
-def static_matrices(params: Parameters, model: QuarterCarModel | None = None) -> dict[str, np.ndarray]:
+def static_matrices(params: Parameters, structure: Structure | QuarterCarModel | None = None) -> dict[str, np.ndarray]:
     """Numeric M, C, K, F at the static state, with q0, the parameter vector and the input matrix.
 
     Returns
@@ -51,7 +51,7 @@ def static_matrices(params: Parameters, model: QuarterCarModel | None = None) ->
         ``M``, ``C``, ``K`` (n x n), ``F``, ``q0``, ``B_u`` (n,), ``p`` (parameter values in the
         order of :data:`~wheelhop.model.equations.MODEL_PARAMETERS`).
     """
-    model = model or build_model(Structure.of(params))
+    model = structure if isinstance(structure, QuarterCarModel) else build_model(structure)
     st = static_state(params, model)
     p = model.parameter_vector(params)
     f = model.matrices
@@ -72,7 +72,7 @@ def render_text(model: QuarterCarModel) -> str:
     names = model.state_names()[: model.n]
     width = "b_L" if model.structure.load_width == "paper" else "b"
     lines = [
-        f"wheelhop symbolic model: N = {model.N} beam modes, pressure law '{model.law.name}', "
+        f"wheelhop symbolic model: N = {model.N} beam modes, pressure law '{model.pressure.name}', "
         f"load width '{model.structure.load_width}'",
         f"q = [{', '.join(names)}]   (Eq. 30; displacements positive down)",
         "M q'' + C q' + K q = F + B_u u   (Eq. 29; u = actuator force, B_u = [-1, 1, 0, ...])",
@@ -100,17 +100,19 @@ def render_text(model: QuarterCarModel) -> str:
     return "\n".join(lines) + "\n"
 
 
-def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str]) -> list[Path]:
+def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str], structure: Structure | None = None) -> list[Path]:
     """Write the model in format ``fmt`` into ``out_dir``.
 
     Parameters
     ----------
     params : Parameters
-        Fixes the structure (N, law, load width) and, for the numeric formats, the values.
+        The values, for the numeric formats.
     fmt : {"casadi", "c", "npz", "mat", "json", "txt"}
         Export format.
     out_dir : path-like
         Folder to write into; created if missing.
+    structure : Structure, optional
+        N, pressure law and load width; default :class:`Structure`.
 
     Returns
     -------
@@ -118,12 +120,12 @@ def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str]) 
         The files written.
     """
     if fmt not in EXPORT_FORMATS:
-        raise ParameterError("--format", fmt, f"must be one of {', '.join(EXPORT_FORMATS)}")
+        raise ParameterError("format", fmt, f"must be one of {', '.join(EXPORT_FORMATS)}")
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
-        raise ParameterError("--out", str(out), "must be a directory")
+        raise ParameterError("out", str(out), "must be a directory")
+    model = build_model(structure)
     out.mkdir(parents=True, exist_ok=True)
-    model = build_model(Structure.of(params))
     if fmt == "casadi":
         paths = []
         for name, fn in model_functions(model).items():
@@ -140,6 +142,7 @@ def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str]) 
     data = static_matrices(params, model)
     meta = {
         "parameters": params.as_dict(),
+        "structure": {"N": model.N, "pressure_law": model.pressure.name, "load_width": model.structure.load_width},
         "parameter_order": list(MODEL_PARAMETERS),
         "state_names": model.state_names()[: model.n],
     }

@@ -1,7 +1,7 @@
 """Linearisation of the vehicle-road model about its static state, as a ``control.StateSpace``.
 
-The Jacobians are CasADi's, of the symbolic right-hand side in contact (s = 1) or in flight
-(s = 0). In contact the patch length follows the tyre deflection, so mu_k depends on the state;
+The Jacobians are CasADi's, of the right-hand side and the named signals of the one symbolic
+problem (:class:`~wheelhop.model.solvers.problem.Problem`), in contact (s = 1) or in flight (s = 0). In contact the patch length follows the tyre deflection, so mu_k depends on the state;
 its derivative times the static tyre load enters the linear model.
 
 Inputs, outputs and states
@@ -21,54 +21,40 @@ deviations from the static state:
 
 from __future__ import annotations
 
-import casadi as ca
 import control
 import numpy as np
 
-from wheelhop.model.equations import QuarterCarModel, Structure, build_model
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.statics import static_state
+from wheelhop.model.cache import Cache
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.contact import ContactState
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.statics import static_state
+from wheelhop.model.solvers.problem import problem_for
 
 INPUTS = ("road_velocity", "u")
 OUTPUTS = ("body_acc", "Q_dyn", "travel", "tyre_deflection", "wC")
 
 
-def _jacobian_function(model: QuarterCarModel) -> ca.Function:
-    """(A, B_road, B_roadrate, B_u, C-rows, D-rows) of rhs and outputs at (x, s, rC, rCd, u, p)."""
-    m = model
-    travel = m.q[0] - m.q[1]
-    y = ca.vertcat(m.body_acc, m.Q, travel, m.dz, m.wC)
-    xdot = m.xdot
-    args = [m.x, m.s, m.rC, m.rCd, m.u, m.p]
-    return ca.Function(
-        "linearisation",
-        args,
-        [
-            ca.jacobian(xdot, m.x),
-            ca.jacobian(xdot, m.rC),
-            ca.jacobian(xdot, m.rCd),
-            ca.jacobian(xdot, m.u),
-            ca.jacobian(y, m.x),
-            ca.jacobian(y, m.rC),
-            ca.jacobian(y, m.rCd),
-            ca.jacobian(y, m.u),
-        ],
-    )
-
-
-_JACOBIANS: dict[Structure, ca.Function] = {}
-
-
-def linearise(params: Parameters, contact: bool = True) -> control.StateSpace:
+def linearise(
+    params: Parameters,
+    structure: Structure | None = None,
+    state: ContactState = ContactState.CONTACT,
+    cache: Cache | None = None,
+) -> control.StateSpace:
     """Linear model about the static state.
 
     Parameters
     ----------
     params : Parameters
-        Parameters; ``params.run`` fixes N (0: rigid road), the pressure law and the load width.
-    contact : bool
-        Linearise the contact-mode equations (s = 1, default) or the flight-mode ones (s = 0,
-        where the beam decouples from the car).
+        Physical parameters.
+    structure : Structure, optional
+        N (0: rigid road), pressure law and load width; default :class:`Structure`.
+    state : ContactState
+        Linearise the contact equations (s = 1, default) or the flight equations (s = 0, where the
+        beam decouples from the car).
+    cache : Cache, optional
+        Where the symbolic problem is kept.
 
     Returns
     -------
@@ -77,14 +63,15 @@ def linearise(params: Parameters, contact: bool = True) -> control.StateSpace:
         [m/s] and ``u`` [N]; outputs ``body_acc``, ``Q_dyn``, ``travel``, ``tyre_deflection``,
         ``wC`` (see the module docstring).
     """
-    structure = Structure.of(params)
-    model = build_model(structure)
-    if structure not in _JACOBIANS:
-        _JACOBIANS[structure] = _jacobian_function(model)
+    if not isinstance(params, Parameters):
+        raise ParameterError("params", type(params).__name__, "must be a Parameters")
+    if not isinstance(state, ContactState):
+        raise ParameterError("state", state, "must be ContactState.CONTACT or ContactState.FLIGHT")
+    problem = problem_for(structure, "bonded", cache)
+    model = problem.model
     st = static_state(params, model)
-    s = 1.0 if contact else 0.0
     A, Br, Brd, Bu, C, Dr, Drd, Du = (
-        np.array(v) for v in _JACOBIANS[structure](st.x0, s, 0.0, 0.0, 0.0, model.parameter_vector(params))
+        np.array(v) for v in problem.jacobians(st.x0, float(state), 0.0, 0.0, 0.0, model.parameter_vector(params))
     )
     nx = A.shape[0]
     # r_C = -z_r (r_C is positive down) and dr_C/dt = -road_velocity.

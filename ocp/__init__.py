@@ -1,1 +1,2 @@
-"""wheelhop.ocp: controllers and optimal control built on wheelhop.model."""
+"""wheelhop.ocp: optimal control (:mod:`wheelhop.ocp.optimal`) and the closed-loop controllers
+(:mod:`wheelhop.ocp.controllers`), built on :mod:`wheelhop.model`."""

@@ -1,10 +1,27 @@
-"""Shared fixtures: the paper's parameter set and a factory for small structures."""
+"""Shared fixtures: the paper's parameter set, and one folder of compiled libraries per session."""
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
+
 import pytest
 
-from wheelhop.model.parameters import Parameters
+from wheelhop.model.physics.parameters import Parameters
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_library_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
+    """Compiled libraries go to one folder for the whole session (each is compiled once, shared by
+    every test that needs it, and the user's cache is left alone)."""
+    folder = tmp_path_factory.mktemp("wheelhop-cache")
+    previous = os.environ.get("WHEELHOP_CACHE")
+    os.environ["WHEELHOP_CACHE"] = str(folder)
+    yield
+    if previous is None:
+        os.environ.pop("WHEELHOP_CACHE", None)
+    else:
+        os.environ["WHEELHOP_CACHE"] = previous
 
 
 @pytest.fixture(scope="session")

@@ -1,4 +1,4 @@
-"""The command line: JSON output, plots, and one-line errors for bad input."""
+"""The command line: JSON output, plots, and one-line errors for bad input (run in-process)."""
 
 from __future__ import annotations
 
@@ -12,14 +12,39 @@ import pytest
 from wheelhop.analysis.cli import main
 
 
-def run_cli(*args: str) -> subprocess.CompletedProcess[str]:
-    """Run the CLI in a fresh interpreter, as a user would."""
-    return subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", *args], capture_output=True, text=True)
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = main(list(args))
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def one_line_error(capsys: pytest.CaptureFixture[str], args: list[str], message: str, code: int = 2) -> None:
+    got, out, err = run(capsys, *args)
+    lines = err.strip().splitlines()
+    assert got == code, (args, err)
+    assert len(lines) == 1, err
+    assert message in lines[0], lines[0]
+    assert "Traceback" not in err
+
+
+def test_console_script_starts_and_answers_help() -> None:
+    """The installed entry point (a real process): --help, --version and a bare call."""
+    exe = Path(sys.executable).with_name("wheelhop")
+    help_run = subprocess.run([str(exe), "--help"], capture_output=True, text=True)
+    assert help_run.returncode == 0 and "table1" in help_run.stdout and "``" not in help_run.stdout
+    version = subprocess.run([str(exe), "--version"], capture_output=True, text=True)
+    assert version.returncode == 0 and version.stdout.startswith("wheelhop ")
+    bare = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert bare.returncode == 2 and bare.stderr.startswith("usage: wheelhop")
+    quick = subprocess.run([sys.executable, "-c", "import wheelhop.analysis.cli, sys; print('casadi' in sys.modules)"],
+                           capture_output=True, text=True)  # fmt: skip
+    assert quick.stdout.strip() == "False"  # --help imports no CasADi
 
 
 def test_statics_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    assert main(["statics", "--json", "--plot", str(tmp_path / "s.png")]) == 0
-    data = json.loads(capsys.readouterr().out)
+    code, out, _ = run(capsys, "statics", "--json", "--plot", str(tmp_path / "s.png"))
+    assert code == 0
+    data = json.loads(out)
     for key in ("u1", "u2", "T", "dz0", "dC0", "wC0"):
         assert key in data
     assert len(data["T"]) == 5
@@ -27,18 +52,23 @@ def test_statics_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert (tmp_path / "s.png").stat().st_size > 1000
 
 
-def test_set_applies_to_statics(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["statics", "--json", "--set", "N=2", "--set", "k2=900000"]) == 0
-    data = json.loads(capsys.readouterr().out)
+def test_set_applies_to_every_section(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "statics", "--json", "--set", "N=2", "--set", "k2=900000")
+    assert code == 0
+    data = json.loads(out)
     assert len(data["T"]) == 2 and data["dz0"] == pytest.approx(2000 * 9.81 / 900000)
 
 
-def test_params_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    path = tmp_path / "car.toml"
-    path.write_text("[vehicle]\nm1 = 1000\n")
-    assert main(["statics", "--json", "--params", str(path)]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert data["u1"] - data["u2"] == pytest.approx(1000 * 9.81 / 246000)
+def test_params_file_new_and_old_layout(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    new = tmp_path / "car.toml"
+    new.write_text("[vehicle]\nm1 = 1000\n[structure]\nN = 3\n")
+    code, out, _ = run(capsys, "statics", "--json", "--params", str(new))
+    data = json.loads(out)
+    assert code == 0 and data["u1"] - data["u2"] == pytest.approx(1000 * 9.81 / 246000) and len(data["T"]) == 3
+    old = tmp_path / "old.toml"  # the layout before the redesign: N and law in [run]
+    old.write_text('[vehicle]\nm1 = 1000\n[run]\nN = 2\nlaw = "cosine"\ntmax = 5.0\n')
+    code, out, _ = run(capsys, "statics", "--json", "--params", str(old))
+    assert code == 0 and len(json.loads(out)["T"]) == 2
 
 
 @pytest.mark.parametrize(
@@ -47,33 +77,30 @@ def test_params_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None
         (["statics", "--set", "m1=-1"], "m1 = -1.0: must be > 0"),
         (["statics", "--set", "bogus=1"], "bogus: unknown parameter; valid names are"),
         (["statics", "--set", "N=x"], "N = 'x': must be an integer"),
+        (["statics", "--set", "N=2", "--set", "N=3"], "sets N a second time"),
         (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
         (["statics", "--plot", "out.xyz"], "extension must be one of"),
         (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
         (["nosuchcommand"], "invalid choice"),
     ],
 )
-def test_bad_input_gives_one_line(args: list[str], message: str) -> None:
-    result = run_cli(*args)
-    assert result.returncode != 0
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1, result.stderr
-    assert message in lines[0]
-    assert "Traceback" not in result.stderr
+def test_bad_input_gives_one_line(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
+    one_line_error(capsys, args, message)
 
 
 def test_export_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["export", "--format", "txt", "--out", str(tmp_path), "--set", "N=1"]) == 0
-    assert Path(capsys.readouterr().out.strip()).read_text().startswith("wheelhop symbolic model: N = 1")
+    code, out, _ = run(capsys, "export", "--format", "txt", "--out", str(tmp_path), "--set", "N=1")
+    assert code == 0 and Path(out.strip()).read_text().startswith("wheelhop symbolic model: N = 1")
 
 
 def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     args = ["simulate", "--json", "--speed", "20", "--save", str(tmp_path / "r.npz"), "--plot", str(tmp_path / "r.png")]
-    assert main(args) == 0
-    data = json.loads(capsys.readouterr().out)
-    for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "lift_offs", "events", "parameters"):
+    code, out, _ = run(capsys, *args)
+    assert code == 0
+    data = json.loads(out)
+    for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "lift_offs", "events", "parameters", "structure", "scenario"):
         assert key in data
-    assert data["parameters"]["V"] == pytest.approx(20 / 3.6)
+    assert data["scenario"]["V"] == pytest.approx(20 / 3.6) and data["method"] == "idas"
     assert {e["kind"] for e in data["events"]} == {"lift-off", "touch-down"}
     assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
     assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
@@ -81,8 +108,8 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
 
 @pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])
 def test_simulate_roads(road: list[str], capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["simulate", "--json", "--tmax", "2", "--modes", "2", *road]) == 0
-    assert json.loads(capsys.readouterr().out)["road"]["road"] in {"sine", "pothole", "ramped-step", "cosine-bump"}
+    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", *road)
+    assert code == 0 and json.loads(out)["road"]["road"] in {"sine", "pothole", "ramped-step", "cosine-bump"}
 
 
 def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -90,48 +117,51 @@ def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 
     x = np.arange(0.0, 12.0, 0.1)
     (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.01 * np.sin(a)}" for a in x) + "\n")
-    assert main(["simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv")]) == 0
-    assert json.loads(capsys.readouterr().out)["road"]["points"] == x.size
+    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv"))
+    assert code == 0 and json.loads(out)["road"]["points"] == x.size
 
 
 def test_table1_json(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["table1", "--json"]) == 0
-    rows = json.loads(capsys.readouterr().out)["rows"]
-    assert len(rows) == 6
+    code, out, _ = run(capsys, "table1", "--json")
+    rows = json.loads(out)["rows"]
+    assert code == 0 and len(rows) == 6
     for key in ("speed_kmh", "acc_rms_yes", "acc_rms_no", "Q_rms_yes", "Q_rms_no", "t_lc", "paper"):
         assert key in rows[0]
 
 
 def test_convergence_json(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["convergence", "--json", "--max-modes", "3"]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert [r["N"] for r in data["rows"]] == [1, 2, 3] and data["paper_N"] == 5
+    code, out, _ = run(capsys, "convergence", "--json", "--max-modes", "3")
+    data = json.loads(out)
+    assert code == 0 and [r["N"] for r in data["rows"]] == [1, 2, 3] and data["paper_N"] == 5
 
 
 @pytest.mark.parametrize(
     "args,message",
     [
         (["simulate", "--speed", "0"], "--speed = 0.0: must be > 0 km/h"),
-        (["simulate", "--contact", "glued"], "contact = 'glued': must be one of unilateral, paper, bonded"),
-        (["simulate", "--law", "flat"], "law = 'flat': must be one of"),
-        (["simulate", "--road", "cobbles"], "--road = 'cobbles': must be one of"),
-        (["simulate", "--road", "csv"], "--profile: is required with --road csv"),
+        (["simulate", "--contact", "glued"], "argument --contact: invalid choice: 'glued'"),
+        (["simulate", "--law", "flat"], "argument --law: invalid choice: 'flat'"),
+        (["simulate", "--road", "cobbles"], "argument --road: invalid choice: 'cobbles'"),
+        (["simulate", "--road", "csv"], "--profile: profile: is required with the road 'csv'"),
         (["simulate", "--road", "csv", "--profile", "/nonexistent.csv"], "cannot read profile"),
-        (["simulate", "--modes", "-2"], "N = -2: must be an integer >= 0"),
+        (["simulate", "--profile", "p.csv"], "profile = 'p.csv': is not an option of the road 'bump'"),
+        (["simulate", "--modes", "-2"], "--modes: N = -2: must be an integer >= 0"),
         (["simulate", "--save", "out.xlsx", "--tmax", "0.1"], "must end in .npz or .csv"),
+        (["simulate", "--method", "paper-rk4", "--compiled"], "--compiled = True: applies to --method idas only"),
+        (["simulate", "--speed", "20", "--set", "V=3"], "is also given by its own option"),
+        (["simulate", "--road", "iso8608", "--seed", "-1"], "--seed: seed = -1: must be an integer >= 0"),
         (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
+        (["table1", "--set", "V=3"], "the speed cannot be set"),
     ],
 )
-def test_simulate_bad_input_one_line(args: list[str], message: str) -> None:
-    result = run_cli(*args)
-    assert result.returncode == 2
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], result.stderr
+def test_simulate_bad_input_one_line(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
+    one_line_error(capsys, args, message)
 
 
 def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["modes", "--json"]) == 0
-    found = json.loads(capsys.readouterr().out)["modes"]
+    code, out, _ = run(capsys, "modes", "--json")
+    found = json.loads(out)["modes"]
+    assert code == 0
     for m in found:
         assert {"label", "f_hz", "zeta"} <= set(m)
         if m["real"]:
@@ -140,20 +170,23 @@ def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
 
 
 def test_bode_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["bode", "--json", "--points", "50", "--load-width", "--plot", str(tmp_path / "b.png")]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert len(data["f_hz"]) == 50 and len(data["systems"]) == 3
+    code, out, _ = run(capsys, "bode", "--json", "--points", "50", "--load-width", "--plot", str(tmp_path / "b.png"))
+    data = json.loads(out)
+    assert code == 0 and len(data["f_hz"]) == 50 and len(data["systems"]) == 3
     first = next(iter(data["systems"].values()))
     assert set(first) == {"body_acc", "Q_dyn", "travel", "tyre_deflection"}
     assert len(first["body_acc"]["magnitude"]) == 50
+    # the body bounce is an interior peak; Q_dyn rises to the end of 0.1-100 Hz: no peak reported
+    assert 1.5 < first["body_acc"]["peaks"][0]["f_hz"] < 3.5
+    assert all(p["f_hz"] < 100.0 for p in first["Q_dyn"]["peaks"])
     assert (tmp_path / "b.png").stat().st_size > 0
 
 
 def test_random_road_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     args = ["random-road", "--class", "B", "--speed", "40", "--runs", "1", "--duration", "4", "--modes", "0", "--json"]
-    assert main([*args, "--plot", str(tmp_path / "r.png")]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert data["class"] == "B" and data["rms_lyapunov"]["body_acc"] > 0
+    code, out, _ = run(capsys, *args, "--plot", str(tmp_path / "r.png"))
+    data = json.loads(out)
+    assert code == 0 and data["class"] == "B" and data["rms_lyapunov"]["body_acc"] > 0
     assert 0.0 <= data["p_loss_of_contact"] < 1.0 and 0.0 <= data["monte_carlo"]["flight_fraction"] < 1.0
 
 
@@ -162,40 +195,39 @@ def test_iri_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
 
     x = np.arange(0.0, 200.0, 0.25)
     (tmp_path / "road.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.003 * np.sin(a / 2)}" for a in x) + "\n")
-    assert main(["iri", str(tmp_path / "road.csv"), "--segment", "50", "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert data["iri"] > 0 and len(data["segments"]) == 4
+    code, out, _ = run(capsys, "iri", str(tmp_path / "road.csv"), "--segment", "50", "--json", "--plot", str(tmp_path / "i.png"))
+    data = json.loads(out)
+    assert code == 0 and data["iri"] > 0 and len(data["segments"]) == 4
+    assert (tmp_path / "i.png").stat().st_size > 1000
 
 
 @pytest.mark.parametrize(
     "args,message",
     [
-        (["random-road", "--class", "Z"], "class = 'Z': must be one of A, B, C, D, E, F, G, H"),
+        (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
         (["random-road", "--speed", "-60"], "--speed = -60.0: must be > 0 km/h"),
         (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
+        (["random-road", "--seed", "-1"], "--seed = -1: must be an integer >= 0"),
         (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),
         (["iri", "/nonexistent.csv"], "cannot read profile"),
         (["modes", "--modes", "-1"], "N = -1: must be an integer >= 0"),
     ],
 )
-def test_linear_commands_bad_input(args: list[str], message: str) -> None:
-    result = run_cli(*args)
-    assert result.returncode == 2
-    lines = result.stderr.strip().splitlines()
-    assert len(lines) == 1 and message in lines[0], result.stderr
+def test_linear_commands_bad_input(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
+    one_line_error(capsys, args, message)
 
 
-def test_iri_malformed_profile(tmp_path: Path) -> None:
+def test_iri_malformed_profile(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     (tmp_path / "bad.csv").write_text("distance_m,height_m\n0,0\n0.25,x\n")
-    result = run_cli("iri", str(tmp_path / "bad.csv"))
-    assert result.returncode == 2 and "line 3: expected two numbers" in result.stderr
+    one_line_error(capsys, ["iri", str(tmp_path / "bad.csv")], "line 3: expected two numbers")
 
 
 def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     args = ["preview", "--json", "--modes", "0", "--controller", "passive", "--controller", "skyhook", "--controller", "ocp"]
-    assert main([*args, "--plot", str(tmp_path / "p.png")]) == 0
-    data = json.loads(capsys.readouterr().out)
+    code, out, _ = run(capsys, *args, "--plot", str(tmp_path / "p.png"))
+    data = json.loads(out)
     rows = {r["controller"]: r for r in data["controllers"]}
+    assert code == 0
     for key in ("acc_rms", "acc_peak", "Q_min", "t_lc", "travel_max", "u_max", "energy"):
         assert key in rows["passive"] and key in rows["skyhook"]
     # Default limits on the rigid road: contact cannot be kept, so the hybrid OCP is reported with
@@ -203,5 +235,4 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert rows["ocp"]["status"] == "solved" and rows["ocp"]["hybrid"]
     assert rows["ocp"]["keeping_contact"].startswith("infeasible") and "replay_check" in rows["ocp"]
     assert (tmp_path / "p.png").stat().st_size > 0
-    result = run_cli("preview", "--controller", "pid")
-    assert result.returncode == 2 and "--controller = 'pid': must be one of" in result.stderr
+    one_line_error(capsys, ["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'")

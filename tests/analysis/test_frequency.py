@@ -7,12 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from wheelhop.analysis.frequency import frequency_response, wavelength_response
+from wheelhop.analysis.studies.frequency import frequency_response, peaks, wavelength_response
+from wheelhop.model import Parameters, Scenario, simulate, static_state
 from wheelhop.model.linearise import linearise
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.roads import Sine
-from wheelhop.model.simulate import simulate
-from wheelhop.model.statics import static_state
+from wheelhop.model.physics.roads import Sine
 
 AMPLITUDE = 1e-3  # [m]: small enough for the linear regime
 
@@ -21,9 +19,9 @@ AMPLITUDE = 1e-3  # [m]: small enough for the linear regime
 def test_response_equals_simulated_steady_state(paper: Parameters, f_hz: float) -> None:
     """Bonded simulation over a sine road; least-squares fit of the steady-state sinusoid; the
     complex amplitude per metre of road equals H(j 2 pi f) within 0.5 %."""
-    params = paper.with_values(tmax=16.0)
-    V = params.run.V
-    result = simulate(params, road=Sine(AMPLITUDE, V / f_hz, 0.0), contact="bonded")
+    params = paper
+    V = Scenario().V
+    result = simulate(params, Scenario(tmax=16.0, road=Sine(AMPLITUDE, V / f_hz, 0.0)), contact="bonded")
     st = static_state(params)
     H = frequency_response(linearise(params), np.array([f_hz]))
     signals = {
@@ -58,3 +56,11 @@ def test_low_frequency_limits(paper: Parameters) -> None:
     w = 2 * math.pi * 0.01
     assert H["body_acc"][0] == pytest.approx(w**2, rel=1e-3)
     assert abs(H["travel"][0]) < 1e-3 and abs(H["tyre_deflection"][0]) < 1e-3
+
+
+def test_peaks_are_interior_maxima() -> None:
+    f = np.linspace(1.0, 10.0, 91)
+    resonance = 1.0 / np.abs(4.0**2 - f**2 + 0.5j * f)  # one peak near 4 Hz
+    found = peaks(f, resonance)
+    assert len(found) == 1 and found[0][0] == pytest.approx(4.0, abs=0.1)
+    assert peaks(f, f) == [] and peaks(f, 1.0 / f) == []  # monotone: the maximum is at an end

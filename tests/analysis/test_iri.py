@@ -8,11 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from wheelhop.analysis.iri import golden_car_matrices, iri, smooth
+from wheelhop.analysis.studies.iri import GoldenCar, golden_car_matrices, iri, smooth
+from wheelhop.model import Bonded, Parameters, Scenario, Structure, simulate
 from wheelhop.model.errors import ParameterError, ProfileError
-from wheelhop.model.parameters import GoldenCar, Parameters
-from wheelhop.model.roads import TabularProfile
-from wheelhop.model.simulate import simulate
+from wheelhop.model.physics.roads import TabularProfile
 
 
 def test_constant_slope_gives_zero() -> None:
@@ -43,7 +42,7 @@ def test_sine_in_closed_form(wavelength: float) -> None:
     k = 2 * math.pi / wavelength
     result = iri(x, A * np.sin(k * x))
     sinc = math.sin(k * dx / 2) / (k * dx / 2)
-    expected = 1e3 * (2 / math.pi) * abs(relative_response(car, k * car.speed)) * A * k * sinc**2
+    expected = 1e3 * (2 / math.pi) * abs(relative_response(car, k * car.iri_speed)) * A * k * sinc**2
     assert result.iri == pytest.approx(expected, rel=4e-3)
 
 
@@ -61,11 +60,9 @@ def test_against_wheelhop_simulator() -> None:
     reference = iri(x, z).iri
     p = smooth(z, dx, car.base)
     m1 = 250.0
-    params = Parameters().with_values(
-        m1=m1, k1=car.ks * m1, c1=car.cs * m1, m2=car.mu * m1, k2=car.kt * m1, c2=0.0,
-        N=0, V=car.speed, tmax=(p.size - 1) * dx / car.speed, dt=2e-4,
-    )  # fmt: skip
-    result = simulate(params, road=TabularProfile(x[: p.size], p), contact="bonded")
+    params = Parameters().with_values(m1=m1, k1=car.ks * m1, c1=car.cs * m1, m2=car.mu * m1, k2=car.kt * m1, c2=0.0)
+    scenario = Scenario(V=car.iri_speed, tmax=(p.size - 1) * dx / car.iri_speed, dt=2e-4, road=TabularProfile(x[: p.size], p))
+    result = simulate(params, scenario, structure=Structure(N=0), contact=Bonded())
     rel = np.abs(result.qd[:, 0] - result.qd[:, 1])
     simulated = 1e3 * np.trapezoid(rel, result.t) / ((p.size - 1) * dx)
     assert simulated == pytest.approx(reference, rel=5e-3)
@@ -102,5 +99,5 @@ def test_bad_profiles(x: np.ndarray, z, message: str) -> None:
 
 def test_bad_segment() -> None:
     x = np.arange(0.0, 50.0, 0.25)
-    with pytest.raises(ParameterError, match="--segment = -5.0: must be a length > 0"):
+    with pytest.raises(ParameterError, match="^segment = -5.0: must be a length > 0"):
         iri(x, np.zeros_like(x), segment=-5.0)

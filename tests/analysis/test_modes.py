@@ -6,9 +6,9 @@ import math
 
 import pytest
 
-from wheelhop.analysis.modes import modes
+from wheelhop.analysis.studies.modes import modes
+from wheelhop.model import ContactState, Parameters, Structure
 from wheelhop.model.linearise import linearise
-from wheelhop.model.parameters import Parameters
 
 
 def test_paper_wheel_hop_is_overdamped(paper: Parameters) -> None:
@@ -31,8 +31,8 @@ def test_paper_wheel_hop_is_overdamped(paper: Parameters) -> None:
 def test_rigid_road_pair_zeta_from_closed_form(paper: Parameters) -> None:
     """With a small tyre damping the wheel hop is a complex pair: f and zeta follow from its
     eigenvalue, and it sits near sqrt((k1 + k2) / m2) / 2 pi."""
-    params = paper.with_values(N=0, c2=300.0)
-    found = modes(linearise(params), params)
+    params = paper.with_values(c2=300.0)
+    found = modes(linearise(params, Structure(N=0)), params)
     hop = next(m for m in found if m.label == "wheel hop")
     v = params.vehicle
     assert not hop.real
@@ -42,7 +42,7 @@ def test_rigid_road_pair_zeta_from_closed_form(paper: Parameters) -> None:
 
 
 def test_flight_has_rigid_body_motion(paper: Parameters) -> None:
-    found = modes(linearise(paper.with_values(N=2), contact=False), paper.with_values(N=2))
+    found = modes(linearise(paper, Structure(N=2), ContactState.FLIGHT), paper)
     rigid = [m for m in found if m.label == "rigid-body motion"]
     assert len(rigid) == 2 and all(m.zeta is None and m.time_constant_s is None for m in rigid)
     beam = [m for m in found if m.label.startswith("beam mode")]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from wheelhop.analysis.table1 import NO_TOLERANCE, PAPER_TABLE1, format_table, table1
+from wheelhop.analysis.studies.table1 import NO_TOLERANCE, PAPER_TABLE1, format_table, table1
 
 
 @pytest.fixture(scope="module")
@@ -32,3 +32,11 @@ def test_rows_carry_both_contact_laws_and_the_papers_values(rows) -> None:
     text = format_table(rows)
     assert "within 1% (acceleration) and 3% (force) of the paper at every speed: yes" in text
     assert "cannot be reproduced" in text
+
+
+def test_table1_unchanged_since_the_redesign(rows) -> None:
+    """Every figure of Table 1 as the code before the redesign computed it (to solver tolerance)."""
+    from regression_values import BEFORE, same, summary
+
+    now = [{"speed_kmh": r.paper.speed_kmh, "no": summary(r.no), "yes": summary(r.yes), "paper_rule": summary(r.yes_paper_rule)} for r in rows]
+    same(now, BEFORE["table1"])

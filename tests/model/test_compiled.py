@@ -8,26 +8,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from wheelhop.model.hybrid import SolverOptions
-from wheelhop.model.parameters import Parameters, from_kmh
-from wheelhop.model.simulate import simulate
+from wheelhop.model import IDAS, Cache, CompiledRK4, Parameters, Scenario, Structure, from_kmh, simulate
 
 pytestmark = pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None, reason="no C compiler")
 SCALE = 1e3  # global error allowed, in units of IDAS's rtol
 
 
-@pytest.fixture()
-def cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("WHEELHOP_CACHE", str(tmp_path / "cache"))
-    return tmp_path / "cache"
-
-
-@pytest.mark.parametrize("kmh,contact,N", [(15, "unilateral", 5), (25, "paper", 5), (20, "bonded", 0)])
-def test_compiled_equals_plain(paper: Parameters, cache: Path, kmh: float, contact: str, N: int) -> None:
-    params = paper.with_values(V=from_kmh(kmh), N=N)
-    plain = simulate(params, contact=contact)
-    fast = simulate(params, contact=contact, options=SolverOptions(compiled=True))
-    rtol = SolverOptions().rtol
+@pytest.mark.parametrize("kmh,contact,N", [(15, "unilateral", 5), (25, "paper", 1), (20, "bonded", 0)])
+def test_compiled_equals_plain(paper: Parameters, kmh: float, contact: str, N: int) -> None:
+    scenario, structure = Scenario(V=from_kmh(kmh)), Structure(N=N)
+    plain = simulate(paper, scenario, structure=structure, contact=contact)
+    fast = simulate(paper, scenario, structure=structure, contact=contact, solver=CompiledRK4())
+    rtol = IDAS().rtol
+    assert fast.method == "compiled-rk4" and plain.method == "idas"
     assert fast.acc_rms == pytest.approx(plain.acc_rms, rel=SCALE * rtol)
     assert fast.Q_rms == pytest.approx(plain.Q_rms, rel=SCALE * rtol)
     assert fast.t_lc == pytest.approx(plain.t_lc, abs=1e-6 * max(1, len(plain.switches)))  # 1 us per switch
@@ -37,25 +30,42 @@ def test_compiled_equals_plain(paper: Parameters, cache: Path, kmh: float, conta
     np.testing.assert_allclose(fast.q[:, :2], plain.q[:, :2], atol=1e-6)  # displacements [m]
 
 
-def test_libraries_are_cached_by_model(paper: Parameters, cache: Path) -> None:
-    simulate(paper.with_values(N=1), options=SolverOptions(compiled=True))
-    libraries = sorted(cache.glob("*.so"))
+def test_libraries_are_cached_by_model(paper: Parameters, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("WHEELHOP_CACHE", str(tmp_path / "cache"))
+    folder = tmp_path / "cache"
+    structure = Structure(N=1)
+    simulate(paper, structure=structure, solver=CompiledRK4(), cache=Cache())
+    libraries = sorted(folder.glob("*.so"))
     assert len(libraries) == 1
     stamp = libraries[0].stat().st_mtime_ns
-    # Another speed and bump height: the same model, so the same library (from the in-process cache
-    # or from disk), never compiled again.
-    from wheelhop.model import hybrid
-
-    hybrid._CACHE.clear()
-    simulate(paper.with_values(N=1, V=from_kmh(25), hE=0.1), options=SolverOptions(compiled=True))
-    assert sorted(cache.glob("*.so")) == libraries and libraries[0].stat().st_mtime_ns == stamp
+    # Another speed and bump height, in a fresh in-process cache: the same model, so the same
+    # library from disk, never compiled again.
+    simulate(paper, Scenario(V=from_kmh(25)).with_values(hE=0.1), structure=structure, solver=CompiledRK4(), cache=Cache())
+    assert sorted(folder.glob("*.so")) == libraries and libraries[0].stat().st_mtime_ns == stamp
     # Another structure: another library.
-    simulate(paper.with_values(N=2), options=SolverOptions(compiled=True))
-    assert len(list(cache.glob("*.so"))) == 2
+    simulate(paper, structure=Structure(N=2), solver=CompiledRK4(), cache=Cache())
+    assert len(list(folder.glob("*.so"))) == 2
 
 
-def test_compiled_rejects_casadi_events() -> None:
+def test_substeps_follow_the_fastest_eigenvalue(paper: Parameters) -> None:
+    """h |lambda|_max <= 0.25 with a power of two: 2 steps per ms for the paper's case."""
+    from wheelhop.model.linearise import linearise, mechanical_part
+    from wheelhop.model.solvers.problem import problem_for
+    from wheelhop.model.solvers.rk4 import substeps_for
+
+    for N in (0, 5):
+        structure = Structure(N=N)
+        fastest = float(np.max(np.abs(np.linalg.eigvals(mechanical_part(linearise(paper, structure))))))
+        driven = problem_for(structure).driven(Scenario().profile)
+        k = substeps_for(driven, paper, 1e-3)
+        assert k & (k - 1) == 0 and 1e-3 / k * fastest <= 0.25 < 2e-3 / k * fastest or k == 1
+    assert substeps_for(problem_for(Structure()).driven(Scenario().profile), paper, 1e-3) == 2
+
+
+def test_compiled_rejects_bad_settings() -> None:
     from wheelhop.model.errors import ParameterError
 
-    with pytest.raises(ParameterError, match="the compiled path locates switches itself"):
-        SolverOptions(compiled=True, events="casadi")
+    with pytest.raises(ParameterError, match="substeps = 0: must be an integer >= 1"):
+        CompiledRK4(substeps=0)
+    with pytest.raises(ParameterError, match="chunk = 0: must be an integer >= 1"):
+        CompiledRK4(chunk=0)

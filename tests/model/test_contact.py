@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from wheelhop.model.contact import LAWS, load_ratio, patch_length, patch_length_squared, pressure_law
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.parameters import PRESSURE_LAWS
+from wheelhop.model.physics.pressure import LAWS, load_ratio, patch_length, patch_length_squared, pressure_law
+
+PRESSURE_LAWS = tuple(LAWS)
 
 L_BEAM = 20.0
 # Patch lengths from a near point load to patches so long (against L / (2k - 1)) that beta_k passes
@@ -38,8 +39,10 @@ def quad_I0(law: str, d: float) -> float:
     return value
 
 
-def test_law_table_follows_parameter_choices() -> None:
-    assert tuple(LAWS) == PRESSURE_LAWS
+def test_law_table_follows_the_structure_choices() -> None:
+    from wheelhop.model.physics.equations import Structure
+
+    assert Structure.__dataclass_fields__["pressure_law"].metadata["choices"] == PRESSURE_LAWS
 
 
 @pytest.mark.parametrize("law", PRESSURE_LAWS)
@@ -94,7 +97,7 @@ def test_load_coefficients_smooth_through_zero_deflection(law: str) -> None:
 
 
 def test_unknown_law_is_rejected() -> None:
-    with pytest.raises(ParameterError, match="law = 'triangle': must be one of uniform, parabola, cosine, cosine2"):
+    with pytest.raises(ParameterError, match="pressure_law = 'triangle': must be one of uniform, parabola, cosine, cosine2"):
         pressure_law("triangle")
 
 

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from wheelhop.model.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, beam_deflection
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.parameters import Parameters
+from wheelhop.model.physics.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, beam_deflection
+from wheelhop.model.physics.parameters import Parameters
 
 
 def mu_by_quadrature(params: Parameters, dz: float, s: float, N: int, width: float) -> np.ndarray:
@@ -68,8 +68,8 @@ RATES = np.array([0.31, -0.52, 0.011, -0.004, 0.0021])
 @pytest.mark.parametrize("s", [0.0, 1.0])
 @pytest.mark.parametrize("load_width", ["paper", "consistent"])
 def test_matrices_match_hand_written_eqs_31_to_34(paper: Parameters, s: float, load_width: str) -> None:
-    params = paper.with_values(N=3, load_width=load_width)
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=3, load_width=load_width))
     p = model.parameter_vector(params)
     rC, rCd = -0.012, 0.8
     width = params.vehicle.bL if load_width == "paper" else params.road.b
@@ -85,8 +85,8 @@ def test_matrices_match_hand_written_eqs_31_to_34(paper: Parameters, s: float, l
 @pytest.mark.parametrize("s", [0.0, 1.0])
 def test_rhs_equals_matrix_form(paper: Parameters, N: int, s: float) -> None:
     """The structured right-hand side equals M^-1 (F + B_u u - C qd - K q)."""
-    params = paper.with_values(N=N, law="parabola")
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=N, pressure_law="parabola"))
     p = model.parameter_vector(params)
     rng = np.random.default_rng(N)
     q = np.concatenate([[0.08, 0.027], 1e-4 * rng.standard_normal(N)])
@@ -106,8 +106,8 @@ def test_rhs_equals_matrix_form(paper: Parameters, N: int, s: float) -> None:
 def test_beam_modes_in_flight_follow_damped_oscillator(paper: Parameters) -> None:
     """With s = 0 each beam mode obeys rho h T'' + cS T' + H_k T = 4 rho g h / ((2k-1) pi): the
     right-hand side evaluated on the closed-form solution equals its time derivative."""
-    params = paper.with_values(N=2)
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=2))
     p = model.parameter_vector(params)
     r, g = params.road, params.g
     I = r.b * r.h**3 / 12
@@ -132,22 +132,23 @@ def test_beam_modes_in_flight_follow_damped_oscillator(paper: Parameters) -> Non
 
 def test_tyre_force_and_deflection_expressions(paper: Parameters) -> None:
     """Eq. (9) and Eq. (3): dz = u2 - w_C - r_C and Q = s (k2 dz + c2 dz')."""
-    params = paper.with_values(N=3)
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=3))
     p = model.parameter_vector(params)
     rC, rCd = -0.02, 0.3
-    out = model.outputs(np.concatenate([STATE, RATES]), 1.0, rC, rCd, 0.0, p)
+    out = dict(zip(model.signals, model.outputs(np.concatenate([STATE, RATES]), 1.0, rC, rCd, 0.0, p)))
     wC = STATE[2] - STATE[3] + STATE[4]
     wCd = RATES[2] - RATES[3] + RATES[4]
     dz, dzd = STATE[1] - wC - rC, RATES[1] - wCd - rCd
     v = params.vehicle
-    assert float(out[2]) == pytest.approx(dz, rel=1e-15)
-    assert float(out[3]) == pytest.approx(dzd, rel=1e-15)
-    assert float(out[1]) == pytest.approx(v.k2 * dz + v.c2 * dzd, rel=1e-14)
-    assert float(out[4]) == pytest.approx(wC, rel=1e-15)
-    flight = model.outputs(np.concatenate([STATE, RATES]), 0.0, rC, rCd, 0.0, p)
-    assert float(flight[1]) == 0.0
-    assert float(flight[7]) == pytest.approx(v.k2 * dz + v.c2 * dzd, rel=1e-14)
+    assert float(out["dz"]) == pytest.approx(dz, rel=1e-15)
+    assert float(out["dzd"]) == pytest.approx(dzd, rel=1e-15)
+    assert float(out["Q"]) == pytest.approx(v.k2 * dz + v.c2 * dzd, rel=1e-14)
+    assert float(out["wC"]) == pytest.approx(wC, rel=1e-15)
+    assert float(out["travel"]) == pytest.approx(STATE[0] - STATE[1], rel=1e-15)
+    flight = dict(zip(model.signals, model.outputs(np.concatenate([STATE, RATES]), 0.0, rC, rCd, 0.0, p)))
+    assert float(flight["Q"]) == 0.0
+    assert float(flight["Q_if_contact"]) == pytest.approx(v.k2 * dz + v.c2 * dzd, rel=1e-14)
 
 
 def test_beam_deflection_eq18() -> None:
@@ -160,7 +161,7 @@ def test_beam_deflection_eq18() -> None:
 
 
 def test_parameter_vector_order(paper: Parameters) -> None:
-    model = QuarterCarModel(Structure.of(paper))
+    model = QuarterCarModel(Structure())
     vec = model.parameter_vector(paper)
     assert [paper.get(n) for n in MODEL_PARAMETERS] == list(vec)
     assert [str(model.p[i]) for i in range(len(MODEL_PARAMETERS))] == list(MODEL_PARAMETERS)
@@ -169,5 +170,7 @@ def test_parameter_vector_order(paper: Parameters) -> None:
 def test_bad_structure_is_rejected() -> None:
     with pytest.raises(ParameterError, match="N = -1: must be an integer >= 0"):
         Structure(N=-1)
+    with pytest.raises(ParameterError, match="pressure_law = 'flat'"):
+        Structure(pressure_law="flat")
     with pytest.raises(ParameterError, match="load_width = 'wide': must be one of paper, consistent"):
         Structure(load_width="wide")

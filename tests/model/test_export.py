@@ -12,18 +12,18 @@ import numpy as np
 import pytest
 import scipy.io
 
-from wheelhop.model.equations import QuarterCarModel, Structure
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.export import C_BASENAME, export_model, model_functions, static_matrices
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.statics import static_state
+from wheelhop.model.physics.equations import QuarterCarModel, Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.statics import static_state
 
 
 def sample_inputs(fn: ca.Function, seed: int = 0) -> list[np.ndarray]:
     """Random inputs of the right shapes, with a tyre deflection where the patch is open."""
     rng = np.random.default_rng(seed)
-    params = Parameters().with_values(N=3)
-    p = QuarterCarModel(Structure.of(params)).parameter_vector(params)
+    params = Parameters()
+    p = QuarterCarModel(Structure(N=3)).parameter_vector(params)
     values = []
     for i in range(fn.n_in()):
         name, shape = fn.name_in(i), fn.size_in(i)
@@ -45,7 +45,7 @@ def model() -> QuarterCarModel:
 
 
 def test_casadi_files_load_back(model: QuarterCarModel, tmp_path: Path) -> None:
-    paths = export_model(Parameters().with_values(N=3), "casadi", tmp_path)
+    paths = export_model(Parameters(), "casadi", tmp_path, Structure(N=3))
     assert {p.name for p in paths} == {f"{n}.casadi" for n in model_functions(model)}
     for name, fn in model_functions(model).items():
         loaded = ca.Function.load(str(tmp_path / f"{name}.casadi"))
@@ -56,7 +56,7 @@ def test_casadi_files_load_back(model: QuarterCarModel, tmp_path: Path) -> None:
 
 @pytest.mark.skipif(shutil.which("gcc") is None, reason="gcc is not installed")
 def test_generated_c_compiles_and_matches(model: QuarterCarModel, tmp_path: Path) -> None:
-    paths = export_model(Parameters().with_values(N=3), "c", tmp_path)
+    paths = export_model(Parameters(), "c", tmp_path, Structure(N=3))
     assert {p.name for p in paths} == {f"{C_BASENAME}.c", f"{C_BASENAME}.h"}
     lib = tmp_path / "libwheelhop_model.so"
     subprocess.run(["gcc", "-O2", "-shared", "-fPIC", "-o", str(lib), str(tmp_path / f"{C_BASENAME}.c"), "-lm"], check=True)
@@ -72,13 +72,12 @@ def test_generated_c_compiles_and_matches(model: QuarterCarModel, tmp_path: Path
 
 
 def test_numeric_formats_load_back(tmp_path: Path) -> None:
-    params = Parameters().with_values(N=4)
-    ref = static_matrices(params)
-    st = static_state(params)
+    params, structure = Parameters(), Structure(N=4)
+    ref = static_matrices(params, structure)
+    st = static_state(params, structure)
     np.testing.assert_allclose(ref["K"] @ st.q0, ref["F"], rtol=1e-12, atol=1e-8)
-    export_model(params, "npz", tmp_path)
-    export_model(params, "mat", tmp_path)
-    export_model(params, "json", tmp_path)
+    for fmt in ("npz", "mat", "json"):
+        export_model(params, fmt, tmp_path, structure)
     with np.load(tmp_path / "static_matrices.npz") as npz:
         for key, value in ref.items():
             np.testing.assert_array_equal(npz[key], value)
@@ -89,11 +88,11 @@ def test_numeric_formats_load_back(tmp_path: Path) -> None:
     data = json.loads((tmp_path / "static_matrices.json").read_text())
     for key, value in ref.items():
         np.testing.assert_array_equal(np.array(data[key]), value)
-    assert data["parameters"]["N"] == 4
+    assert data["structure"]["N"] == 4 and data["parameters"]["m1"] == 1500.0
 
 
 def test_text_rendering_shows_paper_notation(tmp_path: Path) -> None:
-    (path,) = export_model(Parameters().with_values(N=2), "txt", tmp_path)
+    (path,) = export_model(Parameters(), "txt", tmp_path, Structure(N=2))
     text = path.read_text()
     assert "K[u2, u2] = (k1+(s*k2))" in text
     assert "C[u1, u2] = (-c1)" in text  # the corrected first row of Eq. (33)
@@ -102,7 +101,7 @@ def test_text_rendering_shows_paper_notation(tmp_path: Path) -> None:
 
 
 def test_export_rejects_bad_format(tmp_path: Path) -> None:
-    with pytest.raises(ParameterError, match="--format = 'xls': must be one of casadi, c, npz, mat, json, txt"):
+    with pytest.raises(ParameterError, match="format = 'xls': must be one of casadi, c, npz, mat, json, txt"):
         export_model(Parameters(), "xls", tmp_path)
     afile = tmp_path / "file"
     afile.write_text("x")

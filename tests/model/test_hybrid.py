@@ -5,30 +5,29 @@ Tolerances are scaled by the solver's (scipy's practice): IDAS runs at rtol = 1e
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import scipy.linalg
+from reference_solve_ivp import simulate_baseline
 
+from wheelhop.model import IDAS, PaperRK4, Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.model.errors import ChatteringError, ParameterError, ProfileError, SolverError
-from wheelhop.model.events import EventKind
-from wheelhop.model.hybrid import SolverOptions
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.roads import Sine, TabularProfile
-from wheelhop.model.simulate import simulate
+from wheelhop.model.physics.roads import Sine, TabularProfile
+from wheelhop.model.solvers.events import EventKind
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
-from baseline_solve_ivp import simulate_baseline  # noqa: E402
-
-OPTIONS = SolverOptions()
+OPTIONS = IDAS()
 SCALE = 1e3  # global error allowed, in units of the local tolerances
 
 
 @pytest.fixture(scope="module")
 def unilateral(paper: Parameters):
     return simulate(paper, contact="unilateral")
+
+
+def at(kmh: float, **values: float) -> Scenario:
+    return Scenario(V=from_kmh(kmh)).with_values(**values)
 
 
 def test_flight_follows_the_free_two_mass_system(paper: Parameters, unilateral) -> None:
@@ -58,8 +57,7 @@ def test_switch_conditions_hold(paper: Parameters, contact: str, kmh: int) -> No
     """At each lift-off Q = 0; at each unilateral touch-down the wheel touches and presses
     (min(k2 dz, Q) = 0); at each paper touch-down Q = 0 - unless the switch is forced by a jump of
     the road rate at a kink, where the guard changes sign across the jump."""
-    params = paper.with_values(V=kmh / 3.6)
-    result = simulate(params, contact=contact)
+    result = simulate(paper, at(kmh), contact=contact)
     v = paper.vehicle
     kinks = [e.t for e in result.events if e.kind is EventKind.DISCONTINUITY]
     assert result.switches
@@ -68,10 +66,10 @@ def test_switch_conditions_hold(paper: Parameters, contact: str, kmh: int) -> No
         k = int(np.nonzero(result.t == e.t)[0][0])  # left limit: the mode that ends
         assert result.s[k] != result.s[k + 1] and result.t[k + 1] == e.t
         ends_contact = result.s[k] > 0.5
-        Qraw = result.tyre_force_if_contact[k]
+        Qraw = result.Q_if_contact[k]
         if min(abs(e.t - t) for t in kinks) < 1e-8:
             j = int(np.nonzero(np.isclose(result.t, e.t, atol=1e-8))[0][0])  # left limit at the kink
-            before = result.tyre_force_if_contact[j]
+            before = result.Q_if_contact[j]
             assert (before > 0.0) == ends_contact  # the guard was positive before the jump
             continue
         if ends_contact or contact == "paper":
@@ -85,25 +83,24 @@ def test_switch_conditions_hold(paper: Parameters, contact: str, kmh: int) -> No
 @pytest.mark.parametrize("contact", ["bonded", "unilateral"])
 def test_energy_balance(paper: Parameters, contact: str, load_width: str) -> None:
     """E(t) - E(0) + dissipated - road work - patch work - switch jumps = 0 (see model.energy)."""
-    result = simulate(paper.with_values(load_width=load_width, V=20 / 3.6), contact=contact)
+    result = simulate(paper, at(20), structure=Structure(load_width=load_width), contact=contact)
     E = result.energy
     jumps = np.zeros_like(E)
     for e in result.switches:
         k = int(np.nonzero(result.t == e.t)[0][0])
         jumps[k + 1 :] += E[k + 1] - E[k]
-    work = (
-        result.cumulative[:, 4] + result.cumulative[:, 5] + result.cumulative[:, 6] - result.cumulative[:, 3]
-    )  # road + actuator + patch - dissipated
+    c = result.cumulative_of
+    work = c("road_work") + c("actuator_work") + c("patch_work") - c("dissipated")
     residual = E - E[0] - jumps - work
-    scale = np.abs(result.cumulative[:, 3]).max()
+    scale = np.abs(c("dissipated")).max()
     assert np.abs(residual).max() < SCALE * OPTIONS.rtol * scale + 1e-6
     if load_width == "consistent":
         # The patch-mismatch work is small against the road's: the patch is short.
-        assert abs(result.cumulative[-1, 6]) < 1e-3 * np.abs(result.cumulative[:, 4]).max()
+        assert abs(c("patch_work")[-1]) < 1e-3 * np.abs(c("road_work")).max()
 
 
 def test_event_methods_agree(paper: Parameters) -> None:
-    runs = {m: simulate(paper, options=SolverOptions(events=m)) for m in ("auto", "casadi", "chunked")}
+    runs = {m: simulate(paper, solver=IDAS(events=m)) for m in ("auto", "casadi", "chunked")}
     ref = runs["chunked"]
     for name, r in runs.items():
         assert [e.name for e in r.switches] == [e.name for e in ref.switches], name
@@ -115,11 +112,10 @@ def test_event_methods_agree(paper: Parameters) -> None:
 def test_auto_falls_back_where_casadi_events_fail(paper: Parameters) -> None:
     """At 30 km/h CasADi's events fail (IDAS 'tout too far back'); auto completes and agrees with
     the chunked root finding."""
-    params = paper.with_values(V=30 / 3.6)
     with pytest.raises(SolverError, match=r"at t = \d+\.\d+ s, mode (contact|flight)"):
-        simulate(params, options=SolverOptions(events="casadi"), contact="paper")
-    auto = simulate(params, contact="paper")
-    chunked = simulate(params, contact="paper", options=SolverOptions(events="chunked"))
+        simulate(paper, at(30), solver=IDAS(events="casadi"), contact="paper")
+    auto = simulate(paper, at(30), contact="paper")
+    chunked = simulate(paper, at(30), contact="paper", solver=IDAS(events="chunked"))
     assert auto.stats["fallback_chunks"] >= 1
     np.testing.assert_allclose([e.t for e in auto.switches], [e.t for e in chunked.switches], atol=1e-6)
 
@@ -127,10 +123,9 @@ def test_auto_falls_back_where_casadi_events_fail(paper: Parameters) -> None:
 @pytest.mark.parametrize("N", [0, 5])
 @pytest.mark.parametrize("contact", ["bonded", "unilateral", "paper"])
 def test_idas_agrees_with_solve_ivp(paper: Parameters, N: int, contact: str) -> None:
-    """An independent numpy + scipy solve_ivp implementation (bench/baseline_solve_ivp.py)."""
-    params = paper.with_values(N=N)
-    ref = simulate_baseline(params, contact)
-    r = simulate(params, contact=contact)
+    """An independent numpy + scipy solve_ivp implementation (tests/reference_solve_ivp.py)."""
+    ref = simulate_baseline(paper, Scenario(), N, contact)
+    r = simulate(paper, structure=Structure(N=N), contact=contact)
     assert [e.name for e in r.switches] == [k for _, k in ref.switches]
     np.testing.assert_allclose([e.t for e in r.switches], [t for t, _ in ref.switches], atol=1e-6)
     assert r.acc_rms == pytest.approx(ref.acc_rms, rel=SCALE * OPTIONS.rtol)
@@ -146,11 +141,11 @@ def observed_order(dts: list[float], errors: list[float]) -> float:
 def test_paper_rk4_converges_to_idas(paper: Parameters, contact: str) -> None:
     """The paper's fixed-step procedure converges to the IDAS solution as dt -> 0. Holding the patch
     and the mode over a step makes it first order; the test measures the order."""
-    ref = simulate(paper, contact=contact, options=SolverOptions(rtol=1e-10, atol=1e-12))
+    ref = simulate(paper, contact=contact, solver=IDAS(rtol=1e-10, atol=1e-12))
     dts = [1e-3, 5e-4, 2.5e-4]
     errors = []
     for dt in dts:
-        r = simulate(paper.with_values(dt=dt), contact=contact, method="paper-rk4")
+        r = simulate(paper, contact=contact, solver=PaperRK4(dt))
         errors.append(abs(r.acc_rms - ref.acc_rms) + abs(r.Q_rms - ref.Q_rms) / 1e4)
         if contact != "bonded":
             assert [e.name for e in r.switches] == [e.name for e in ref.switches]
@@ -160,9 +155,8 @@ def test_paper_rk4_converges_to_idas(paper: Parameters, contact: str) -> None:
 
 
 def test_paper_rk4_agrees_with_solve_ivp_on_rigid_road(paper: Parameters) -> None:
-    params = paper.with_values(N=0, dt=1e-4)
-    ref = simulate_baseline(params, "paper")
-    r = simulate(params, contact="paper", method="paper-rk4")
+    ref = simulate_baseline(paper, Scenario(), 0, "paper")
+    r = simulate(paper, structure=Structure(N=0), contact="paper", solver=PaperRK4(1e-4))
     assert r.acc_rms == pytest.approx(ref.acc_rms, rel=2e-3)
     np.testing.assert_allclose([e.t for e in r.switches], [t for t, _ in ref.switches], atol=2e-4)
 
@@ -170,12 +164,12 @@ def test_paper_rk4_agrees_with_solve_ivp_on_rigid_road(paper: Parameters) -> Non
 def test_paper_rk4_diverges_at_10_ms(paper: Parameters) -> None:
     """The notes: the fixed-step procedure blows up at dt = 10 ms with N = 5."""
     with pytest.raises(SolverError, match=r"diverged with dt = 0.01 s.*\(at t = [\d.]+ s, mode (contact|flight)\)"):
-        simulate(paper.with_values(dt=0.01), method="paper-rk4")
+        simulate(paper, solver=PaperRK4(0.01))
 
 
 def test_rms_does_not_depend_on_the_output_grid(paper: Parameters) -> None:
     fine = simulate(paper)
-    coarse = simulate(paper.with_values(dt=2e-3))
+    coarse = simulate(paper, Scenario(dt=2e-3))
     assert coarse.acc_rms == pytest.approx(fine.acc_rms, rel=SCALE * OPTIONS.rtol)
     assert coarse.t_lc == pytest.approx(fine.t_lc, abs=1e-6)
     # whereas sampling the output grid does depend on it
@@ -185,15 +179,16 @@ def test_rms_does_not_depend_on_the_output_grid(paper: Parameters) -> None:
 
 def test_result_contents(paper: Parameters, unilateral, tmp_path: Path) -> None:
     r = unilateral
-    n = paper.run.N + 2
+    scenario = Scenario()
+    n = Structure().N + 2
     assert r.x.shape == (r.t.size, 2 * n) and r.qdd.shape == (r.t.size, n)
-    assert np.all(np.diff(r.t) >= 0) and r.t[0] == 0.0 and r.t[-1] == pytest.approx(paper.run.tmax)
+    assert np.all(np.diff(r.t) >= 0) and r.t[0] == 0.0 and r.t[-1] == pytest.approx(scenario.tmax)
     kinks = [e.t for e in r.events if e.kind is EventKind.DISCONTINUITY]
-    t0 = paper.bump.t0
-    assert kinks == pytest.approx([t0, t0 + paper.bump.LE / paper.run.V])
+    t0 = scenario.bump.t0
+    assert kinks == pytest.approx([t0, t0 + scenario.bump.LE / scenario.V])
     # Q jumps by c2 * (jump of dr_C/dt) at bump entry: both limits are in the output.
     k = int(np.nonzero(r.t == kinks[0])[0][0])
-    assert r.Q[k + 1] - r.Q[k] == pytest.approx(paper.vehicle.c2 * 4 * 0.15 / 0.8 * paper.run.V, rel=1e-9)
+    assert r.Q[k + 1] - r.Q[k] == pytest.approx(paper.vehicle.c2 * 4 * 0.15 / 0.8 * scenario.V, rel=1e-9)
     np.testing.assert_allclose(r.body_acc, r.qdd[:, 0], atol=1e-12)
     assert r.Q[r.s == 0.0].max() == 0.0 and r.lift_offs >= 1
     x, w = r.beam_field(np.array([paper.road.L / 2]))
@@ -224,29 +219,35 @@ def test_integrals_over_windows(unilateral) -> None:
 
 def test_chattering_is_an_error(paper: Parameters) -> None:
     with pytest.raises(ChatteringError, match=r"more than max_events = 1 switches \(at t = 0.88\d+ s, mode contact\)"):
-        simulate(paper, options=SolverOptions(max_events=1))
+        simulate(paper, solver=IDAS(max_events=1))
     with pytest.raises(ChatteringError, match="Zeno"):
-        simulate(paper, options=SolverOptions(chatter_events=1, chatter_window=1.0))
+        simulate(paper, solver=IDAS(chatter_events=1, chatter_window=1.0))
 
 
 def test_solver_failure_names_time_and_mode(paper: Parameters) -> None:
-    with pytest.raises(SolverError, match=r"IDAS failed: .* \(at t = [\d.]+ s, mode contact\)"):
-        simulate(paper, contact="bonded", options=SolverOptions(max_num_steps=3))
+    with pytest.raises(SolverError, match=r"idas failed: .* \(at t = [\d.]+ s, mode contact\)"):
+        simulate(paper, contact="bonded", solver=IDAS(max_num_steps=3))
 
 
 def test_bad_inputs(paper: Parameters) -> None:
-    with pytest.raises(ParameterError, match="contact = 'sticky': must be one of unilateral, paper, bonded"):
+    with pytest.raises(ParameterError, match="contact_law = 'sticky': must be one of unilateral, paper, bonded"):
         simulate(paper, contact="sticky")
-    with pytest.raises(ParameterError, match="method = 'euler': must be one of idas, paper-rk4"):
-        simulate(paper, method="euler")
-    with pytest.raises(ParameterError, match=r"^V = -1.0: must be > 0$"):
-        paper.with_values(V=-1.0)
+    with pytest.raises(ParameterError, match="^solver = 'str': must be a Solver$"):
+        simulate(paper, solver="euler")  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="^scenario = 'str': must be a Scenario$"):
+        simulate(paper, "bump")  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="^params = 'int': must be a Parameters$"):
+        simulate(3)  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match="^structure = 'int': must be a Structure$"):
+        simulate(paper, structure=5)  # type: ignore[arg-type]
     with pytest.raises(ProfileError, match="covers 5.000 m but the run needs 20.833 m"):
-        simulate(paper, road=TabularProfile(np.arange(6.0), np.zeros(6)))
+        simulate(paper, Scenario(road=TabularProfile(np.arange(6.0), np.zeros(6))))
     with pytest.raises(ParameterError, match="events = 'fast': must be one of auto, casadi, chunked"):
-        SolverOptions(events="fast")
+        IDAS(events="fast")
+    with pytest.raises(ParameterError, match="actuator = 'Skyhookish': is not supported by paper-rk4"):
+        simulate(paper, solver=PaperRK4(), actuator=type("Skyhookish", (), {})())
 
 
 def test_sine_road_starts_smoothly_from_rest(paper: Parameters) -> None:
-    r = simulate(paper.with_values(tmax=2.0), road=Sine(0.005, 4.0, 1.0), contact="bonded")
+    r = simulate(paper, Scenario(tmax=2.0, road=Sine(0.005, 4.0, 1.0)), contact="bonded")
     assert r.rms("acc", 0.0, 0.2) < 1e-6 and r.rms("acc", 1.0, 2.0) > 0.01

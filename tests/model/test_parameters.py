@@ -1,26 +1,39 @@
-"""Parameter groups: defaults, every validation rule and its message, TOML round trips."""
+"""Parameter groups, the structure and the scenario: defaults, every rule and its message, TOML."""
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.parameters import Parameters
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters, from_kmh, to_kmh
+from wheelhop.model.physics.roads import ParabolicBump, Pothole
+from wheelhop.model.scenario import Bump, Scenario
 
-POSITIVE = ["m1", "k1", "m2", "k2", "r0", "bL", "E", "L", "b", "h", "rho", "kS", "LE", "hE", "tmax", "V", "dt", "g"]
-NONNEGATIVE = ["c1", "c2", "cS", "t0"]
+POSITIVE = ["m1", "k1", "m2", "k2", "r0", "bL", "E", "L", "b", "h", "rho", "g"]
+NONNEGATIVE = ["c1", "c2", "cS", "kS"]
 
 
 def test_defaults_are_section_4(paper: Parameters) -> None:
     expected = dict(m1=1500, k1=246000, c1=1500, m2=500, k2=800000, c2=62000, bL=0.25, r0=0.45, kS=48e6,
-                    cS=30000, E=1.6e9, L=20, b=0.45, h=0.5, LE=0.8, hE=0.15, t0=0.5, tmax=5, N=5, rho=2400, g=9.81)  # fmt: skip
+                    cS=30000, E=1.6e9, L=20, b=0.45, h=0.5, rho=2400, g=9.81)  # fmt: skip
     for name, value in expected.items():
         assert paper.get(name) == value, name
-    assert paper.run.law == "uniform" and paper.run.load_width == "paper"
     assert paper.road.I == pytest.approx(0.45 * 0.5**3 / 12)
+    assert Structure() == Structure(N=5, pressure_law="uniform", load_width="paper")
+    s = Scenario()
+    assert (s.V, s.tmax, s.dt, s.bump) == (pytest.approx(15 / 3.6), 5.0, 1e-3, Bump(0.8, 0.15, 0.5))
+
+
+def test_parameters_hold_physical_values_only(paper: Parameters) -> None:
+    assert set(paper.names()) == set(POSITIVE + NONNEGATIVE)
+    for name in ("N", "V", "tmax", "hE", "law"):
+        with pytest.raises(ParameterError, match=f"^{name}: unknown parameter"):
+            paper.with_values(**{name: 1})
 
 
 @pytest.mark.parametrize("name", POSITIVE)
@@ -48,6 +61,7 @@ def test_non_numbers(paper: Parameters) -> None:
         paper.with_values(k2="stiff")
     with pytest.raises(ParameterError, match=r"^c1 = True: must be a real number$"):
         paper.with_values(c1=True)
+    assert paper.with_values(m1=np.float64(1200.0)).vehicle.m1 == 1200.0
 
 
 def test_static_deflection_must_be_below_radius(paper: Parameters) -> None:
@@ -60,41 +74,59 @@ def test_static_patch_must_fit_on_beam(paper: Parameters) -> None:
         paper.with_values(L=0.25)
 
 
-def test_mode_count(paper: Parameters) -> None:
-    assert paper.with_values(N=0).run.N == 0
-    for bad in (-1, 2.5, True):
-        with pytest.raises(ParameterError, match=r"^N = .*: must be an integer >= 0 \(0 means a rigid road\)$"):
-            paper.with_values(N=bad)
-
-
-def test_law_and_load_width(paper: Parameters) -> None:
-    with pytest.raises(ParameterError, match=r"^law = 'flat': must be one of uniform, parabola, cosine, cosine2$"):
-        paper.with_values(law="flat")
+def test_structure_rules() -> None:
+    assert Structure(N=0).N == 0
+    assert Structure(N=np.int64(3)).N == 3 and isinstance(Structure(N=np.int64(3)).N, int)
+    for bad in (-1, 2.5, True, "3"):
+        with pytest.raises(ParameterError, match=r"^N = .*: must be an integer >= 0$"):
+            Structure(N=bad)
+    with pytest.raises(ParameterError, match=r"^pressure_law = 'flat': must be one of uniform, parabola, cosine, cosine2$"):
+        Structure(pressure_law="flat")
     with pytest.raises(ParameterError, match=r"^load_width = 'b': must be one of paper, consistent$"):
-        paper.with_values(load_width="b")
+        Structure(load_width="b")
 
 
-def test_output_step_within_horizon(paper: Parameters) -> None:
+def test_scenario_rules() -> None:
     with pytest.raises(ParameterError, match=r"^dt = 10.0: must be <= tmax = 5.0$"):
-        paper.with_values(dt=10.0)
+        Scenario(dt=10.0)
+    with pytest.raises(ParameterError, match=r"^V = -1.0: must be > 0$"):
+        Scenario(V=-1.0)
+    with pytest.raises(ParameterError, match=r"^dt = 1e-09: must be >= 1e-05 s"):
+        Scenario(dt=1e-9)
+    with pytest.raises(ParameterError, match=r"^road = 'str': must be a RoadProfile"):
+        Scenario(road="bump")  # type: ignore[arg-type]
+    with pytest.raises(ParameterError, match=r"^hE = 0.0: must be > 0$"):
+        Scenario().with_values(hE=0.0)
 
 
-def test_unknown_name_lists_valid_ones(paper: Parameters) -> None:
-    with pytest.raises(ParameterError, match=r"^mass: unknown parameter; valid names are g, m1, k1, .*law, load_width$"):
-        paper.with_values(mass=1.0)
+def test_the_default_road_is_the_papers_bump_at_t0() -> None:
+    """Whatever the speed, the wheel reaches the bump at t0 (Table 1's convention)."""
+    for kmh in (5.0, 30.0):
+        s = Scenario(V=from_kmh(kmh))
+        assert s.profile == ParabolicBump(0.8, 0.15, from_kmh(kmh) * 0.5)
+        assert s.kink_times() == pytest.approx([0.5, 0.5 + 0.8 / from_kmh(kmh)])
+    pothole = Pothole(0.05, 0.6, 0.05, start=3.0)
+    assert Scenario(road=pothole).profile is pothole
+
+
+def test_flat_names_route_to_their_groups() -> None:
+    s = Scenario().with_values(V=10.0, hE=0.1, tmax=2.0)
+    assert (s.V, s.bump.hE, s.tmax, s.get("t0")) == (10.0, 0.1, 2.0, 0.5)
+    with pytest.raises(ParameterError, match=r"^mass: unknown parameter; valid names are V, tmax, dt, LE, hE, t0$"):
+        Scenario().with_values(mass=1.0)
 
 
 def test_assignments_like_the_cli(paper: Parameters) -> None:
-    p = paper.with_assignments(["m1=1200", "N=8", "law=cosine", " c2 = 0 "])
-    assert (p.vehicle.m1, p.run.N, p.run.law, p.vehicle.c2) == (1200.0, 8, "cosine", 0.0)
-    with pytest.raises(ParameterError, match=r"^--set = 'm1': must have the form NAME=VALUE$"):
+    p = paper.with_assignments(["m1=1200", " c2 = 0 "])
+    assert (p.vehicle.m1, p.vehicle.c2) == (1200.0, 0.0)
+    with pytest.raises(ParameterError, match=r"^assignment = 'm1': must have the form NAME=VALUE$"):
         paper.with_assignments(["m1"])
     with pytest.raises(ParameterError, match=r"^m1 = 'heavy': must be a number$"):
         paper.with_assignments(["m1=heavy"])
-    with pytest.raises(ParameterError, match=r"^N = '2.5': must be an integer$"):
-        paper.with_assignments(["N=2.5"])
     with pytest.raises(ParameterError, match="unknown parameter"):
         paper.with_assignments(["m3=1"])
+    with pytest.raises(ParameterError, match=r"^assignment = 'm1=2': sets m1 a second time$"):
+        paper.with_assignments(["m1=1", "m1=2"])
 
 
 def test_frozen(paper: Parameters) -> None:
@@ -103,8 +135,7 @@ def test_frozen(paper: Parameters) -> None:
 
 
 def test_toml_round_trip_is_exact(paper: Parameters, tmp_path: Path) -> None:
-    odd = paper.with_values(m1=1234.5678901234567, kS=4.8e7 + 1e-3, N=13, law="cosine2",
-                            load_width="consistent", dt=1 / 3000, V=1 / 3.6)  # fmt: skip
+    odd = paper.with_values(m1=1234.5678901234567, kS=4.8e7 + 1e-3, g=9.80665)
     path = tmp_path / "p.toml"
     odd.save(path)
     assert Parameters.load(path) == odd
@@ -112,19 +143,27 @@ def test_toml_round_trip_is_exact(paper: Parameters, tmp_path: Path) -> None:
 
 
 def test_toml_partial_and_integer_values() -> None:
-    p = Parameters.from_toml("[vehicle]\nm1 = 1200\n[run]\nN = 3\n")
+    p = Parameters.from_toml("[vehicle]\nm1 = 1200\n")
     assert p.vehicle.m1 == 1200.0 and isinstance(p.vehicle.m1, float)
-    assert p.run.N == 3 and p.road == Parameters().road
+    assert p.road == Parameters().road
 
 
 def test_toml_errors(tmp_path: Path) -> None:
-    with pytest.raises(ParameterError, match=r"^\[tyre\]: unknown section; valid sections are vehicle, road, bump, run$"):
+    with pytest.raises(ParameterError, match=r"^parameter file \[tyre\]: unknown section; valid sections are vehicle, road$"):
         Parameters.from_toml("[tyre]\nk = 1\n")
     with pytest.raises(ParameterError, match=r"^vehicle.m3 = 1: unknown field; valid fields are .*m1.*$"):
         Parameters.from_toml("[vehicle]\nm3 = 1\n")
-    with pytest.raises(ParameterError, match="is not valid TOML"):
-        Parameters.from_toml("[vehicle\n")
-    with pytest.raises(ParameterError, match=r"^road.E = -1.0: must be > 0$|^E = -1.0: must be > 0$"):
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[vehicle\nm1 = 'a secret the message must not quote'\n")
+    with pytest.raises(ParameterError, match=rf"^{broken}: is not valid TOML \(.*line 1.*\)$") as info:
+        Parameters.load(broken)
+    assert "secret" not in str(info.value)
+    with pytest.raises(ParameterError, match=r"^E = -1.0: must be > 0$"):
         Parameters.from_toml("[road]\nE = -1.0\n")
     with pytest.raises(ParameterError, match="cannot be read"):
         Parameters.load(tmp_path / "missing.toml")
+
+
+def test_speed_conversions_round_trip() -> None:
+    for kmh in (5.0, 15.0, 60.0, 97.3):
+        assert to_kmh(from_kmh(kmh)) == kmh

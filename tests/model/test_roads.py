@@ -5,24 +5,24 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 import pytest
 from scipy.interpolate import CubicSpline
 from scipy.signal import welch
 
 from wheelhop.model.errors import ParameterError, ProfileError
-from wheelhop.model.parameters import ISO8608, Parameters
-from wheelhop.model.roads import (
+from wheelhop.model.physics.iso8608 import ISO8608, ISO8608Profile
+from wheelhop.model.physics.roads import (
     CosineBump,
-    ISO8608Profile,
     ParabolicBump,
     Pothole,
     RampedStep,
     Sine,
     TabularProfile,
-    iso8608_psd,
-    road_input,
+    symbolic_road_input,
 )
+from wheelhop.model.scenario import Scenario
 
 PROFILES = [
     ParabolicBump(0.8, 0.15, 2.0),
@@ -34,9 +34,10 @@ PROFILES = [
 ]
 
 
-def test_parabolic_bump_is_fig6(paper: Parameters) -> None:
-    bump = ParabolicBump.from_parameters(paper)
-    x0 = paper.run.V * paper.bump.t0
+def test_parabolic_bump_is_fig6() -> None:
+    scenario = Scenario()
+    bump = scenario.profile
+    x0 = scenario.V * scenario.bump.t0
     xi = x0 + np.linspace(0.0, 0.8, 9)
     np.testing.assert_allclose(bump.height_at(xi), 0.15 * (1 - (2 * (xi - x0) / 0.8 - 1) ** 2), atol=1e-15)
     assert bump.height_at(x0 + 0.4) == pytest.approx(0.15)
@@ -71,9 +72,8 @@ def test_kinks_are_where_the_slope_or_curvature_jumps(profile) -> None:
 def test_road_input_sign_and_speed() -> None:
     """r_C = -height (positive down) and dr_C/dt = -V slope."""
     bump = ParabolicBump(0.8, 0.15, 1.0)
-    f = road_input(bump, 5.0)
     t = (1.0 + 0.2) / 5.0
-    rC, rCd = (float(v) for v in f(t))
+    rC, rCd = (float(v) for v in symbolic_road_input(bump, ca.DM(t), ca.DM(5.0), ca.DM(bump.theta)))
     assert rC == pytest.approx(-float(bump.height_at(1.2)))
     assert rCd == pytest.approx(-5.0 * float(bump.slope_at(1.2)))
 
@@ -87,11 +87,12 @@ def test_shape_parameters_enter_symbolically() -> None:
 @pytest.mark.parametrize(
     "make,message",
     [
-        (lambda: ParabolicBump(-1.0, 0.1), "bump length = -1.0: must be a finite number > 0"),
-        (lambda: ParabolicBump(0.8, 0.0), "bump height = 0.0: must be a finite number > 0"),
+        (lambda: ParabolicBump(-1.0, 0.1), "bump length = -1.0: must be > 0"),
+        (lambda: ParabolicBump(0.8, 0.0), "bump height = 0.0: must be > 0"),
+        (lambda: ParabolicBump(0.8, "tall"), "bump height = 'tall': must be a real number"),
         (lambda: Pothole(0.05, 0.6, 0.4), "pothole edge = 0.4: must be <= half the pothole length"),
         (lambda: RampedStep(0.0, 0.2), "step height = 0.0: must be a finite, nonzero number"),
-        (lambda: Sine(0.01, math.nan), "sine wavelength = nan: must be a finite number > 0"),
+        (lambda: Sine(0.01, math.nan), "sine wavelength = nan: must be finite"),
     ],
 )
 def test_bad_shapes_are_rejected(make, message: str) -> None:
@@ -175,7 +176,7 @@ def test_iso8608_spectrum_matches_class_psd(road_class: str) -> None:
     z = profile.samples[start:]
     n, G = welch(z, fs=1.0 / spec.dx, nperseg=8192, detrend=False)
     band = (n >= 0.05) & (n <= 2.0)
-    ratio = G[band] / iso8608_psd(road_class, n[band])
+    ratio = G[band] / spec.psd(road_class, n[band])
     # Octave-band averages of the ratio stay close to 1 (Welch's variance ~ 1/segments).
     edges = 0.05 * 2.0 ** np.arange(0, 6)
     for lo, hi in zip(edges[:-1], edges[1:]):
@@ -193,3 +194,18 @@ def test_iso8608_seeded_and_faded_in() -> None:
     assert not np.allclose(a.samples, c.samples)
     assert a.samples[0] == 0.0 and abs(a.samples[1]) < 1e-4
     assert a.describe()["class"] == "C" and a.describe()["seed"] == 1
+
+
+@pytest.mark.parametrize(
+    "args,kwargs,message",
+    [
+        ((3, 100.0), {}, r"^class = 3: must be one of A, B"),
+        (("C", 100.0), {"seed": -1}, r"^seed = -1: must be an integer >= 0$"),
+        (("C", 100.0), {"seed": 1.5}, r"^seed = 1.5: must be an integer >= 0$"),
+        (("C", "long"), {}, r"^profile length = 'long': must be a finite number > 0"),
+        (("C", 100.0), {"spec": "standard"}, r"^spec = 'str': must be an ISO8608$"),
+    ],
+)
+def test_iso8608_bad_arguments(args, kwargs, message: str) -> None:
+    with pytest.raises(ParameterError, match=message):
+        ISO8608Profile(*args, **kwargs)

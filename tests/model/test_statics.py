@@ -8,16 +8,16 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from wheelhop.model.equations import QuarterCarModel, Structure
-from wheelhop.model.parameters import Parameters
-from wheelhop.model.statics import static_state
+from wheelhop.model.physics.equations import QuarterCarModel, Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.statics import static_state
 
 
 @pytest.mark.parametrize("N", [0, 1, 5, 20])
 @pytest.mark.parametrize("law", ["uniform", "cosine2"])
 def test_static_equilibrium(paper: Parameters, N: int, law: str) -> None:
-    params = paper.with_values(N=N, law=law)
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=N, pressure_law=law))
     st = static_state(params, model)
     p = model.parameter_vector(params)
     # K0 q0 = F0, evaluated afresh at the solution (mu_k follows the state).
@@ -47,8 +47,8 @@ def test_paper_static_values(paper: Parameters) -> None:
 @pytest.mark.parametrize("N", [1, 5, 12])
 def test_beam_frequencies_in_flight_are_exact(paper: Parameters, N: int) -> None:
     """With s = 0 the beam decouples: its modal frequencies equal sqrt(H_k / (rho h))."""
-    params = paper.with_values(N=N)
-    model = QuarterCarModel(Structure.of(params))
+    params = paper
+    model = QuarterCarModel(Structure(N=N))
     p = model.parameter_vector(params)
     st = static_state(params, model)
     M = np.array(model.matrices["M"](p))

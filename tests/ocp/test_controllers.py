@@ -6,19 +6,25 @@ import control
 import numpy as np
 import pytest
 
-from wheelhop.analysis.preview import control_cost
-from wheelhop.model.parameters import ControlLimits, ControllerSettings, ControlWeights, Parameters
-from wheelhop.model.roads import ParabolicBump
-from wheelhop.model.simulate import simulate
-from wheelhop.ocp.controllers import LQR, MPC, PreviewLQR, Skyhook, _output_cost
-from wheelhop.ocp.linear import relative_model
+from wheelhop.model import Parameters, Scenario, Structure, simulate
+from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook, output_cost
+from wheelhop.ocp.controllers.linear_model import relative_model
+from wheelhop.ocp.controllers.mpc import MPC
+from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+
+RIGID = Structure(N=0)
+
+
+def control_cost(result, weights: ControlWeights) -> float:
+    """integral (acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt over the run, from the output points."""
+    rate = result.body_acc**2 + weights.w_u * result.u**2 + weights.w_Q * (result.Q - result.params.static_load) ** 2
+    return float(np.trapezoid(rate, result.t))
 
 
 @pytest.fixture(scope="module")
 def small_bump(paper: Parameters):
     """A 3 cm bump on the rigid road, which the linear controllers can cross in contact."""
-    params = paper.with_values(N=0, hE=0.03, tmax=2.5)
-    return params, ParabolicBump.from_parameters(params)
+    return paper, Scenario(tmax=2.5).with_values(hE=0.03)
 
 
 def test_relative_model_is_stable_and_removes_the_road_integrator(paper: Parameters) -> None:
@@ -35,7 +41,7 @@ def test_preview_lqr_without_preview_is_dlqr(paper: Parameters) -> None:
     c = PreviewLQR(paper, settings=settings, weights=weights, preview=0.0)
     m = relative_model(paper)
     Ad, Bu, _ = m.sampled(settings.sample_time)
-    Cz, Dz, _ = _output_cost(m, weights)
+    Cz, Dz, _ = output_cost(m, weights)
     K, _, _ = control.dlqr(Ad, Bu[:, None], Cz.T @ Cz, np.array([[Dz @ Dz + weights.w_u]]), (Cz.T @ Dz)[:, None])
     np.testing.assert_allclose(c.Kx, np.asarray(K).ravel(), rtol=1e-8)
     assert c.Kw.size == 0
@@ -44,17 +50,17 @@ def test_preview_lqr_without_preview_is_dlqr(paper: Parameters) -> None:
 def test_preview_helps(small_bump) -> None:
     params, road = small_bump
     weights = ControlWeights()
-    without = simulate(params, road, actuator=PreviewLQR(params, road, preview=0.0))
-    with_preview = simulate(params, road, actuator=PreviewLQR(params, road, preview=0.5))
+    without = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, preview=0.0))
+    with_preview = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, preview=0.5))
     assert control_cost(with_preview, weights) < 0.8 * control_cost(without, weights)
-    c = PreviewLQR(params, road, preview=0.5)
+    c = PreviewLQR(params, road, RIGID, preview=0.5)
     assert abs(c.Kw[-1]) < 0.25 * np.abs(c.Kw).max()  # the far preview matters less
 
 
 def test_lqr_is_continuous_lqr(small_bump) -> None:
     params, road = small_bump
-    c = LQR(params, road)
-    m = relative_model(params)
+    c = LQR(params, road, RIGID)
+    m = relative_model(params, RIGID)
     closed = m.A - np.outer(m.B_u, c.K)
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(closed)), np.sort_complex(np.asarray(c.poles)), rtol=1e-8)
     assert np.linalg.eigvals(closed).real.max() < 0
@@ -62,16 +68,16 @@ def test_lqr_is_continuous_lqr(small_bump) -> None:
 
 def test_skyhook_damps_the_body(small_bump) -> None:
     params, road = small_bump
-    passive = simulate(params, road)
-    sky = simulate(params, road, actuator=Skyhook(params, road))
+    passive = simulate(params, road, structure=RIGID)
+    sky = simulate(params, road, structure=RIGID, actuator=Skyhook(params, road, RIGID))
     assert sky.rms("acc", 1.0) < 0.5 * passive.rms("acc", 1.0)  # the ringing after the bump
 
 
 def test_mpc_respects_limits_on_a_small_bump(small_bump) -> None:
     params, road = small_bump
     limits = ControlLimits(u_max=3000.0, travel_max=0.03)
-    mpc = MPC(params, road, limits=limits)
-    result = simulate(params, road, actuator=mpc)
+    mpc = MPC(params, road, RIGID, limits=limits)
+    result = simulate(params, road, structure=RIGID, actuator=mpc)
     assert np.abs(result.u).max() <= limits.u_max
     assert result.travel_max <= limits.travel_max + 2e-3  # linear model, nonlinear plant
     assert result.t_lc == 0.0

@@ -11,8 +11,8 @@ import pytest
 import scipy.linalg
 
 from wheelhop.model.errors import InfeasibleError, ParameterError
-from wheelhop.ocp.discretisation import Collocation, MultipleShooting
-from wheelhop.ocp.ocp import OCPSolution, OptimalControl, PathConstraint
+from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
+from wheelhop.ocp.optimal.optimal_control import OptimalControl, PathConstraint
 
 A = np.array([[0.0, 1.0, 0.0, 0.0], [-40.0, -0.8, 40.0, 0.8], [0.0, 0.0, 0.0, 1.0], [130.0, 2.6, -1700.0, -4.0]])
 B = np.array([0.0, -0.002, 0.0, 0.006])
@@ -117,4 +117,3 @@ def test_bad_grid_and_scheme() -> None:
         MultipleShooting(0)
     with pytest.raises(ParameterError, match="scheme = 'gauss': must be 'radau' or 'legendre'"):
         Collocation(3, "gauss")
-    assert isinstance(OCPSolution, type)

@@ -1,0 +1,136 @@
+"""Lift-off maps: where, over speed and bump height (or another parameter), the wheel leaves the
+road, how long it flies and how often.
+
+For each speed the onset (the smallest bump height, or the value of the other parameter, at which
+a lift-off occurs) is found by bisection to a tolerance; a grid of runs gives T_LC and the number
+of lift-offs as images.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from wheelhop.analysis.studies.parallel import RunSetup, RunTask, run_many, run_task
+from wheelhop.analysis.studies.progress import progress
+from wheelhop.analysis.studies.sweep import Axis, check_axis
+from wheelhop.model.errors import ParameterError
+
+
+def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float, tol: float) -> dict[str, Any]:
+    """Bisection for the value of ``name`` in [low, high] where lift-off starts, to ``tol``.
+
+    The direction is found from the ends: the onset is where the lift-off count changes from
+    zero. Returns ``{"speed_kmh", "onset", "evaluations", "note"}``; onset is None when both ends
+    agree (no onset in the range).
+    """
+
+    def lifts(value: float) -> bool:
+        row = run_task(RunTask("onset", setup, (("speed", speed_kmh), (name, value))))
+        if row["status"] != "ok":
+            raise ParameterError(name, value, f"the run at {speed_kmh} km/h failed: {row['error']}")
+        return row["lift_offs"] > 0
+
+    at_low, at_high = lifts(low), lifts(high)
+    evaluations = 2
+    if at_low == at_high:
+        note = "lift-off across the whole range" if at_low else "no lift-off in the range"
+        return {"speed_kmh": speed_kmh, "onset": None, "evaluations": evaluations, "note": note}
+    lo, hi = (low, high) if at_high else (high, low)  # lo: no lift-off, hi: lift-off
+    while abs(hi - lo) > tol:
+        mid = 0.5 * (lo + hi)
+        evaluations += 1
+        if lifts(mid):
+            hi = mid
+        else:
+            lo = mid
+    return {"speed_kmh": speed_kmh, "onset": 0.5 * (lo + hi), "evaluations": evaluations, "note": f"bracket [{min(lo, hi):.6g}, {max(lo, hi):.6g}]"}
+
+
+@dataclass(frozen=True)
+class OnsetTask:
+    """The onset bisection at one speed, as a task for the pool or Dask."""
+
+    id: str
+    setup: RunSetup
+    speed_kmh: float
+    name: str
+    low: float
+    high: float
+    tol: float
+
+    def run(self) -> dict[str, Any]:
+        return {"id": self.id, **onset(self.setup, self.speed_kmh, self.name, self.low, self.high, self.tol)}
+
+
+def liftoff_map(
+    setup: RunSetup,
+    speeds_kmh: Sequence[float],
+    name: str,
+    values: Sequence[float],
+    tol: float = 1e-3,
+    workers: int = 2,
+    client: Any = None,
+    show_progress: bool = True,
+) -> dict[str, Any]:
+    """T_LC and lift-off counts over (speed, ``name``), and the onset curve.
+
+    Returns ``{"speeds_kmh", "name", "values", "t_lc" (nv, ns), "lift_offs" (nv, ns), "onset",
+    "failures"}``.
+    """
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol > 0:
+        raise ParameterError("tol", tol, "must be > 0")
+    if len(values) < 2:
+        raise ParameterError("range", list(values), "needs at least two values")
+    speeds = [float(v) for v in speeds_kmh]
+    vals = list(values)
+    if any(not v > 0 for v in speeds):
+        raise ParameterError("speeds", speeds, "must all be > 0 km/h")
+    check_axis(Axis(name, tuple(vals)))  # each value against its field's rule, before any run
+    setup.validate()
+    tasks: list[Any] = [RunTask(f"{i}:{j}", setup, (("speed", s), (name, v))) for i, v in enumerate(vals) for j, s in enumerate(speeds)]
+    tasks += [OnsetTask(f"onset:{j}", setup, s, name, min(vals), max(vals), tol) for j, s in enumerate(speeds)]
+    t_lc = np.full((len(vals), len(speeds)), math.nan)
+    lifts = np.full((len(vals), len(speeds)), -1)
+    failures: list[dict[str, Any]] = []
+    onsets: dict[int, dict[str, Any]] = {}
+    for row in progress(run_many(tasks, workers, client), "lift-off map", show_progress, total=len(tasks)):
+        if row["id"].startswith("onset:"):
+            j = int(row["id"].split(":")[1])
+            if row["status"] == "ok":
+                onsets[j] = {k: row[k] for k in ("speed_kmh", "onset", "evaluations", "note")}
+            else:
+                onsets[j] = {"speed_kmh": speeds[j], "onset": None, "evaluations": None, "note": f"failed: {row['error']}"}
+                failures.append({"speed_kmh": speeds[j], name: None, "error": row["error"]})
+            continue
+        i, j = (int(k) for k in row["id"].split(":"))
+        if row["status"] == "ok":
+            t_lc[i, j], lifts[i, j] = row["t_lc"], row["lift_offs"]
+        else:
+            failures.append({"speed_kmh": speeds[j], name: vals[i], "error": row["error"]})
+    return {
+        "speeds_kmh": speeds,
+        "name": name,
+        "values": vals,
+        "t_lc": [[None if math.isnan(x) else float(x) for x in row] for row in t_lc],
+        "lift_offs": [[None if x < 0 else int(x) for x in row] for row in lifts],
+        "onset": [onsets[j] for j in range(len(speeds))],
+        "tolerance": tol,
+        "failures": failures,
+    }
+
+
+def format_map(found: dict[str, Any], contact: str) -> str:
+    """The onset at each speed, and the failures."""
+    name = found["name"]
+    lines = [f"lift-off onset in {name} (bisection to {found['tolerance']:g}), {contact} contact"]
+    for o in found["onset"]:
+        value = "-" if o["onset"] is None else f"{o['onset']:.4g}"
+        lines.append(f"  {o['speed_kmh']:6.1f} km/h: onset {name} = {value}   ({o['note']})")
+    if found["failures"]:
+        lines.append(f"  {len(found['failures'])} runs failed; first: {found['failures'][0]['error']}")
+    return "\n".join(lines)

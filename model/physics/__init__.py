@@ -1,0 +1,1 @@
+"""The physics: parameters, the symbolic equations, contact, road profiles, statics, energy."""

@@ -1,0 +1,309 @@
+"""The symbolic vehicle-road model: Eqs. (9), (12), (18), (24)-(34) built in CasADi.
+
+The model is symbolic in everything that can vary at run time: the generalised coordinates q of
+Eq. (30) and their rates, the contact state s, the road input (r_C and its rate), the actuator force
+u and the physical parameters. Only the structure is fixed when it is built: the number of beam
+modes N, the pressure law and the load-width form. Numbers enter when a Function is called, so one
+model serves every parameter set (as PyBaMM keeps a model apart from its parameter values).
+
+Sign conventions (see the notes to the paper): every displacement is positive **downward**, measured
+from the natural position (springs free, wheel touching the undeformed road); the road input
+r_C = -(height of the road surface above the nominal road), so a bump compresses the tyre.
+The actuator force u acts between body and wheel in parallel with k1 and c1; u > 0 pushes the body
+up and the wheel down.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.fields import Checked, choice, integer
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.pressure import LAWS, load_ratio, patch_length_squared, pressure_law
+
+#: Physical parameters the symbolic model depends on, in the order of its parameter vector ``p``.
+MODEL_PARAMETERS: tuple[str, ...] = (
+    "m1", "k1", "c1", "m2", "k2", "c2", "r0", "bL",
+    "E", "L", "b", "h", "rho", "kS", "cS", "g",
+)  # fmt: skip
+
+
+#: Width that divides the contact load in the beam equation: the paper's b_L, or the beam width b.
+LOAD_WIDTH_FORMS = ("paper", "consistent")
+
+
+@dataclass(frozen=True)
+class Structure(Checked):
+    """What fixes the shape of the symbolic model: beam modes, pressure law, load-width form.
+
+    Parameters
+    ----------
+    N : int
+        Number of beam modes (0: a rigid road).
+    pressure_law : {"uniform", "parabola", "cosine", "cosine2"}
+        Pressure distribution over the contact patch (section 2.2).
+    load_width : {"paper", "consistent"}
+        Width dividing the beam load: the paper's b_L, or the beam width b.
+    """
+
+    N: int = integer(5, "number of beam modes (0: rigid road)", minimum=0)
+    pressure_law: str = choice("uniform", "pressure law over the contact patch", tuple(LAWS))
+    load_width: str = choice("paper", "width dividing the beam load: paper (bL) or consistent (b)", LOAD_WIDTH_FORMS)
+
+
+def mode_signs(N: int) -> np.ndarray:
+    """sin((2l-1) pi / 2) = (-1)^(l+1) for l = 1..N: each mode's value at mid-span (Eq. 24)."""
+    return np.array([1.0 if l % 2 == 1 else -1.0 for l in range(1, N + 1)])
+
+
+class QuarterCarModel:
+    """Symbolic quarter car on a Galerkin-reduced road beam (Eq. 29).
+
+    Parameters
+    ----------
+    structure : Structure
+        Number of beam modes N, pressure law and load-width form.
+
+    Attributes
+    ----------
+    n : int
+        Number of generalised coordinates, N + 2.
+    q, qd : casadi.SX
+        Generalised coordinates [u1, u2, T_1..T_N] [m] and their rates [m/s].
+    x : casadi.SX
+        First-order state [q; qd].
+    s : casadi.SX
+        Contact state parameter: 1 in contact, 0 in flight (Eq. 3).
+    rC, rCd : casadi.SX
+        Road input at the patch centre [m] (positive down) and its time rate [m/s].
+    u : casadi.SX
+        Actuator force between body and wheel [N].
+    p : casadi.SX
+        Parameter vector, entries named by :data:`MODEL_PARAMETERS`.
+    par : dict of casadi.SX
+        The entries of ``p`` by name.
+    """
+
+    def __init__(self, structure: Structure | None = None) -> None:
+        self.structure = structure or Structure()
+        N = self.structure.N
+        self.N = N
+        self.n = N + 2
+        self.pressure = pressure_law(self.structure.pressure_law)
+
+        self.p = ca.vertcat(*[ca.SX.sym(name) for name in MODEL_PARAMETERS])
+        par = {name: self.p[i] for i, name in enumerate(MODEL_PARAMETERS)}
+        self.par = par
+        self.q = ca.SX.sym("q", self.n)
+        self.qd = ca.SX.sym("qd", self.n)
+        self.x = ca.vertcat(self.q, self.qd)
+        self.s = ca.SX.sym("s")
+        self.rC = ca.SX.sym("rC")
+        self.rCd = ca.SX.sym("rCd")
+        self.u = ca.SX.sym("u")
+
+        m1, k1, c1, m2, k2, c2 = (par[k] for k in ("m1", "k1", "c1", "m2", "k2", "c2"))
+        rho, h, g, L, cS = (par[k] for k in ("rho", "h", "g", "L", "cS"))
+        sign = ca.DM(mode_signs(N))
+        T, Td = self.q[2:], self.qd[2:]
+
+        # Eqs. (24)-(25): beam deflection and its rate under the patch centre.
+        self.wC = ca.dot(sign, T) if N else ca.SX(0)
+        self.wCd = ca.dot(sign, Td) if N else ca.SX(0)
+        # Eq. (9): tyre deflection, and the tyre's spring-damper force if it is in contact.
+        self.dz = self.q[1] - self.wC - self.rC
+        self.dzd = self.qd[1] - self.wCd - self.rCd
+        self.Q_if_contact = k2 * self.dz + c2 * self.dzd
+        self.Q = self.s * self.Q_if_contact  # Eq. (3)
+        self.dC2 = patch_length_squared(self.dz, par["r0"])
+
+        width = par["bL"] if self.structure.load_width == "paper" else par["b"]
+        k = np.arange(1, N + 1)
+        self.H = par["kS"] + par["E"] * (par["b"] * h**3 / 12.0) * ((2 * k - 1) * math.pi) ** 4 / (par["b"] * L**4)
+        # mu_k is built on a free symbol for d_C^2 and then tied to the state; the untied form
+        # (the patch frozen at a given length) is what the paper's fixed-step procedure uses.
+        self.dC2_frozen = ca.SX.sym("dC2_frozen")
+        mu_frozen = ca.vertcat(*[2.0 * load_ratio(self.pressure, int(kk), self.dC2_frozen, L) / (width * L) for kk in k])
+        mu_frozen = self.s * mu_frozen if N else ca.SX(0, 1)  # Eq. (27)
+        self.mu = ca.substitute(mu_frozen, self.dC2_frozen, self.dC2)
+        self.gravity_modal = 4.0 * rho * g * h / ((2 * k - 1) * math.pi) if N else np.zeros(0)
+
+        self.M, self.C, self.K, self.F = self._assemble(self.mu, self.H)
+        self.B_u = ca.DM([-1.0, 1.0] + [0.0] * N)
+
+        # The right-hand side, written from the forces (O(N)) rather than by multiplying the dense
+        # matrices (O(N^2)); tests check the two agree.
+        suspension = k1 * (self.q[0] - self.q[1]) + c1 * (self.qd[0] - self.qd[1]) + self.u
+        acc_body = (m1 * g - suspension) / m1
+        acc_wheel = (m2 * g + suspension - self.Q) / m2
+        acc_beam = (self.gravity_modal - self.H * T - cS * Td + mu_frozen * self.Q_if_contact) / (rho * h)
+        qdd_frozen = ca.vertcat(acc_body, acc_wheel, acc_beam) if N else ca.vertcat(acc_body, acc_wheel)
+        self.xdot_frozen_patch = ca.vertcat(self.qd, qdd_frozen)
+        self.xdot = ca.substitute(self.xdot_frozen_patch, self.dC2_frozen, self.dC2)
+        self.qdd = self.xdot[self.n :]
+        self.body_acc = acc_body
+
+    # -- Eqs. (31)-(34) -----------------------------------------------------------------------------
+
+    def _assemble(self, mu: ca.SX, H: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """M, C, K, F of Eqs. (31)-(34) for given mu_k and H_k, with the corrected rows of C."""
+        par, N, n, s = self.par, self.N, self.n, self.s
+        m1, k1, c1, m2, k2, c2 = (par[k] for k in ("m1", "k1", "c1", "m2", "k2", "c2"))
+        rho, h, g, cS = (par[k] for k in ("rho", "h", "g", "cS"))
+        sign = mode_signs(N)
+        M = ca.SX(n, n)
+        C = ca.SX(n, n)
+        K = ca.SX(n, n)
+        M[0, 0], M[1, 1] = m1, m2
+        C[0, 0], C[0, 1], C[1, 0], C[1, 1] = c1, -c1, -c1, c1 + s * c2
+        K[0, 0], K[0, 1], K[1, 0], K[1, 1] = k1, -k1, -k1, k1 + s * k2
+        excitation = k2 * self.rC + c2 * self.rCd
+        F = [m1 * g, m2 * g + s * excitation]
+        for i in range(N):
+            r = 2 + i
+            M[r, r] = rho * h
+            C[1, r], K[1, r] = -s * c2 * sign[i], -s * k2 * sign[i]
+            C[r, 1], K[r, 1] = -mu[i] * c2, -mu[i] * k2
+            for j in range(N):
+                C[r, 2 + j] = mu[i] * c2 * sign[j]
+                K[r, 2 + j] = mu[i] * k2 * sign[j]
+            C[r, r] += cS
+            K[r, r] += H[i]
+            F.append(4.0 * rho * g * h / ((2 * i + 1) * math.pi) - mu[i] * excitation)
+        return M, C, K, ca.vertcat(*F)
+
+    # -- casadi Functions ----------------------------------------------------------------------------
+
+    @functools.cached_property
+    def rhs(self) -> ca.Function:
+        """``xdot = rhs(x, s, rC, rCd, u, p)``: the first-order form of Eq. (29)."""
+        return ca.Function(
+            "rhs",
+            [self.x, self.s, self.rC, self.rCd, self.u, self.p],
+            [self.xdot],
+            ["x", "s", "rC", "rCd", "u", "p"],
+            ["xdot"],
+        )
+
+    @functools.cached_property
+    def rhs_frozen_patch(self) -> ca.Function:
+        """``xdot = rhs_frozen_patch(x, s, rC, rCd, u, dC2, p)``: Eq. (29) with the patch length (hence
+        mu_k) held at sqrt(dC2) instead of following the state, as in the paper's procedure."""
+        return ca.Function(
+            "rhs_frozen_patch",
+            [self.x, self.s, self.rC, self.rCd, self.u, self.dC2_frozen, self.p],
+            [self.xdot_frozen_patch],
+            ["x", "s", "rC", "rCd", "u", "dC2", "p"],
+            ["xdot"],
+        )
+
+    @functools.cached_property
+    def matrices(self) -> dict[str, ca.Function]:
+        """``{"M", "C", "K", "F"}``: Functions of Eqs. (31)-(34), each on the inputs it needs.
+
+        M(p); C(q, s, rC, p); K(q, s, rC, p); F(q, s, rC, rCd, u, p). C, K and F depend on q because
+        the patch length, hence mu_k, follows the tyre deflection. F includes the actuator force
+        through ``B_u u``.
+        """
+        qi = [self.q, self.s, self.rC]
+        qn = ["q", "s", "rC"]
+        return {
+            "M": ca.Function("M", [self.p], [self.M], ["p"], ["M"]),
+            "C": ca.Function("C", [*qi, self.p], [self.C], [*qn, "p"], ["C"]),
+            "K": ca.Function("K", [*qi, self.p], [self.K], [*qn, "p"], ["K"]),
+            "F": ca.Function(
+                "F",
+                [*qi, self.rCd, self.u, self.p],
+                [self.F + self.B_u * self.u],
+                [*qn, "rCd", "u", "p"],
+                ["F"],
+            ),
+        }
+
+    @functools.cached_property
+    def signals(self) -> dict[str, ca.SX]:
+        """The model's named signals, in the symbols (x, s, rC, rCd, u, p).
+
+        ``body_acc`` [m/s^2], ``Q`` (the tyre force s (k2 dz + c2 dz'), Eq. 3) [N], ``Q_if_contact``
+        (k2 dz + c2 dz', what the contact guards test) [N], ``dz``, ``dzd`` (tyre deflection and its
+        rate, Eq. 9) [m, m/s], ``wC``, ``wCd`` (beam deflection under the patch centre and its rate,
+        Eqs. 24-25) [m, m/s], ``dC2`` (squared patch length) [m^2], ``travel`` (u1 - u2, positive in
+        compression) [m].
+        """
+        return {
+            "body_acc": self.body_acc,
+            "Q": self.Q,
+            "Q_if_contact": self.Q_if_contact,
+            "dz": self.dz,
+            "dzd": self.dzd,
+            "wC": self.wC,
+            "wCd": self.wCd,
+            "dC2": self.dC2,
+            "travel": self.q[0] - self.q[1],
+        }
+
+    @functools.cached_property
+    def outputs(self) -> ca.Function:
+        """The named :attr:`signals` as one Function of (x, s, rC, rCd, u, p)."""
+        return ca.Function(
+            "outputs", [self.x, self.s, self.rC, self.rCd, self.u, self.p], list(self.signals.values()),
+            ["x", "s", "rC", "rCd", "u", "p"], list(self.signals),
+        )  # fmt: skip
+
+    def parameter_vector(self, params: Parameters) -> np.ndarray:
+        """Numeric value of ``p`` for a parameter set."""
+        return np.array([float(params.get(name)) for name in MODEL_PARAMETERS])
+
+    def state_names(self) -> list[str]:
+        """Names of the entries of ``x``: u1, u2, T1..TN, then their rates."""
+        q = ["u1", "u2"] + [f"T{l}" for l in range(1, self.N + 1)]
+        return q + [f"d{name}" for name in q]
+
+    def display_matrices(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
+        """M, C, K, F written with symbols mu_k and H_k, as printed in Eqs. (31)-(34).
+
+        Returns the four matrices and the two symbol vectors mu and H.
+        """
+        mu = ca.vertcat(*[ca.SX.sym(f"mu_{k}") for k in range(1, self.N + 1)]) if self.N else ca.SX(0, 1)
+        H = ca.vertcat(*[ca.SX.sym(f"H_{k}") for k in range(1, self.N + 1)]) if self.N else ca.SX(0, 1)
+        return (*self._assemble(mu, H), mu, H)
+
+
+def beam_deflection(T: np.ndarray, x: np.ndarray, L: float) -> np.ndarray:
+    """w(x, t) of Eq. (18) [m] from modal amplitudes.
+
+    Parameters
+    ----------
+    T : array, shape (N,) or (N, nt)
+        Modal amplitudes T_l [m], one column per time.
+    x : array, shape (nx,)
+        Positions along the beam [m], 0 <= x <= L.
+    L : float
+        Beam length [m].
+
+    Returns
+    -------
+    array, shape (nx,) or (nx, nt)
+    """
+    T = np.asarray(T, dtype=float)
+    x = np.asarray(x, dtype=float)
+    N = T.shape[0]
+    modes = np.sin(np.outer(x, 2 * np.arange(1, N + 1) - 1) * math.pi / L)
+    return modes @ T
+
+
+def build_model(structure: Structure | None = None, cache: Cache | None = None) -> QuarterCarModel:
+    """The symbolic model of a structure, built once per structure and kept in ``cache``
+    (default :data:`wheelhop.model.cache.default_cache`)."""
+    structure = structure or Structure()
+    if not isinstance(structure, Structure):
+        from wheelhop.model.errors import ParameterError
+
+        raise ParameterError("structure", type(structure).__name__, "must be a Structure")
+    return (cache or default_cache).get(("model", structure), lambda: QuarterCarModel(structure))

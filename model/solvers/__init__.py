@@ -1,0 +1,2 @@
+"""The solvers: the one symbolic problem, the solver protocol and its implementations, events,
+results."""

@@ -1,0 +1,238 @@
+"""The one symbolic problem that the simulator, the OCP, the MPC and the linearisation share.
+
+:class:`Problem` is the model of a structure under a contact law, with **named** signals and
+integrands, in the model's symbols (x, s, rC, rCd, u, p). :class:`DrivenProblem` puts it on a road
+shape: time t and ``base = [p, theta, V]`` (physical parameters, the road's shape parameters, the
+speed) replace the road input, so one driven problem (and every solver built on it) serves every
+parameter set, bump position and speed.
+
+Consumers take what they need by name: the simulator the right-hand side, the guard, the
+integrands and the output signals; the OCP and the NMPC the right-hand side with the contact
+law's smooth switch in place of s; the linearisation the Jacobians of the right-hand side and of
+the signals. Solvers (:mod:`wheelhop.model.solvers`) are kept apart from it, as PyBaMM keeps its
+models apart from its solvers.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.contact import ContactLaw, contact_law
+from wheelhop.model.physics.energy import energy_terms
+from wheelhop.model.physics.equations import MODEL_PARAMETERS, Structure, build_model
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.physics.roads import RoadProfile, symbolic_road_input
+from wheelhop.model.scenario import Scenario
+
+#: The signals the linearisation differentiates (deviations from the static state are its outputs).
+LINEAR_OUTPUTS = ("body_acc", "Q", "travel", "dz", "wC")
+
+#: The road is evaluated this far [s] inside each solver call's interval.
+ROAD_INSET = 1e-13
+
+#: The integrals the solvers carry as quadratures, with the unit of the integral.
+INTEGRANDS: dict[str, str] = {
+    "acc_sq": "m^2/s^3",  # body acceleration squared
+    "Q_sq": "N^2 s",  # tyre force squared
+    "flight": "s",  # 1 - s: time in flight
+    "dissipated": "J",  # dissipated power
+    "road_work": "J",  # power of the road profile
+    "actuator_work": "J",  # power of the actuator
+    "patch_work": "J",  # power of the patch-load mismatch
+}
+
+
+class Problem:
+    """The model of a structure under a contact law, with named signals and integrands.
+
+    Attributes
+    ----------
+    model : QuarterCarModel
+    contact_law : ContactLaw
+    xdot : casadi.SX
+        First-order right-hand side of Eq. (29).
+    signals : dict of casadi.SX
+        The model's signals (see :attr:`QuarterCarModel.signals`) plus ``energy`` (the mechanical
+        energy of :mod:`wheelhop.model.physics.energy`) and ``qdd`` (the accelerations).
+    integrands : dict of casadi.SX
+        The integrands of :data:`INTEGRANDS`.
+    guard : casadi.SX
+        The contact law's guard, positive while the state s holds.
+    """
+
+    ARGS = ("x", "s", "rC", "rCd", "u", "p")
+
+    def __init__(self, structure: Structure, law: ContactLaw, cache: Cache | None = None) -> None:
+        m = build_model(structure, cache)
+        self.model = m
+        self.structure = structure
+        self.contact_law = law
+        self.symbols = (m.x, m.s, m.rC, m.rCd, m.u, m.p)
+        self.xdot = m.xdot
+        terms = energy_terms(m)
+        self.signals: dict[str, ca.SX] = {**m.signals, "energy": terms["energy"], "qdd": m.qdd}
+        self.integrands: dict[str, ca.SX] = {
+            "acc_sq": m.body_acc**2,
+            "Q_sq": m.Q**2,
+            "flight": 1.0 - m.s,
+            "dissipated": terms["dissipation"],
+            "road_work": terms["road_power"],
+            "actuator_work": terms["actuator_power"],
+            "patch_work": terms["patch_power"],
+        }
+        self.guard = law.guard(m)
+
+    def function(self, name: str, outputs: Sequence[str]) -> ca.Function:
+        """A Function of (x, s, rC, rCd, u, p) giving the named signals (``"xdot"`` included)."""
+        exprs = [self.xdot if o == "xdot" else self.signals[o] for o in outputs]
+        return ca.Function(name, list(self.symbols), exprs, list(self.ARGS), list(outputs))
+
+    @functools.cached_property
+    def jacobians(self) -> ca.Function:
+        """``(A, B_rC, B_rCd, B_u, C, D_rC, D_rCd, D_u) = jacobians(x, s, rC, rCd, u, p)``: the
+        Jacobians of xdot and of :data:`LINEAR_OUTPUTS` with respect to x, rC, rCd and u."""
+        m = self.model
+        y = ca.vertcat(*(self.signals[name] for name in LINEAR_OUTPUTS))
+        blocks = [ca.jacobian(e, v) for e in (self.xdot, y) for v in (m.x, m.rC, m.rCd, m.u)]
+        return ca.Function("jacobians", list(self.symbols), blocks, list(self.ARGS), ["A", "B_rC", "B_rCd", "B_u", "C", "D_rC", "D_rCd", "D_u"])
+
+    def spectral_radius(self, params: Parameters) -> float:
+        """Largest |eigenvalue| [1/s] of the state Jacobian at the static state, in contact."""
+        from wheelhop.model.physics.statics import static_state
+
+        x0 = static_state(params, self.model).x0
+        A = np.array(self.jacobians(x0, 1.0, 0.0, 0.0, 0.0, self.model.parameter_vector(params))[0])
+        return float(np.max(np.abs(np.linalg.eigvals(A))))
+
+    def smooth_state(self, eps: ca.SX) -> ca.SX:
+        """The contact law's smooth switch s_eps(x) of width ``eps`` [N]."""
+        return self.contact_law.smooth_state(self.model, eps)
+
+    def driven(self, road: RoadProfile, cache: Cache | None = None) -> DrivenProblem:
+        """This problem on the shape of ``road`` (built once per shape, kept in ``cache``)."""
+        key = ("driven", self.structure, self.contact_law, road.key, road.theta.size)
+        return (cache or default_cache).get(key, lambda: DrivenProblem(self, road))
+
+
+def problem_for(structure: Structure | None, law: str | ContactLaw = "unilateral", cache: Cache | None = None) -> Problem:
+    """The problem of a structure and contact law, built once per pair and kept in ``cache``."""
+    structure = structure or Structure()
+    if not isinstance(structure, Structure):
+        raise ParameterError("structure", type(structure).__name__, "must be a Structure")
+    law = contact_law(law)
+    return (cache or default_cache).get(("problem", structure, law), lambda: Problem(structure, law, cache))
+
+
+class DrivenProblem:
+    """A :class:`Problem` on a road shape, in the symbols t, x, s, u and base = [p, theta, V].
+
+    Attributes
+    ----------
+    problem : Problem
+    t, x, s, u, base : casadi.SX
+        Time [s], state [q; qd], contact state, actuator force [N], base parameters.
+    n_base : int
+        Size of ``base``.
+    """
+
+    def __init__(self, problem: Problem, road: RoadProfile) -> None:
+        self.problem = problem
+        self.model = problem.model
+        self.contact_law = problem.contact_law
+        self.road_key = road.key
+        self.n_theta = road.theta.size
+        self.n_base = len(MODEL_PARAMETERS) + self.n_theta + 1
+        self.t = ca.SX.sym("t")
+        self.x = ca.SX.sym("x", 2 * self.model.n)
+        self.s = ca.SX.sym("s")
+        self.u = ca.SX.sym("u")
+        self.base = ca.SX.sym("base", self.n_base)
+        self.p = self.base[: len(MODEL_PARAMETERS)]
+        theta = self.base[len(MODEL_PARAMETERS) : self.n_base - 1]
+        V = self.base[self.n_base - 1]
+        # The road shape as a Function of (time, speed, shape parameters), inlined on every call.
+        tt, vv, th = ca.SX.sym("t"), ca.SX.sym("V"), ca.SX.sym("theta", self.n_theta)
+        self._road = ca.Function("road", [tt, vv, th], list(symbolic_road_input(road, tt, vv, th)))
+        self._V, self._theta = V, theta
+        self._core = ca.Function("core", list(problem.symbols), [problem.xdot, problem.guard, ca.vertcat(*problem.integrands.values())])
+
+    # -- the road ---------------------------------------------------------------------------------
+
+    def road_at(self, t_road: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """r_C and dr_C/dt [m, m/s] at road time ``t_road``."""
+        rC, rCd = self._road(t_road, self._V, self._theta)
+        return rC, rCd
+
+    def base_vector(self, params: Parameters, scenario: Scenario) -> np.ndarray:
+        """Numeric ``base = [p, theta, V]`` of a run."""
+        road = scenario.profile
+        if road.key != self.road_key or road.theta.size != self.n_theta:
+            raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.road_key})")
+        return np.concatenate([self.model.parameter_vector(params), road.theta, [scenario.V]])
+
+    # -- what the solvers take -----------------------------------------------------------------
+
+    def dynamics(self, t_road: ca.SX, s: ca.SX | None = None) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """(xdot, guard, integrands) with the road evaluated at ``t_road`` and state ``s``."""
+        rC, rCd = self.road_at(t_road)
+        xdot, guard, quad = self._core(self.x, self.s if s is None else s, rC, rCd, self.u, self.p)
+        return xdot, guard, quad
+
+    def interval_dynamics(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """The dynamics as the solvers call them, over one call's interval [t0, t1].
+
+        Returns P = [base, u, s, t0, t1] and (xdot, guard, integrands) in the symbols t, x and P,
+        with the road evaluated strictly inside the interval (:data:`ROAD_INSET`), so that no
+        step sees the far side of a kink at the interval's ends.
+        """
+        t0, t1 = ca.SX.sym("t0"), ca.SX.sym("t1")
+        P = ca.vertcat(self.base, self.u, self.s, t0, t1)
+        xdot, guard, quad = self.dynamics(ca.fmin(ca.fmax(self.t, t0 + ROAD_INSET), t1 - ROAD_INSET))
+        return P, xdot, guard, quad
+
+    def frozen_patch_dynamics(self, t_road: ca.SX, dC2: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """(xdot, integrands) with the patch length held at sqrt(dC2) (the paper's procedure)."""
+        rC, rCd = self.road_at(t_road)
+        args = (self.x, self.s, rC, rCd, self.u, self.p)
+        xdot = self.model.rhs_frozen_patch(self.x, self.s, rC, rCd, self.u, dC2, self.p)
+        return xdot, self._core(*args)[2]
+
+    def signals_at(self, names: Sequence[str], t_road: ca.SX, s: ca.SX | None = None) -> list[ca.SX]:
+        """Named signals of :attr:`Problem.signals` (or ``"xdot"``) at road time ``t_road``."""
+        rC, rCd = self.road_at(t_road)
+        values = self.problem.function("named", names)(self.x, self.s if s is None else s, rC, rCd, self.u, self.p)
+        return list(values) if isinstance(values, (list, tuple)) else [values]
+
+    def guard_function(self) -> ca.Function:
+        """``guard(t, x, s, base)``, positive while the state s holds."""
+        _, guard, _ = self.dynamics(self.t)
+        return ca.Function("guard", [self.t, self.x, self.s, self.base], [guard])
+
+    @functools.cached_property
+    def signal_function(self) -> ca.Function:
+        """The named output signals at output points: ``signals(t, x, s, u, base)``."""
+        own = [n for n in SIGNALS if n not in ("rC", "rCd")]
+        exprs = self.signals_at(own, self.t) + list(self.road_at(self.t))
+        return ca.Function("signals", [self.t, self.x, self.s, self.u, self.base], exprs, ["t", "x", "s", "u", "base"], own + ["rC", "rCd"])
+
+    def smoothed(self, eps: ca.SX) -> dict[str, ca.SX]:
+        """The right-hand side (``"xdot"``) and the signals with s replaced by the contact law's
+        smooth switch s_eps(x) (``"s"``), in the symbols (t, x, u, base) and ``eps`` [N]."""
+        m, problem = self.model, self.problem
+        s_eps = problem.smooth_state(eps)
+        names = ["xdot", *problem.signals, "s"]
+        exprs = ca.substitute([problem.xdot, *problem.signals.values(), s_eps], [m.s], [s_eps])
+        rC, rCd = self.road_at(self.t)
+        exprs = ca.substitute(exprs, [m.x, m.rC, m.rCd, m.u, m.p], [self.x, rC, rCd, self.u, self.p])
+        return dict(zip(names, exprs))
+
+
+#: The output signals a simulation reports at each output point, in the order of
+#: :attr:`DrivenProblem.signal_function`.
+SIGNALS = ("qdd", "body_acc", "Q", "Q_if_contact", "dz", "dzd", "dC2", "wC", "wCd", "travel", "energy", "rC", "rCd")

@@ -1,0 +1,82 @@
+"""One entry point for every solver of the hybrid vehicle-road problem."""
+
+from __future__ import annotations
+
+from wheelhop.model.cache import Cache
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.contact import ContactLaw
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.scenario import Scenario
+from wheelhop.model.solvers.base import Actuator, Solver
+from wheelhop.model.solvers.idas import IDAS
+from wheelhop.model.solvers.problem import problem_for
+from wheelhop.model.solvers.result import SimulationResult
+
+
+def simulate(
+    params: Parameters | None = None,
+    scenario: Scenario | None = None,
+    *,
+    structure: Structure | None = None,
+    contact: str | ContactLaw = "unilateral",
+    solver: Solver | None = None,
+    actuator: Actuator | None = None,
+    cache: Cache | None = None,
+) -> SimulationResult:
+    """Simulate the car crossing a road, with loss of contact, from the static state.
+
+    Parameters
+    ----------
+    params : Parameters, optional
+        Physical parameters; default the paper's data.
+    scenario : Scenario, optional
+        Road, speed [m/s], horizon tmax [s] and output step dt [s]; default the paper's case
+        (15 km/h over the parabolic bump of Fig. 6, 5 s, 1 ms).
+    structure : Structure, optional
+        Beam modes N, pressure law and load width; default N = 5, uniform, the paper's width.
+    contact : {"unilateral", "paper", "bonded"} or ContactLaw
+        Contact law (:mod:`wheelhop.model.physics.contact`).
+    solver : Solver, optional
+        :class:`~wheelhop.model.solvers.idas.IDAS` (default),
+        :class:`~wheelhop.model.solvers.rk4.CompiledRK4` or
+        :class:`~wheelhop.model.solvers.paper.PaperRK4`.
+    actuator : Actuator, optional
+        Active suspension force; default none.
+    cache : Cache, optional
+        Where built models and solvers are kept; default :data:`wheelhop.model.cache.default_cache`.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ParameterError
+        For an argument of the wrong type or value.
+    ProfileError
+        If the road ends before V tmax.
+    SolverError, ChatteringError
+        If the solver fails (the message carries the time and the contact state); a run never
+        returns a partial result.
+
+    Examples
+    --------
+    >>> from wheelhop.model import simulate
+    >>> result = simulate()                       # 15 km/h over the paper's bump
+    >>> round(result.acc_rms, 2), result.lift_offs
+    (4.87, 1)
+    """
+    params = Parameters() if params is None else params
+    scenario = Scenario() if scenario is None else scenario
+    solver = IDAS() if solver is None else solver
+    for name, value, cls in (("params", params, Parameters), ("scenario", scenario, Scenario), ("solver", solver, Solver)):
+        if not isinstance(value, cls):
+            raise ParameterError(name, type(value).__name__, f"must be a {cls.__name__}")
+    if actuator is not None and not solver.supports_actuator:
+        raise ParameterError("actuator", type(actuator).__name__, f"is not supported by {solver.name}; use IDAS or CompiledRK4")
+    if actuator is not None and not (hasattr(actuator, "force") and hasattr(actuator, "sample_times")):
+        raise ParameterError("actuator", type(actuator).__name__, "must have force(t, x, state) and sample_times(tmax)")
+    scenario.check_road()
+    problem = problem_for(structure, contact, cache).driven(scenario.profile, cache)
+    return solver.solve(problem, params, scenario, actuator, cache)

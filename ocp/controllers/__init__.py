@@ -1,0 +1,1 @@
+"""Closed-loop controllers of the active suspension, run against the hybrid simulator."""

@@ -1,0 +1,141 @@
+"""Baseline controllers of the active suspension: skyhook, LQR and preview LQR.
+
+- :class:`Skyhook`: u = c_sky * body velocity (a damper to the sky).
+- :class:`LQR`: continuous-time ``control.lqr`` on the road-relative linear model, sampled at the
+  output step.
+- :class:`PreviewLQR`: discrete LQR with the road preview as a delay chain of future road
+  velocities in the state (Tomizuka's preview control).
+
+All share the cost of the OCP, acc^2 + w_u u^2 + w_Q (Q - Q0)^2, on the linear model.
+"""
+
+from __future__ import annotations
+
+import math
+
+import control
+import numpy as np
+import scipy.linalg
+
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.contact import ContactState
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.scenario import Scenario
+from wheelhop.ocp.controllers.base import SampledController
+from wheelhop.ocp.controllers.linear_model import RelativeModel
+from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+
+
+class Skyhook(SampledController):
+    """u = c_sky u1' with c_sky = 2 zeta sqrt(k1 m1): the body sees a damper fixed to the sky."""
+
+    name = "skyhook"
+
+    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
+                 limits: ControlLimits | None = None, settings: ControllerSettings | None = None) -> None:  # fmt: skip
+        settings = settings or ControllerSettings()
+        super().__init__(params, scenario, structure, limits, (scenario or Scenario()).dt)
+        v = params.vehicle
+        self.c_sky = 2.0 * settings.skyhook_zeta * math.sqrt(v.k1 * v.m1)
+
+    def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
+        n = self.model.A.shape[0] // 2
+        return self.clip(self.c_sky * x[n])  # body moving down (u1' > 0): push it up
+
+
+def output_cost(model: RelativeModel, weights: ControlWeights) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Rows z = Cz x + Dz u + Ew w whose squares make the cost acc^2 + w_Q Q_dyn^2 (+ w_u u^2)."""
+    ca_, da, ea = model.output("body_acc")
+    cq, dq, eq = model.output("Q_dyn")
+    r = math.sqrt(weights.w_Q)
+    Cz = np.vstack([ca_, r * cq])
+    Dz = np.array([da, r * dq])
+    Ez = np.array([ea, r * eq])
+    return Cz, Dz, Ez
+
+
+class LQR(SampledController):
+    """Continuous-time LQR (``control.lqr``) on the road-relative linear model; no preview."""
+
+    name = "lqr"
+
+    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
+                 limits: ControlLimits | None = None, weights: ControlWeights | None = None) -> None:  # fmt: skip
+        super().__init__(params, scenario, structure, limits, (scenario or Scenario()).dt)
+        weights = weights or ControlWeights()
+        Cz, Dz, _ = output_cost(self.model, weights)
+        Q = Cz.T @ Cz
+        R = np.array([[Dz @ Dz + weights.w_u]])
+        N = (Cz.T @ Dz)[:, None]
+        K, _, self.poles = control.lqr(self.model.A, self.model.B_u[:, None], Q, R, N)
+        self.K = np.asarray(K).ravel()
+
+    def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
+        return self.clip(-float(self.K @ self.x_rel(t, x)))
+
+
+def preview_gains(
+    Ad: np.ndarray, Bu: np.ndarray, Bw: np.ndarray, Cz: np.ndarray, Dz: np.ndarray, Ez: np.ndarray, r: float, steps: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Discrete LQR gains with a preview of ``steps`` future disturbances (Tomizuka).
+
+    The state is augmented with the chain [w_k, ..., w_{k+steps-1}] (each step the chain shifts and
+    a new previewed value enters at the end); the stage cost is |Cz x + Dz u + Ez w_k|^2 + r u^2.
+    Solved with ``scipy.linalg.solve_discrete_are``.
+
+    Returns
+    -------
+    Kx : ndarray (n,)
+        Gain on the state.
+    Kw : ndarray (steps,)
+        Gains on the previewed road velocities, nearest first.
+    """
+    n = Ad.shape[0]
+    m = n + steps
+    A = np.zeros((m, m))
+    A[:n, :n] = Ad
+    E_row = np.zeros((Cz.shape[0], m))
+    E_row[:, :n] = Cz
+    if steps:
+        A[:n, n] = Bw
+        A[n : m - 1, n + 1 : m] = np.eye(steps - 1)
+        E_row[:, n] = Ez
+    B = np.concatenate([Bu, np.zeros(steps)])[:, None]
+    Q = E_row.T @ E_row
+    R = np.array([[Dz @ Dz + r]])
+    S = (E_row.T @ Dz)[:, None]
+    P = scipy.linalg.solve_discrete_are(A, B, Q, R, s=S)
+    K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A + S.T).ravel()
+    return K[:n], K[n:]
+
+
+class PreviewLQR(SampledController):
+    """Discrete LQR with road preview as a delay-chain state (Tomizuka), sampled at Ts."""
+
+    name = "preview-lqr"
+
+    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
+                 limits: ControlLimits | None = None, weights: ControlWeights | None = None,
+                 settings: ControllerSettings | None = None, preview: float | None = None) -> None:  # fmt: skip
+        settings = settings or ControllerSettings()
+        weights = weights or ControlWeights()
+        super().__init__(params, scenario, structure, limits, settings.sample_time)
+        preview = settings.preview if preview is None else preview
+        if preview < 0:
+            raise ParameterError("preview", preview, "must be >= 0 s")
+        self.steps = int(round(preview / self.Ts))
+        Ad, Bu, Bw = self.model.sampled(self.Ts)
+        Cz, Dz, Ez = output_cost(self.model, weights)
+        self.Kx, self.Kw = preview_gains(Ad, Bu, Bw, Cz, Dz, Ez, weights.w_u, self.steps)
+
+    def previewed_velocities(self, t: float, steps: int) -> np.ndarray:
+        """Mean road velocity over each of the next ``steps`` samples [m/s]."""
+        heights = self.road_height(t + self.Ts * np.arange(steps + 1))
+        return np.diff(heights) / self.Ts
+
+    def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
+        u = -float(self.Kx @ self.x_rel(t, x))
+        if self.steps:
+            u -= float(self.Kw @ self.previewed_velocities(t, self.steps))
+        return self.clip(u)

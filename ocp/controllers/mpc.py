@@ -1,0 +1,134 @@
+"""Receding-horizon linear MPC with road preview: a condensed QP solved by CasADi's qpOASES
+interface each sample, with the tyre-force and travel constraints softened by slacks (so that a
+sample never fails; the slacks are reported)."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+import scipy.linalg
+
+from wheelhop.model.errors import ParameterError, SolverError
+from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.physics.contact import ContactState
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.scenario import Scenario
+from wheelhop.ocp.controllers.baselines import PreviewLQR, output_cost
+from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+
+
+@dataclass
+class MPCStats:
+    """Per-sample statistics of the MPC: solve times [s], slack use [-], solver failures."""
+
+    solve_times: list[float] = field(default_factory=list)
+    max_slack: float = 0.0
+    failures: int = 0
+
+
+class MPC(PreviewLQR):
+    """Receding-horizon linear MPC with road preview (condensed QP, CasADi's qpOASES).
+
+    Decision variables: the forces over the horizon and one slack per predicted output constraint
+    (travel and tyre force), with an exact L1 penalty, so that the QP is always feasible while the
+    hard limits hold whenever they can. Terminal cost: the Riccati matrix of the plant.
+    """
+
+    name = "mpc"
+    SLACK_PENALTY = 1e3
+
+    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
+                 limits: ControlLimits | None = None, weights: ControlWeights | None = None,
+                 settings: ControllerSettings | None = None) -> None:  # fmt: skip
+        settings = settings or ControllerSettings()
+        weights = weights or ControlWeights()
+        super().__init__(params, scenario, structure, limits, weights, settings, preview=0.0)
+        self.horizon = int(round(settings.mpc_horizon / self.Ts))
+        if self.horizon < 1:
+            raise ParameterError("mpc_horizon", settings.mpc_horizon, f"must be at least one sample ({self.Ts} s)")
+        self.stats = MPCStats()
+        self._build(weights)
+
+    def _build(self, weights: ControlWeights) -> None:
+        Ad, Bu, Bw = self.model.sampled(self.Ts)
+        n, H = Ad.shape[0], self.horizon
+        Cz, Dz, Ez = output_cost(self.model, weights)
+        # Prediction x_j = Phi_j x0 + sum_i G_{j,i} u_i + sum_i W_{j,i} w_i, j = 0..H.
+        Phi = np.zeros((H + 1, n, n))
+        Gu = np.zeros((H + 1, n, H))
+        Gw = np.zeros((H + 1, n, H))
+        Phi[0] = np.eye(n)
+        for j in range(1, H + 1):
+            Phi[j] = Ad @ Phi[j - 1]
+            Gu[j] = Ad @ Gu[j - 1]
+            Gw[j] = Ad @ Gw[j - 1]
+            Gu[j][:, j - 1] = Bu
+            Gw[j][:, j - 1] = Bw
+        self._Phi, self._Gu, self._Gw = Phi, Gu, Gw
+        # Stage outputs z_j = Cz x_j + Dz u_j + Ez w_j for j = 0..H-1, stacked.
+        eye = np.eye(H)
+        Zx = np.concatenate([Cz @ Phi[j] for j in range(H)])
+        Zu = np.concatenate([Cz @ Gu[j] + np.outer(Dz, eye[j]) for j in range(H)])
+        Zw = np.concatenate([Cz @ Gw[j] + np.outer(Ez, eye[j]) for j in range(H)])
+        Q = Cz.T @ Cz
+        R = np.array([[Dz @ Dz + weights.w_u]])
+        S = (Cz.T @ Dz)[:, None]
+        P = scipy.linalg.solve_discrete_are(Ad, Bu[:, None], Q, R, s=S)
+        Hu = 2.0 * (Zu.T @ Zu + weights.w_u * eye + Gu[H].T @ P @ Gu[H])
+        self._lin_x = 2.0 * (Zu.T @ Zx + Gu[H].T @ P @ Phi[H])
+        self._lin_w = 2.0 * (Zu.T @ Zw + Gu[H].T @ P @ Gw[H])
+        # Constraints on travel and tyre force at j = 1..H (x_j, the force u_j held, u_H = u_{H-1}).
+        rows = []
+        for name in ("travel", "Q_dyn"):
+            c, du, dw = self.model.output(name)
+            Yx = np.concatenate([c @ Phi[j][None, :] for j in range(1, H + 1)])
+            Yu = np.concatenate([(c @ Gu[j])[None, :] + du * eye[min(j, H - 1)][None, :] for j in range(1, H + 1)])
+            Yw = np.concatenate([(c @ Gw[j])[None, :] + dw * eye[min(j, H - 1)][None, :] for j in range(1, H + 1)])
+            rows.append((Yx, Yu, Yw))
+        self._rows = rows
+        nv = 3 * H  # forces, travel slacks, tyre-force slacks
+        Hfull = np.zeros((nv, nv))
+        Hfull[:H, :H] = Hu
+        Hfull[H:, H:] = 1e-6 * np.eye(2 * H)  # keeps the QP strictly convex
+        (Tx, Tu, Tw), (Fx, Fu, Fw) = rows
+        # travel - s_t <= tmax ; -travel - s_t <= tmax ; Q_dyn + s_q >= Q_min - Q0
+        A = np.zeros((3 * H, nv))
+        A[:H, :H], A[:H, H : 2 * H] = Tu, -np.eye(H)
+        A[H : 2 * H, :H], A[H : 2 * H, H : 2 * H] = -Tu, -np.eye(H)
+        A[2 * H :, :H], A[2 * H :, 2 * H :] = Fu, np.eye(H)
+        self._H, self._A = Hfull, A
+        with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
+            self._solver = ca.conic("mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
+                                    {"printLevel": "none", "error_on_fail": False})  # fmt: skip
+        self._Q0 = self.params.static_load
+
+    def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
+        H = self.horizon
+        xr = self.x_rel(t, x)
+        w = self.previewed_velocities(t, H)
+        g = np.concatenate([self._lin_x @ xr + self._lin_w @ w, self.SLACK_PENALTY * np.ones(2 * H)])
+        (Tx, _, Tw), (Fx, _, Fw) = self._rows
+        travel_free = Tx @ xr + Tw @ w
+        force_free = Fx @ xr + Fw @ w
+        lim = self.limits
+        uba = np.concatenate([lim.travel_max - travel_free, lim.travel_max + travel_free, np.full(H, np.inf)])
+        lba = np.concatenate([np.full(2 * H, -np.inf), lim.Q_min - self._Q0 - force_free])
+        lbx = np.concatenate([np.full(H, -lim.u_max), np.zeros(2 * H)])
+        ubx = np.concatenate([np.full(H, lim.u_max), np.full(2 * H, np.inf)])
+        started = time.perf_counter()
+        if self.stats.solve_times:
+            sol = self._solver(h=self._H, g=g, a=self._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
+        else:
+            with native_stderr_silenced(stdout=True):  # qpOASES's banner on its first solve
+                sol = self._solver(h=self._H, g=g, a=self._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
+        self.stats.solve_times.append(time.perf_counter() - started)
+        if not self._solver.stats()["success"]:
+            self.stats.failures += 1
+            raise SolverError(f"MPC QP failed: {self._solver.stats().get('return_status')}", t, state.label)
+        v = np.array(sol["x"]).ravel()
+        self.stats.max_slack = max(self.stats.max_slack, float(v[H:].max()))
+        return self.clip(float(v[0]))

@@ -1,0 +1,1 @@
+"""Optimal control: the OCP layer, its discretisations, the plant, the full-preview OCP."""
