@@ -111,10 +111,6 @@ class Checked:
             object.__setattr__(self, f.name, check_value(label, getattr(self, f.name), dict(f.metadata)))
 
 
-def is_group(obj: Any) -> bool:
-    return isinstance(obj, Checked) and not isinstance(obj, Composite)
-
-
 class Composite(Checked):
     """A frozen dataclass of checked scalars, groups and nested composites, with flat names.
 

@@ -55,13 +55,6 @@ def frequency_response(sys: control.StateSpace, f_hz: np.ndarray, outputs: Seque
     return out
 
 
-def wavelength_response(
-    sys: control.StateSpace, speed: float, wavelength_m: np.ndarray, outputs: Sequence[str] = OUTPUTS
-) -> dict[str, np.ndarray]:
-    """Response to road height over road wavelength [m] at speed [m/s] (f = V / lambda)."""
-    return frequency_response(sys, speed / np.asarray(wavelength_m, dtype=float), outputs)
-
-
 def magnitude_phase(response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Magnitude and unwrapped phase [deg] of a complex response."""
     return np.abs(response), np.degrees(np.unwrap(np.angle(response)))

@@ -19,6 +19,7 @@ import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from wheelhop.model.linearise import mechanical_part
 from wheelhop.model.physics.parameters import Parameters
 
 # Imaginary parts below this fraction of the modulus are treated as a real pole; moduli below
@@ -108,7 +109,7 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
     params : Parameters
         The parameters it was built from (masses for the energy shares).
     """
-    A = np.asarray(sys.A)[:-1, :-1]
+    A = mechanical_part(sys)
     n = A.shape[0] // 2
     names = list(sys.state_labels[:n])
     masses = modal_masses(params, n - 2)

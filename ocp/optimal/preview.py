@@ -97,7 +97,7 @@ class PreviewResult:
     """A full-preview (or hybrid) OCP solution with its replay on the hybrid simulator."""
 
     solution: OCPSolution
-    contact_model: str  # "bonded" (wheel kept on the road) or "unilateral" (smoothed: the hybrid OCP)
+    contact: str  # the contact law: "bonded" (wheel kept on the road) or "unilateral" (smoothed: the hybrid OCP)
     replay: SimulationResult
     check: ReplayCheck
     solves: list[dict[str, Any]] = field(default_factory=list)
@@ -105,7 +105,7 @@ class PreviewResult:
 
     @property
     def hybrid(self) -> bool:
-        return self.contact_model != "bonded"
+        return self.contact != "bonded"
 
 
 def _predicted_events(plant: Plant, sol: OCPSolution, eps: float) -> list[tuple[float, str]]:
@@ -204,20 +204,20 @@ def solve_full_preview(
         plant = Plant(params, scenario, structure, "bonded")
         try:
             sol = build_problem(plant, grid, limits, weights, keep_contact=True).solve(disc, X_guess)
-            solves.append({"contact_model": "bonded", **sol.report()})
+            solves.append({"contact": "bonded", **sol.report()})
             return _finish(plant, sol, structure, solves, None, 1.0)
         except InfeasibleError as exc:
             if hybrid == "never":
                 raise InfeasibleError(f"keeping the wheel on the road is infeasible with these limits: {exc}") from None
             reason = str(exc)
-            solves.append({"contact_model": "bonded", "status": str(exc)})
+            solves.append({"contact": "bonded", "status": str(exc)})
     plant = Plant(params, scenario, structure, "unilateral")
     U_guess = None
     for eps in [*HOMOTOPY, settings.contact_smoothing]:
         ocp = build_problem(plant, grid, limits, weights, keep_contact=False)
         ocp.p = np.array([eps])
         sol = ocp.solve(disc, X_guess, U_guess)
-        solves.append({"contact_model": "unilateral", "eps_N": eps, **sol.report()})
+        solves.append({"contact": "unilateral", "eps_N": eps, **sol.report()})
         X_guess, U_guess = sol.X, sol.U
     return _finish(plant, sol, structure, solves, reason, settings.contact_smoothing)
 

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from wheelhop.analysis.studies.frequency import frequency_response, peaks, wavelength_response
+from wheelhop.analysis.studies.frequency import frequency_response, peaks
 from wheelhop.model import Parameters, Scenario, simulate, static_state
 from wheelhop.model.linearise import linearise
 from wheelhop.model.physics.roads import Sine
@@ -38,15 +38,6 @@ def test_response_equals_simulated_steady_state(paper: Parameters, f_hz: float) 
         # road height A sin(wt) -> output Im(H A e^{iwt}) = A (Re H sin + Im H cos)
         simulated = complex(a, b) / AMPLITUDE
         assert abs(simulated - H[name][0]) <= 5e-3 * abs(H[name][0]), name
-
-
-def test_wavelength_axis(paper: Parameters) -> None:
-    sys = linearise(paper)
-    lam = np.array([1.0, 5.0, 20.0])
-    by_wavelength = wavelength_response(sys, 10.0, lam)
-    by_frequency = frequency_response(sys, 10.0 / lam)
-    for name in by_frequency:
-        np.testing.assert_allclose(by_wavelength[name], by_frequency[name], rtol=1e-14)
 
 
 def test_low_frequency_limits(paper: Parameters) -> None:

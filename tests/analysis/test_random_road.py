@@ -48,14 +48,19 @@ def test_lyapunov_matches_the_band_integral(paper: Parameters, kmh: float) -> No
     assert lyap["body_acc"] == pytest.approx(2.0 * c["body_acc"], rel=1e-9)
 
 
-def test_response_psd_integrates_to_the_band_rms(paper: Parameters) -> None:
+def test_response_psd_against_a_direct_solve(paper: Parameters) -> None:
+    """|H(j w)|^2 G_z(f), H = (C (j w I - A)^-1 B + D) j w by a dense complex solve (not python-control)."""
     sys = linearise(paper)
     road = RoadSpectrum("C", V60)
-    lo, hi = road.band_hz
-    f = np.geomspace(lo, hi, 20000)
-    psd = response_psd(sys, road, f)
-    band = rms_band_integral(sys, road, points=20000)
-    assert math.sqrt(np.trapezoid(psd["body_acc"], f)) == pytest.approx(band["body_acc"], rel=1e-12)
+    f = np.array([0.7, 1.85, 9.0, 31.0])
+    psd = response_psd(sys, road, f, ("body_acc", "Q_dyn"))
+    A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
+    iv = sys.input_labels.index("road_velocity")
+    for k, name in ((sys.output_labels.index("body_acc"), "body_acc"), (sys.output_labels.index("Q_dyn"), "Q_dyn")):
+        for i, fi in enumerate(f):
+            s = 2j * math.pi * fi
+            H = (C[k] @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B[:, iv]) + D[k, iv]) * s
+            assert psd[name][i] == pytest.approx(abs(H) ** 2 * road.height_psd(np.array([fi]))[0], rel=1e-9)
 
 
 @pytest.mark.skipif(shutil.which("gcc") is None and shutil.which("cc") is None, reason="no C compiler")

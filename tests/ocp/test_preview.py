@@ -34,7 +34,7 @@ def test_enough_force_keeps_the_wheel_on_the_road(paper: Parameters, N: int) -> 
     result = solve_full_preview(paper, structure=structure, limits=limits, hybrid="never")
     out = check_constraints(result, Plant(paper, structure=structure), limits)
     assert out["Q_if_contact"].min() >= limits.Q_min * (1 - 1e-6)
-    assert result.contact_model == "bonded" and not result.hybrid
+    assert result.contact == "bonded" and not result.hybrid
     assert result.replay.t_lc == 0.0 and result.replay.Q_min > 0.0
     assert result.check.passed and result.check.displacement_error <= REPLAY_DISPLACEMENT_TOL
     passive = simulate(paper, structure=structure)
