@@ -1,79 +1,150 @@
-"""Benchmarks and targets of the optimal preview control (issue: OCP, MPC and baselines).
+"""Benchmarks and targets of the optimal preview control (issue 10).
 
-Speed targets: full-horizon OCP (1.5 s at 5 ms) <= 0.5 s; MPC step <= 10 ms median; a 5 s
-closed-loop MPC run <= 15 s. Study targets at 15 km/h with the default limits: the OCP keeps the
-wheel on the road, cuts the body-acceleration RMS by >= 50 % against passive, and the MPC's cost is
-within 20 % of the OCP's; at all six of Table 1's speeds either contact is kept or the hybrid OCP
-is reported with its replay check.
+Targets: the full-preview OCP (1.5 s at 5 ms, N = 5) solved in <= 0.5 s at the same optimum as the
+exact-Hessian IPOPT (objective within 1e-6 relative); the NMPC's median step <= 10 ms with N = 5,
+its 5 s closed loop <= 15 s, its cost within 10 % and its acc RMS within 15 % of the OCP's;
+``wheelhop preview --speed 15`` <= 20 s; at each of Table 1's six speeds a contact-keeping OCP, a
+hybrid OCP whose replay passes (1 ms, 1 mm) or the least-violation report.
 
-Run: ``python bench/bench_ocp.py``
+Run: ``python bench/bench_ocp.py`` (about 10 minutes; the first run also compiles, once).
 """
 
 from __future__ import annotations
 
+import dataclasses
+import os
+import subprocess
+import sys
 import time
 
-import numpy as np
 from common import machine
 
 from wheelhop.analysis.studies.preview import control_cost, run_controller
 from wheelhop.model import Parameters, Scenario, Structure, from_kmh, simulate
-from wheelhop.model.errors import InfeasibleError
-from wheelhop.ocp.controllers.mpc import MPC
-from wheelhop.ocp.optimal.preview import solve_full_preview
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.controllers.nmpc import NMPC
+from wheelhop.ocp.optimal.discretisation import MultipleShooting
+from wheelhop.ocp.optimal.plant import Plant
+from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
+
+PAPER = Parameters()
+WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
 
 
-def timed_ocp(params: Parameters, structure: Structure, limits: ControlLimits) -> None:
-    best = None
-    for _ in range(3):
-        r = solve_full_preview(params, structure=structure, limits=limits, hybrid="never")
-        t = r.solves[0]["solve_time_s"]
-        best = t if best is None else min(best, t)
-    print(f"OCP 1.5 s at 5 ms, N = {structure.N}, u_max {limits.u_max:g} N: solve {best:.3f} s, "
-          f"{r.solves[0]['iterations']} iterations  (target <= 0.5 s)")  # fmt: skip
+def ocp_solvers(structure: Structure) -> None:
+    """The same NLP (grid, functions, objective, passive initial guess) with each solver."""
+    scenario = Scenario()
+    limits = ControlLimits().resolved(PAPER, scenario)
+    plant = Plant(PAPER, scenario, structure, "bonded")
+    grid = horizon_grid(scenario, SETTINGS)
+    ocp = build_problem(plant, grid, limits, WEIGHTS, keep_contact=True)
+    X0 = sample(simulate(PAPER, scenario, structure=structure, contact="bonded"), grid)
+    disc = MultipleShooting()
+    candidates = [
+        ("IPOPT, exact Hessian (before)", dict(solver="ipopt")),
+        ("SQP, Gauss-Newton, PIQP", dict(solver="sqp")),
+        ("SQP, Gauss-Newton, PIQP, compiled", dict(solver="sqp", compiled=True)),
+        ("SQP, Gauss-Newton, HPIPM", dict(solver="sqp", options={"qpsol": "hpipm", "qpsol_options": {"error_on_fail": False}})),
+        ("SQP, Gauss-Newton, qrqp", dict(solver="sqp", options={"qpsol": "qrqp", "qpsol_options": {"error_on_fail": False, "print_iter": False, "print_header": False}})),
+    ]  # fmt: skip
+    if structure.N > 0:
+        candidates.pop()  # qrqp, a dense active-set QP: minutes per solve on 4 500 variables
+    print(f"\nFull-preview OCP, N = {structure.N}: {grid.size - 1} intervals, {disc.name}, {disc.substeps} RK4 steps each, passive guess")
+    print(f"{'solver':<38} {'iter':>4} {'solve s':>8} {'functions':>9} {'QP/LA':>7} {'rest':>6}  objective rel. to IPOPT")
+    reference = None
+    for label, kwargs in candidates:
+        t = time.perf_counter()
+        nlp = ocp.transcribe(disc, **kwargs)
+        build = time.perf_counter() - t
+        best = None
+        for _ in range(3):
+            try:
+                sol = nlp.solution(nlp.run(nlp.initial(X0)))
+            except Exception as exc:  # noqa: BLE001 - a failing candidate is a result here
+                print(f"{label:<38} failed: {str(exc)[:90]}")
+                break
+            best = sol if best is None or sol.timing["total"] < best.timing["total"] else best
+        if best is None:
+            continue
+        reference = best.cost if reference is None else reference
+        tm = best.timing
+        print(f"{label:<38} {best.iterations:4d} {tm['total']:8.3f} {tm['functions']:9.3f} {tm['qp']:7.3f} {tm['solver']:6.3f}"
+              f"  {(best.cost - reference) / reference:+.1e}  (build {build:.1f} s)")  # fmt: skip
+
+
+def nmpc_runs(structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
+    scenario = Scenario()
+    limits = ControlLimits()
+    default = SETTINGS.nmpc_horizon
+    if structure.N == 0:
+        candidates = [("PIQP", {}, default), ("PIQP, compiled", {"compiled": True}, default), ("HPIPM", {"qpsol": "hpipm"}, default),
+                      ("qrqp", {"qpsol": "qrqp"}, default), ("PIQP, compiled", {"compiled": True}, 0.5),
+                      ("PIQP, compiled", {"compiled": True}, 0.8)]  # fmt: skip
+    else:
+        candidates = [("PIQP, compiled", {"compiled": True}, default), ("PIQP, compiled", {"compiled": True}, 0.5)]
+    for label, kwargs, horizon in candidates:
+        settings = dataclasses.replace(SETTINGS, nmpc_horizon=horizon)
+        controller = NMPC(PAPER, scenario, structure, limits, WEIGHTS, settings, **kwargs)
+        t = time.perf_counter()
+        result = simulate(PAPER, scenario, structure=structure, actuator=controller)
+        wall = time.perf_counter() - t
+        s = controller.horizon.stats.summary()
+        cost = control_cost(result, WEIGHTS)
+        print(f"  NMPC {label:<15} {horizon:.1f} s: step median {1e3 * s['step_median_s']:6.1f} ms, p95 {1e3 * s['step_p95_s']:6.1f}, "
+              f"worst {1e3 * s['step_max_s']:6.1f}; 5 s run {wall:5.1f} s; cost {cost:.3f} ({100 * (cost / ocp_cost - 1):+.1f} % vs OCP), "
+              f"acc RMS {result.acc_rms:.3f} ({100 * (result.acc_rms / ocp_acc - 1):+.1f} %), T_LC {1e3 * result.t_lc:.1f} ms, "
+              f"travel {100 * result.travel_max:.1f} cm, soft violations {s['soft_violation_samples']} (max {s['soft_violation_max']:.1e})")  # fmt: skip
+
+
+def controllers_at_15(structure: Structure) -> None:
+    scenario = Scenario()
+    limits = ControlLimits()
+    print(f"\n15 km/h, N = {structure.N}, derived limits {limits.describe(PAPER, scenario)}")
+    rows = {}
+    for name in ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "ocp"):
+        t = time.perf_counter()
+        _, rows[name] = run_controller(name, PAPER, scenario, structure, limits, WEIGHTS, SETTINGS)
+        r = rows[name]
+        print(f"  {name:<12} acc RMS {r['acc_rms']:.3f}, cost {r['cost']:.3f}, T_LC {1e3 * r['t_lc']:.1f} ms, "
+              f"travel {100 * r['travel_max']:.1f} cm, |u| {r['u_max']:.0f} N ({time.perf_counter() - t:.1f} s)"
+              + (f", step median {1e3 * r['mpc_step_median_s']:.1f} ms" if name == "mpc" else ""))  # fmt: skip
+    nmpc_runs(structure, rows["ocp"]["cost"], rows["ocp"]["acc_rms"])
+
+
+def speeds(structure: Structure, limits: ControlLimits, label: str, kmh_list: tuple[int, ...]) -> None:
+    print(f"\n{label}, N = {structure.N}:")
+    for kmh in kmh_list:
+        scenario = Scenario(V=from_kmh(kmh))
+        t = time.perf_counter()
+        _, r = run_controller("ocp", PAPER, scenario, structure, limits, WEIGHTS, SETTINGS)
+        wall = time.perf_counter() - t
+        if r["status"] == "infeasible":
+            print(f"  {kmh:3d} km/h: least violation: {r['reason'][:150]} ({wall:.0f} s)")
+            continue
+        c = r["replay_check"]
+        kind = ("multi-phase " if r["multi_phase"] else "smooth ") + "hybrid OCP" if r["hybrid"] else "contact kept"
+        smooth = f", smooth cost {r['smooth_cost']:.3f}" if r["smooth_cost"] is not None else ""
+        print(f"  {kmh:3d} km/h: {kind}; T_LC {1e3 * r['t_lc']:.1f} ms, acc RMS {r['acc_rms']:.3f}, OCP cost {r['ocp_cost']:.3f}{smooth}; "
+              f"replay switch times {1e3 * c['event_time_error_s']:.2f} ms, displacements {1e3 * c['displacement_error_m']:.3f} mm, "
+              f"passed {c['passed']} ({wall:.0f} s)")  # fmt: skip
+
+
+def preview_command() -> None:
+    t = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", "preview", "--speed", "15"], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ})  # fmt: skip
+    print(f"\nwheelhop preview --speed 15 (defaults): {time.perf_counter() - t:.1f} s  (target <= 20 s)")
 
 
 def main() -> None:
     print(machine())
-    paper = Parameters()
-    weights, settings = ControlWeights(), ControllerSettings()
     for N in (0, 5):
-        timed_ocp(paper, Structure(N=N), ControlLimits(u_max=15e3))
-
-    road, structure = Scenario(), Structure()
-    mpc = MPC(paper, road)
-    t = time.perf_counter()
-    simulate(paper, road, actuator=mpc)
-    wall = time.perf_counter() - t
-    print(f"MPC step median {1e3 * np.median(mpc.stats.solve_times):.2f} ms (target <= 10 ms); "
-          f"5 s closed loop {wall:.2f} s (target <= 15 s)")  # fmt: skip
-
-    passive = simulate(paper, road)
-    print(f"\n15 km/h, passive: acc RMS {passive.acc_rms:.3f} m/s^2, T_LC {passive.t_lc:.4f} s, cost {control_cost(passive, weights):.2f}")
-    for limits in (ControlLimits(), ControlLimits(u_max=15e3)):
-        label = f"u_max {limits.u_max:g} N, travel {limits.travel_max:g} m"
-        _, ocp = run_controller("ocp", paper, road, structure, limits, weights, settings)
-        _, m = run_controller("mpc", paper, road, structure, limits, weights, settings)
-        if ocp.get("status") == "infeasible":
-            print(f"{label}: OCP infeasible ({ocp['reason'][:120]}); MPC acc RMS {m['acc_rms']:.3f}, cost {m['cost']:.2f}")
-            continue
-        kind = "hybrid OCP" if ocp["hybrid"] else "OCP keeping contact"
-        print(f"{label}: {kind}: acc RMS {ocp['acc_rms']:.3f} ({100 * (1 - ocp['acc_rms'] / passive.acc_rms):.0f} % below passive), "
-              f"T_LC {ocp['t_lc']:.4f} s, cost {ocp['cost']:.2f}; replay {ocp['replay_check']}")  # fmt: skip
-        print(f"{'':<4}MPC: acc RMS {m['acc_rms']:.3f}, T_LC {m['t_lc']:.4f} s, cost {m['cost']:.2f} = {m['cost'] / ocp['cost']:.2f} x the OCP's")
-
-    print("\nsix speeds, default limits:")
-    for kmh in (5, 10, 15, 20, 25, 30):
-        t = time.perf_counter()
-        try:
-            r = solve_full_preview(paper, Scenario(V=from_kmh(kmh)))
-            c = r.check
-            err = "-" if not np.isfinite(c.event_time_error) else f"{1e3 * c.event_time_error:.2f} ms"
-            print(f"{kmh:3d} km/h: {'hybrid OCP' if r.hybrid else 'contact kept'}; T_LC {r.replay.t_lc:.4f} s; acc RMS {r.replay.acc_rms:.3f}; "
-                  f"replay switch times {err}, displacements {1e3 * c.displacement_error:.3f} mm, passed {c.passed} ({time.perf_counter() - t:.0f} s)")  # fmt: skip
-        except InfeasibleError as exc:
-            print(f"{kmh:3d} km/h: infeasible in both forms: {str(exc)[:160]} ({time.perf_counter() - t:.0f} s)")
+        ocp_solvers(Structure(N=N))
+    preview_command()
+    for N in (0, 5):
+        controllers_at_15(Structure(N=N))
+    speeds(Structure(), ControlLimits(), "Table 1's six speeds, derived limits", (5, 10, 15, 20, 25, 30))
+    speeds(Structure(), TIGHT_LIMITS, "tight limits (5 kN, 0.10 m)", (10, 20))
 
 
 if __name__ == "__main__":

@@ -30,12 +30,14 @@ FINITE = "finite"
 
 
 def quantity(default: Any, unit: str, doc: str, rule: str = POSITIVE, *, lower: float | None = None,
-             upper: float | None = None, hint: str = "", label: str | None = None) -> Any:  # fmt: skip
+             upper: float | None = None, hint: str = "", label: str | None = None, optional: bool = False) -> Any:  # fmt: skip
     """A real-valued field [unit]: finite, obeying ``rule`` (``"> 0"``, ``">= 0"`` or ``"finite"``)
     and, where given, the sanity bounds ``lower <= value <= upper`` (``hint`` says how to go past
     them). ``label`` names the field in messages (default: its name). A ``default`` of
-    ``dataclasses.MISSING`` makes the field required."""
-    meta = {"kind": "float", "unit": unit, "doc": doc, "rule": rule, "lower": lower, "upper": upper, "hint": hint, "label": label}
+    ``dataclasses.MISSING`` makes the field required; an ``optional`` field may be None (a value
+    derived from others, as its doc says)."""
+    meta = {"kind": "float", "unit": unit, "doc": doc, "rule": rule, "lower": lower, "upper": upper, "hint": hint,
+            "label": label, "optional": optional}  # fmt: skip
     return dataclasses.field(default=default, metadata=meta)
 
 
@@ -53,6 +55,8 @@ def choice(default: str, doc: str, choices: tuple[str, ...]) -> Any:
 def check_value(name: str, value: Any, meta: dict[str, Any]) -> Any:
     """``value`` checked (and converted: float, int or str) by a field's metadata."""
     kind = meta["kind"]
+    if value is None and meta.get("optional"):
+        return None
     if kind == "choice":
         if value not in meta["choices"]:
             raise ParameterError(name, value, f"must be one of {', '.join(meta['choices'])}")
@@ -295,5 +299,7 @@ def _coerce(meta: dict[str, Any], value: Any) -> Any:
 
 def _toml_line(name: str, owner: Any, f: dataclasses.Field) -> str:
     value = getattr(owner, name)
+    if value is None:  # an optional field left to its derived value: TOML has no null
+        return f"# {name} = (derived)  # [{f.metadata.get('unit', '-')}] {f.metadata.get('doc', '')}"
     text = '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"' if isinstance(value, str) else repr(value)
     return f"{name} = {text}  # [{f.metadata.get('unit', '-')}] {f.metadata.get('doc', '')}"

@@ -18,6 +18,7 @@ Examples
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 from wheelhop.model.errors import ParameterError
@@ -71,9 +72,10 @@ class Scenario(Composite):
         if self.dt > self.tmax:
             raise ParameterError("dt", self.dt, f"must be <= tmax = {self.tmax}")
 
-    @property
+    @functools.cached_property
     def profile(self) -> RoadProfile:
-        """The road driven: :attr:`road`, or the paper's bump reached at ``bump.t0``."""
+        """The road driven: :attr:`road`, or the paper's bump reached at ``bump.t0`` (built once
+        per scenario: a profile keeps its compiled height and slope)."""
         return self.road if self.road is not None else self.bump.profile(self.V)
 
     @property

@@ -2,21 +2,63 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
-from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
+import numpy as np
+
+from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
+from wheelhop.model.physics.parameters import Parameters
+from wheelhop.model.scenario import Scenario
+
+#: The least travel limit a derived default gives [m].
+MIN_DERIVED_TRAVEL = 0.05
 
 
 @dataclass(frozen=True)
 class ControlLimits(Checked):
     """Limits of the active suspension: actuator force, suspension travel and tyre force.
 
-    The actuator force u acts between body and wheel in parallel with k1 and c1.
+    The actuator force u acts between body and wheel in parallel with k1 and c1. Left unset, the
+    force and travel limits are derived from the vehicle and the road (:meth:`resolved`): an
+    actuator force of m1 g (14.7 kN for the paper's car: the force-to-mass ratio of a production
+    active suspension, which can carry the body's weight), and a travel equal to the largest
+    height the road rises to or falls to over the run (the bump's h_E = 0.15 m: enough to take the
+    bump with the body held level), at least 5 cm. :data:`TIGHT_LIMITS` are the old 5 kN / 0.10 m.
     """
 
-    u_max: float = quantity(5000.0, "N", "largest |actuator force|")
-    travel_max: float = quantity(0.10, "m", "largest |suspension travel| from the static state")
+    u_max: float | None = quantity(None, "N", "largest |actuator force| (default: m1 g)", optional=True)
+    travel_max: float | None = quantity(
+        None, "m", "largest |suspension travel| from the static state (default: the road's largest height, >= 5 cm)", optional=True
+    )
     Q_min: float = quantity(500.0, "N", "smallest tyre force that counts as keeping the wheel on the road", NONNEGATIVE)
+
+    def resolved(self, params: Parameters, scenario: Scenario) -> ControlLimits:
+        """These limits with the unset ones derived from the vehicle and the road."""
+        u_max = self.u_max if self.u_max is not None else params.vehicle.m1 * params.g
+        travel = self.travel_max if self.travel_max is not None else road_travel(scenario)
+        return dataclasses.replace(self, u_max=u_max, travel_max=travel)
+
+    def describe(self, params: Parameters, scenario: Scenario) -> dict[str, float | str]:
+        """The limits in force, and whether each was set or derived."""
+        r = self.resolved(params, scenario)
+        return {
+            "u_max": float(r.u_max), "u_max_from": "set" if self.u_max is not None else "m1 g",  # type: ignore[arg-type]
+            "travel_max": float(r.travel_max), "travel_max_from": "set" if self.travel_max is not None else "road height",  # type: ignore[arg-type]
+            "Q_min": r.Q_min,
+        }  # fmt: skip
+
+
+def road_travel(scenario: Scenario) -> float:
+    """The largest |height| [m] of the scenario's road over the run (sampled every millimetre and
+    rounded up to 0.1 mm), at least :data:`MIN_DERIVED_TRAVEL`."""
+    xi = np.linspace(0.0, scenario.distance, max(2, int(scenario.distance / 1e-3) + 1))
+    peak = float(np.max(np.abs(scenario.profile.height_at(xi))))
+    return max(float(np.ceil(peak * 1e4 - 1e-6) / 1e4), MIN_DERIVED_TRAVEL)
+
+
+#: The limits of the first version (5 kN, 0.10 m): the paper's bump cannot be crossed in contact.
+TIGHT_LIMITS = ControlLimits(u_max=5000.0, travel_max=0.10)
 
 
 @dataclass(frozen=True)
@@ -37,7 +79,9 @@ class ControllerSettings(Checked):
     ocp_lead: float = quantity(0.5, "s", "time before the bump at which the OCP horizon starts")
     ocp_horizon: float = quantity(1.5, "s", "length of the OCP horizon")
     sample_time: float = quantity(0.01, "s", "sample time of the discrete controllers (LQR, preview LQR, MPC)")
-    mpc_horizon: float = quantity(0.5, "s", "prediction horizon of the MPC")
+    mpc_horizon: float = quantity(0.5, "s", "prediction horizon of the linear MPC")
+    nmpc_horizon: float = quantity(0.6, "s", "prediction horizon of the NMPC")
+    nmpc_iterations: int = integer(1, "SQP iterations of the NMPC per sample (1: the real-time iteration)", minimum=1)
     preview: float = quantity(0.5, "s", "road preview of the preview LQR", NONNEGATIVE)
     skyhook_zeta: float = quantity(0.7, "-", "skyhook damping ratio on the body mode, c_sky = 2 zeta sqrt(k1 m1)")
     contact_smoothing: float = quantity(20.0, "N", "final smoothing width of the contact force in the hybrid OCP")

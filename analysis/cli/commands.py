@@ -8,7 +8,6 @@ formatted by the studies themselves.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 from collections.abc import Callable
 
 from wheelhop.analysis.cli.options import (
@@ -245,18 +244,20 @@ def setup_preview(p: argparse.ArgumentParser) -> None:
     p.add_argument("--u-max", type=float, metavar="N", help="actuator force limit [N] (the u_max field)")
     p.add_argument("--travel-max", type=float, metavar="M", help="suspension travel limit [m] (the travel_max field)")
     p.add_argument("--q-min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (the Q_min field)")
+    p.add_argument("--compiled", action="store_true", help="compile the OCP's and the NMPC's interval Functions (cached on disk)")
 
 
 def run_preview(args: argparse.Namespace, out: Output) -> int:
-    from wheelhop.analysis.studies.preview import CONTROLLERS, format_table, preview_study
+    from wheelhop.analysis.studies.preview import DEFAULT_CONTROLLERS, format_table, preview_study
 
     config = config_from(args)
     changes = {k: v for k, v in (("u_max", args.u_max), ("travel_max", args.travel_max), ("Q_min", args.q_min)) if v is not None}
     config = config.with_values(**changes) if changes else config
     check_plot(args)
     rows, runs = preview_study(
-        config.params, args.controller or CONTROLLERS, config.scenario, config.structure, config.limits, config.weights, config.controller
-    )
+        config.params, args.controller or DEFAULT_CONTROLLERS, config.scenario, config.structure, config.limits, config.weights,
+        config.controller, compiled=args.compiled,
+    )  # fmt: skip
     if args.plot:
         from wheelhop.analysis.studies.plots import preview_figure, save_figure
 
@@ -264,9 +265,9 @@ def run_preview(args: argparse.Namespace, out: Output) -> int:
     if args.json:
         from wheelhop.model.physics.parameters import to_kmh
 
-        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": dataclasses.asdict(config.limits)})
+        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": config.limits.describe(config.params, config.scenario)})
     else:
-        out.print(format_table(rows, config.scenario.V, config.limits))
+        out.print(format_table(rows, config.scenario.V, config.limits.resolved(config.params, config.scenario)))
     return 0
 
 

@@ -16,7 +16,7 @@ Every field has one flat name (``m1``, ``N``, ``hE``, ``u_max``, ...), which is 
     [bump]         # LE hE t0
     [limits]       # u_max travel_max Q_min
     [weights]      # w_u w_Q w_T
-    [controller]   # ocp_dt ocp_lead ocp_horizon sample_time mpc_horizon preview ...
+    [controller]   # ocp_dt ocp_lead ocp_horizon sample_time mpc_horizon nmpc_horizon preview ...
     [golden_car]   # kt ks mu cs speed base initial_length
     [iso8608]      # n0 waviness n_min n_max dx lead_in
 
@@ -90,7 +90,7 @@ class Config(Composite):
                 if new not in where:
                     raise ParameterError(f"{legacy}.{name}", value, f"unknown field; valid fields are {', '.join(sorted(where))}")
                 data.setdefault(where[new], {})[new] = value
-        for section, item in data.items():
+        for item in data.values():
             if isinstance(item, dict):
                 for old, new in LEGACY_NAMES.items():
                     if old in item and new not in item:

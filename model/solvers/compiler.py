@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shutil
+import signal
 import subprocess
 import tempfile
 from pathlib import Path
@@ -24,7 +26,15 @@ import casadi as ca
 
 from wheelhop.model.errors import CompilerError
 
-CC_FLAGS = ("-O2", "-shared", "-fPIC")
+CC_FLAGS = ("-shared", "-fPIC")
+
+#: Optimisation level by the size of the generated C: gcc's time grows fast with -O2 on large
+#: generated files (measured: 2.4 MB took 38 s at -O2, 24 s at -O1, 8 s at -O0).
+OPTIMISATION = ((1 << 20, "-O2"), (8 << 20, "-O1"))
+#: Generated code larger than this is not compiled: gcc would take minutes and gigabytes.
+MAX_SOURCE_BYTES = 8 << 20
+#: A compile that runs longer than this [s] is stopped (override: $WHEELHOP_COMPILE_TIMEOUT).
+COMPILE_TIMEOUT = 180.0
 
 
 def cache_dir() -> Path:
@@ -36,7 +46,7 @@ def library_key(functions: list[ca.Function]) -> str:
     """SHA-256 of the Functions, the CasADi version and the compiler flags."""
     digest = hashlib.sha256()
     digest.update(ca.__version__.encode())
-    digest.update(" ".join(CC_FLAGS).encode())
+    digest.update(" ".join(CC_FLAGS).encode() + repr(OPTIMISATION).encode())
     for fn in functions:
         digest.update(fn.serialize().encode())
     return digest.hexdigest()
@@ -59,6 +69,7 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
         If no C compiler is found or compilation fails.
     """
     compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+    label = re.sub(r"[^0-9A-Za-z]+", "_", label).strip("_")
     key = library_key(functions)
     folder = cache_dir()
     lib = folder / f"{label}_{key[:24]}.so"
@@ -66,15 +77,46 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
         if compiler is None:
             raise CompilerError("the compiled path needs a C compiler (gcc or $CC); none was found")
         folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
             source = f"{label}_{key[:24]}.c"
             gen = ca.CodeGenerator(source, {"with_header": False})
             for fn in functions:
                 gen.add(fn)
             gen.generate(tmp + os.sep)
+            size = (Path(tmp) / source).stat().st_size
+            if size > MAX_SOURCE_BYTES:
+                raise CompilerError(
+                    f"the generated code is {size / 2**20:.1f} MB (more than {MAX_SOURCE_BYTES >> 20} MB): gcc would take minutes "
+                    "and gigabytes; use the plain path"
+                )
+            level = next(flag for limit, flag in OPTIMISATION if size <= limit) if size <= OPTIMISATION[-1][0] else "-O0"
             partial = Path(tmp) / "lib.so"
-            done = subprocess.run([compiler, *CC_FLAGS, str(Path(tmp) / source), "-o", str(partial), "-lm"], capture_output=True, text=True)
-            if done.returncode != 0:
-                raise CompilerError(f"compiling {source} failed: {done.stderr.strip().splitlines()[-1] if done.stderr else done.returncode}")
+            run_compiler([compiler, level, *CC_FLAGS, str(Path(tmp) / source), "-o", str(partial), "-lm"], source)
             os.replace(partial, lib)
     return {fn.name(): ca.external(fn.name(), str(lib)) for fn in functions}
+
+
+def run_compiler(command: list[str], source: str) -> None:
+    """Run the compiler in its own process group, bounded in time; an interrupt, a termination or
+    the timeout kills the whole group (no orphaned compiler), and the caller's temporary folder
+    is then removed."""
+    timeout = float(os.environ.get("WHEELHOP_COMPILE_TIMEOUT", COMPILE_TIMEOUT))
+    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        _, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        _kill(proc)
+        raise CompilerError(f"compiling {source} took more than {timeout:g} s; stopped (set WHEELHOP_COMPILE_TIMEOUT to allow more)") from None
+    except BaseException:
+        _kill(proc)
+        raise
+    if proc.returncode != 0:
+        raise CompilerError(f"compiling {source} failed: {err.strip().splitlines()[-1] if err.strip() else proc.returncode}")
+
+
+def _kill(proc: subprocess.Popen) -> None:
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+    proc.wait()

@@ -36,7 +36,7 @@ class SampledController:
         self.params = params
         self.scenario = scenario or Scenario()
         self.structure = structure or Structure()
-        self.limits = limits or ControlLimits()
+        self.limits = (limits or ControlLimits()).resolved(params, self.scenario)
         self.Ts = Ts
         self.model: RelativeModel = relative_model(params, self.structure)
         self.saturated = 0
@@ -46,6 +46,11 @@ class SampledController:
 
     def road_height(self, t: float | np.ndarray) -> np.ndarray:
         return self.scenario.profile.height_at(self.scenario.V * np.asarray(t, dtype=float))
+
+    def road_velocity(self, t: float | np.ndarray) -> np.ndarray:
+        """Road velocity under the wheel [m/s], the right limit at a kink."""
+        xi = self.scenario.V * np.asarray(t, dtype=float)
+        return self.scenario.V * self.scenario.profile.slope_at(xi + 1e-9 * (1.0 + np.abs(xi)))
 
     def clip(self, u: float) -> float:
         if abs(u) > self.limits.u_max:

@@ -23,7 +23,8 @@ from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeig
 
 @dataclass
 class MPCStats:
-    """Per-sample statistics of the MPC: solve times [s], slack use [-], solver failures."""
+    """Per-sample statistics of the MPC: solve times [s], the largest slack (relative to travel_max
+    or Q0) [-], solver failures."""
 
     solve_times: list[float] = field(default_factory=list)
     max_slack: float = 0.0
@@ -82,43 +83,52 @@ class MPC(PreviewLQR):
         self._lin_x = 2.0 * (Zu.T @ Zx + Gu[H].T @ P @ Phi[H])
         self._lin_w = 2.0 * (Zu.T @ Zw + Gu[H].T @ P @ Gw[H])
         # Constraints on travel and tyre force at j = 1..H (x_j, the force u_j held, u_H = u_{H-1}).
+        # The road velocity enters an output directly (the tyre damper: Q has c2 (z_r' - z2')) at
+        # its value at t_j, not the interval mean that drives the state: with c2 = 62 kN s/m, the
+        # mean over the next 10 ms put Q 10 kN low on the bump's crest, a phantom active constraint.
         rows = []
         for name in ("travel", "Q_dyn"):
             c, du, dw = self.model.output(name)
             Yx = np.concatenate([c @ Phi[j][None, :] for j in range(1, H + 1)])
             Yu = np.concatenate([(c @ Gu[j])[None, :] + du * eye[min(j, H - 1)][None, :] for j in range(1, H + 1)])
-            Yw = np.concatenate([(c @ Gw[j])[None, :] + dw * eye[min(j, H - 1)][None, :] for j in range(1, H + 1)])
-            rows.append((Yx, Yu, Yw))
+            Yw = np.concatenate([(c @ Gw[j])[None, :] for j in range(1, H + 1)])
+            rows.append((Yx, Yu, Yw, dw))
         self._rows = rows
+        # The QP works on scaled variables: forces / u_max, travel slacks / travel_max, tyre-force
+        # slacks / Q0 (unscaled, qpOASES failed on a TQ factorisation at a 0.3 s horizon).
+        lim = self.limits
+        self._Q0 = self.params.static_load
+        scale = np.concatenate([np.full(H, lim.u_max), np.full(H, lim.travel_max), np.full(H, self._Q0)])
+        self._scale = scale
         nv = 3 * H  # forces, travel slacks, tyre-force slacks
         Hfull = np.zeros((nv, nv))
-        Hfull[:H, :H] = Hu
-        Hfull[H:, H:] = 1e-6 * np.eye(2 * H)  # keeps the QP strictly convex
-        (Tx, Tu, Tw), (Fx, Fu, Fw) = rows
-        # travel - s_t <= tmax ; -travel - s_t <= tmax ; Q_dyn + s_q >= Q_min - Q0
+        Hfull[:H, :H] = Hu * lim.u_max**2
+        Hfull[H:, H:] = 1e-9 * np.trace(Hfull[:H, :H]) / H * np.eye(2 * H)  # keeps the QP strictly convex
+        (Tx, Tu, Tw, _), (Fx, Fu, Fw, _) = rows
+        # (travel - s_t <= tmax ; -travel - s_t <= tmax) / tmax ; (Q_dyn + s_q >= Q_min - Q0) / Q0
         A = np.zeros((3 * H, nv))
-        A[:H, :H], A[:H, H : 2 * H] = Tu, -np.eye(H)
-        A[H : 2 * H, :H], A[H : 2 * H, H : 2 * H] = -Tu, -np.eye(H)
-        A[2 * H :, :H], A[2 * H :, 2 * H :] = Fu, np.eye(H)
+        A[:H, :H], A[:H, H : 2 * H] = Tu * lim.u_max / lim.travel_max, -np.eye(H)
+        A[H : 2 * H, :H], A[H : 2 * H, H : 2 * H] = -Tu * lim.u_max / lim.travel_max, -np.eye(H)
+        A[2 * H :, :H], A[2 * H :, 2 * H :] = Fu * lim.u_max / self._Q0, np.eye(H)
         self._H, self._A = Hfull, A
         with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
             self._solver = ca.conic("mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
                                     {"printLevel": "none", "error_on_fail": False})  # fmt: skip
-        self._Q0 = self.params.static_load
 
     def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
         H = self.horizon
         xr = self.x_rel(t, x)
         w = self.previewed_velocities(t, H)
-        g = np.concatenate([self._lin_x @ xr + self._lin_w @ w, self.SLACK_PENALTY * np.ones(2 * H)])
-        (Tx, _, Tw), (Fx, _, Fw) = self._rows
-        travel_free = Tx @ xr + Tw @ w
-        force_free = Fx @ xr + Fw @ w
-        lim = self.limits
-        uba = np.concatenate([lim.travel_max - travel_free, lim.travel_max + travel_free, np.full(H, np.inf)])
-        lba = np.concatenate([np.full(2 * H, -np.inf), lim.Q_min - self._Q0 - force_free])
-        lbx = np.concatenate([np.full(H, -lim.u_max), np.zeros(2 * H)])
-        ubx = np.concatenate([np.full(H, lim.u_max), np.full(2 * H, np.inf)])
+        lim, scale = self.limits, self._scale
+        g = scale * np.concatenate([self._lin_x @ xr + self._lin_w @ w, self.SLACK_PENALTY * np.ones(2 * H)])
+        (Tx, _, Tw, tw), (Fx, _, Fw, fw) = self._rows
+        ahead = self.road_velocity(t + self.Ts * np.arange(1, H + 1))
+        travel_free = (Tx @ xr + Tw @ w + tw * ahead) / lim.travel_max
+        force_free = (Fx @ xr + Fw @ w + fw * ahead) / self._Q0
+        uba = np.concatenate([1.0 - travel_free, 1.0 + travel_free, np.full(H, np.inf)])
+        lba = np.concatenate([np.full(2 * H, -np.inf), (lim.Q_min - self._Q0) / self._Q0 - force_free])
+        lbx = np.concatenate([np.full(H, -1.0), np.zeros(2 * H)])
+        ubx = np.concatenate([np.full(H, 1.0), np.full(2 * H, np.inf)])
         started = time.perf_counter()
         if self.stats.solve_times:
             sol = self._solver(h=self._H, g=g, a=self._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
@@ -129,6 +139,6 @@ class MPC(PreviewLQR):
         if not self._solver.stats()["success"]:
             self.stats.failures += 1
             raise SolverError(f"MPC QP failed: {self._solver.stats().get('return_status')}", t, state.label)
-        v = np.array(sol["x"]).ravel()
-        self.stats.max_slack = max(self.stats.max_slack, float(v[H:].max()))
+        v = np.array(sol["x"]).ravel() * scale
+        self.stats.max_slack = max(self.stats.max_slack, float((v[H:] / scale[H:]).max()))
         return self.clip(float(v[0]))

@@ -1,18 +1,39 @@
-"""A small optimal-control layer on CasADi Opti and IPOPT: dynamics, node costs and constraints on a
-time grid, transcribed by a swappable :class:`~wheelhop.ocp.optimal.discretisation.Discretisation`.
+"""A small optimal-control layer: dynamics, a least-squares stage cost and path constraints on a
+time grid, transcribed by a swappable :class:`~wheelhop.ocp.optimal.discretisation.Discretisation`
+into one NLP and solved by CasADi's SQP with a Gauss-Newton Hessian.
 
-    minimise   sum_k h_k L(x_k, u_k, t_k) + E(x_K)
+    minimise   sum_k h_k |W_r r(x_k, u_k, t_k, p)|^2 + E(x_K, t_K, p) + soft-constraint penalties
     subject to x_0 = x0, the discretised dynamics, u_lo <= u_k <= u_hi,
-               g_lo <= g(x_k, u_k, t_k) <= g_hi at every node (node K with u_{K-1}).
+               g_lo <= g(x, u, t, p) <= g_hi at every node and every interior point of the scheme.
 
-Every Function takes a parameter vector p last. A solve reports IPOPT's status, iterations and
-time, and the largest violation of the constraints at the solution; an unsuccessful solve raises
+The NLP's variables and constraints are ordered stage by stage ([x0 u0 z0 x1 u1 z1 ... xK];
+[gap0 eq0 path0 gap1 ...]), as structure-exploiting solvers need. The objective is a sum of
+squares, so its Gauss-Newton Hessian 2 J_r' J_r (plus the exact Hessian of the terminal term) is
+handed to the solver: no second derivatives of the dynamics are ever formed. The interval's
+Function and its Jacobian can be generated as C, compiled and cached on disk
+(``compiled=True``): they take every number that varies (parameters, time, interval length) as
+inputs, so one library serves every solve of a structure. Measured on the full-preview OCP
+(N = 5, 301 intervals, 4530 variables), against IPOPT with the exact Hessian (the old layer):
+
+======================================= ============ ========== ====================================
+solver                                   iterations   solve [s]  where the time goes
+======================================= ============ ========== ====================================
+IPOPT, exact Hessian (the old layer)     19           4.8        Hessian 2.5 s, Jacobian 1.6 s
+IPOPT, Gauss-Newton Hessian              20           2.3        Jacobian 1.6 s
+IPOPT, Gauss-Newton, jit-compiled        20           1.0        + 16 s of gcc for every NLP
+SQP, Gauss-Newton, HPIPM                 3-4          0.8-0.9    HPIPM takes 100-200 IPM iterations
+SQP, Gauss-Newton, PIQP (the default)    3            0.5-0.6    QP 0.19 s, Jacobian 0.25 s
+======================================= ============ ========== ====================================
+
+(qrqp took 3.1 s; OSQP did not converge in 50 SQP iterations; FATROP's conic interface failed.)
+An unsuccessful solve, or a solution that violates a constraint, raises
 :class:`~wheelhop.model.errors.InfeasibleError` rather than returning a violated solution.
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -20,20 +41,34 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.errors import InfeasibleError, ParameterError
+from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 
-_SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+#: Solvers of the layer: CasADi's SQP with the Gauss-Newton Hessian and a QP solver, or IPOPT
+#: with the exact Hessian (for the hybrid OCP: the smooth contact switch curves the dynamics, and
+#: both SQP and IPOPT with the Gauss-Newton Hessian fail to converge on it, measured).
+SOLVERS = ("sqp", "ipopt")
+#: The name of the control bounds, for a least-violation solve.
+CONTROL_BOUNDS = "control bounds"
 
 
 @dataclass(frozen=True)
 class PathConstraint:
-    """``lower <= g(x, u, t, p) <= upper`` at every node."""
+    """``lower <= g(x, u, t, p) <= upper`` at every node and interior point; the solver sees
+    g / scale. A soft constraint (``soft = (rho1, rho2)``) may be violated, at the price
+    rho1 sigma + rho2 sigma^2 per stage for the violation sigma (in units of scale)."""
 
     name: str
     g: ca.Function
     lower: float | np.ndarray
     upper: float | np.ndarray
-    scale: float = 1.0  # IPOPT sees g / scale
+    scale: float = 1.0
+    soft: tuple[float, float] | None = None
+
+    @property
+    def rows(self) -> int:
+        return self.g.size1_out(0)
 
 
 @dataclass(frozen=True)
@@ -49,18 +84,28 @@ class OCPSolution:
     U : ndarray (nu, K)
         Controls, held over each interval.
     cost : float
-        Objective value.
+        Objective value of the original problem (without the penalties of soft constraints and
+        the least-violation term).
     status : str
-        IPOPT's return status.
+        The solver's return status.
     iterations : int
-        IPOPT iterations.
+        Solver iterations.
     solve_time : float
         Wall time of the solve [s].
     max_violation : float
-        Largest violation of a path constraint, a bound or the dynamics at the solution (the
-        dynamics measured by re-integrating each interval).
+        Largest violation of a hard path constraint, a bound or the dynamics at the solution (the
+        dynamics measured by re-integrating each interval), relative to its scale.
     discretisation : str
         The scheme's name.
+    violations : dict
+        Largest relative violation of each constraint group (soft and relaxed ones included).
+    timing : dict
+        Where the solve time went [s]: function evaluations, QP, the rest.
+    relaxation : float or None
+        For a least-violation solve, the least largest relative violation tau (0.2: the relaxed
+        limits must grow by 20 %).
+    Z : ndarray or None
+        The scheme's added variables per interval (collocation states).
     """
 
     t: np.ndarray
@@ -73,6 +118,9 @@ class OCPSolution:
     max_violation: float
     discretisation: str
     violations: dict[str, float] = field(default_factory=dict)
+    timing: dict[str, float] = field(default_factory=dict)
+    relaxation: float | None = None
+    Z: np.ndarray | None = None
 
     def report(self) -> dict[str, Any]:
         """Status, iterations, time and violation, for printing."""
@@ -83,6 +131,7 @@ class OCPSolution:
             "cost": self.cost,
             "max_violation": self.max_violation,
             "discretisation": self.discretisation,
+            "timing_s": self.timing,
         }
 
 
@@ -94,46 +143,89 @@ class OptimalControl:
     f : casadi.Function
         ``xdot = f(x, u, t, p)``.
     grid : array (K+1,)
-        Node times [s], increasing.
-    stage : casadi.Function
-        ``L(x, u, t, p)``: the cost rate; the objective weighs node k by its interval h_k.
+        Node times [s], increasing (relative to the time offset of a solve, default 0).
+    residual : casadi.Function
+        ``r(x, u, t, p)``: the stage cost rate is |W_r r|^2; node k is weighed by its interval.
     x0 : array (nx,)
-        Fixed initial state.
+        Initial state (a solve may give another).
     terminal : casadi.Function, optional
-        ``E(x, p)`` at the last node.
+        ``E(x, t, p)`` at the last node (t its time).
     u_bounds : (array, array), optional
         Bounds on the controls.
     constraints : list of PathConstraint
-        Node constraints.
+        Path constraints.
     p : array, optional
         Value of the parameter vector.
+    u_scale : array, optional
+        The solver works on u / u_scale.
+    residual_weights : array, optional
+        W_r, the diagonal weights of the residual (default ones).
+    x_scale : array, optional
+        The solver works on x / x_scale (and sees the dynamics' gaps divided by it): states of
+        order one keep interior-point QP solvers well conditioned.
     """
 
     def __init__(
         self,
         f: ca.Function,
         grid: np.ndarray,
-        stage: ca.Function,
+        residual: ca.Function,
         x0: np.ndarray,
         terminal: ca.Function | None = None,
         u_bounds: tuple[np.ndarray, np.ndarray] | None = None,
-        constraints: list[PathConstraint] | None = None,
+        constraints: Sequence[PathConstraint] = (),
         p: np.ndarray | None = None,
         u_scale: np.ndarray | None = None,
+        residual_weights: np.ndarray | None = None,
+        x_scale: np.ndarray | None = None,
     ) -> None:
         self.f = f
         self.grid = np.asarray(grid, dtype=float)
         if self.grid.ndim != 1 or self.grid.size < 2 or np.any(np.diff(self.grid) <= 0):
             raise ParameterError("grid", self.grid.size, "must be at least two increasing times")
-        self.stage = stage
+        self.residual = residual
         self.terminal = terminal
         self.x0 = np.asarray(x0, dtype=float)
         self.nx, self.nu = f.size1_in(0), f.size1_in(1)
         self.u_bounds = u_bounds
-        self.constraints = list(constraints or [])
+        self.constraints = list(constraints)
         self.p = np.zeros(f.size1_in(3)) if p is None else np.asarray(p, dtype=float)
-        # IPOPT works on u / u_scale, so that all variables are of order one.
         self.u_scale = np.ones(self.nu) if u_scale is None else np.asarray(u_scale, dtype=float).reshape(self.nu)
+        nr = residual.size1_out(0)
+        self.residual_weights = np.ones(nr) if residual_weights is None else np.asarray(residual_weights, dtype=float).reshape(nr)
+        self.x_scale = np.ones(self.nx) if x_scale is None else np.asarray(x_scale, dtype=float).reshape(self.nx)
+
+    def transcribe(
+        self,
+        discretisation: Discretisation | None = None,
+        solver: str = "sqp",
+        relax: Sequence[str] = (),
+        compiled: bool = False,
+        tol: float = 1e-8,
+        max_iter: int = 100,
+        options: dict[str, Any] | None = None,
+    ) -> Transcription:
+        """The NLP of this problem, built once; :meth:`Transcription.run` solves it for any
+        initial state, parameter value and time offset.
+
+        Parameters
+        ----------
+        relax : sequence of str
+            Build the least-violation problem instead: the named path constraints (and, with
+            ``"control bounds"``, the control bounds) may be violated by tau times their scale;
+            tau >= 0 is minimised (the original objective only breaks ties).
+        compiled : bool
+            Generate the interval's Function and its Jacobian as C, compile and cache on disk.
+        options : dict, optional
+            Extra options of the CasADi solver.
+        """
+        if solver not in SOLVERS:
+            raise ParameterError("solver", solver, f"must be one of {', '.join(SOLVERS)}")
+        names = {c.name for c in self.constraints} | {CONTROL_BOUNDS}
+        unknown = [r for r in relax if r not in names]
+        if unknown:
+            raise ParameterError("relax", unknown[0], f"must name constraints of the problem: {', '.join(sorted(names))}")
+        return Transcription(self, discretisation or MultipleShooting(), solver, tuple(relax), compiled, tol, max_iter, options or {})
 
     def solve(
         self,
@@ -141,118 +233,345 @@ class OptimalControl:
         X_guess: np.ndarray | None = None,
         U_guess: np.ndarray | None = None,
         tol: float = 1e-8,
-        max_iter: int = 500,
+        max_iter: int = 100,
         violation_tol: float = 1e-5,
+        solver: str = "sqp",
+        relax: Sequence[str] = (),
+        compiled: bool = False,
     ) -> OCPSolution:
-        """Transcribe and solve with IPOPT.
+        """Transcribe and solve once (see :meth:`transcribe` and :meth:`Transcription.solution`).
 
         Raises
         ------
         InfeasibleError
-            If IPOPT does not succeed, or the solution violates a constraint (at a node or an
-            interior point of the scheme) or the dynamics by more than ``violation_tol``, relative
-            to the constraint's scale.
+            If the solver does not succeed, or the solution violates a hard (not relaxed, not
+            soft) constraint, a bound or the dynamics by more than ``violation_tol``.
         """
-        disc = discretisation or MultipleShooting()
+        nlp = self.transcribe(discretisation, solver, relax, compiled, tol, max_iter)
+        return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess)), violation_tol)
+
+    # -- checks --------------------------------------------------------------------------------------
+
+    def violations(self, disc: Discretisation, X: np.ndarray, U: np.ndarray, p: np.ndarray | None = None,
+                   t_offset: float = 0.0) -> dict[str, float]:  # fmt: skip
+        """Largest relative violation of each constraint group at a numeric solution: the dynamics
+        by re-integrating each interval, the path constraints at the nodes and at the interior
+        points of the re-integrated intervals (RK4 substeps), the initial state and the bounds."""
+        p = self.p if p is None else p
         K = self.grid.size - 1
         h = np.diff(self.grid)
-        X_guess = np.repeat(self.x0[:, None], K + 1, axis=1) if X_guess is None else np.asarray(X_guess, dtype=float)
-        U_guess = np.zeros((self.nu, K)) if U_guess is None else np.asarray(U_guess, dtype=float).reshape(self.nu, K)
-        opti = ca.Opti()
-        X = opti.variable(self.nx, K + 1)
-        V = opti.variable(self.nu, K)
-        U = ca.diag(ca.DM(self.u_scale)) @ V
-        P = opti.parameter(self.p.size)
-        opti.set_value(P, self.p)
-        opti.set_initial(X, X_guess)
-        opti.set_initial(V, U_guess / self.u_scale[:, None])
-        opti.subject_to(X[:, 0] == self.x0)
-        interior = disc.transcribe(opti, self.f, X, U, self.grid, P, X_guess)
-        t_nodes = self.grid[None, :-1]
-        J = ca.sum2(self.stage.map(K)(X[:, :-1], U, t_nodes, P) * ca.DM(h).T)
-        if self.terminal is not None:
-            J = J + self.terminal(X[:, -1], P)
-        U_all = ca.horzcat(U, U[:, -1])
-        for c in self.constraints:
-            lo, hi = _row(c.lower, c.g.size1_out(0)) / c.scale, _row(c.upper, c.g.size1_out(0)) / c.scale
-            g = c.g.map(K + 1)(X, U_all, self.grid[None, :], P) / c.scale
-            opti.subject_to(opti.bounded(ca.repmat(lo, 1, K + 1), g, ca.repmat(hi, 1, K + 1)))
-            for Xi, ti in interior:  # between the nodes too
-                gi = c.g.map(K)(Xi, U, ti[None, :], P) / c.scale
-                opti.subject_to(opti.bounded(ca.repmat(lo, 1, K), gi, ca.repmat(hi, 1, K)))
+        t = self.grid + t_offset
+        out: dict[str, float] = {}
+        x_next = np.array(disc.transition(self.f).map(K)(X[:, :-1], U, t[None, :-1], h[None, :], p))
+        scale = np.maximum(np.abs(X[:, 1:]).max(axis=1, keepdims=True), 1e-12)
+        out["dynamics"] = float(np.max(np.abs(x_next - X[:, 1:]) / scale))
+        out["initial state"] = float(np.max(np.abs(X[:, 0] - self.x0)))
+        shooting = MultipleShooting(max(2, getattr(disc, "substeps", 2)))
+        phi, _, points = _stage_function(self, shooting)
+        path = np.array(phi.map(K)(X[:, :-1], U, np.zeros((0, K)), t[None, :-1], h[None, :], p)[2])
+        node = np.array(_node_path(self)(X[:, -1], U[:, -1], t[-1], p)).ravel()
+        row = 0
+        for point in range(points):
+            for c in self.constraints:
+                m = c.rows
+                values = path[row : row + m]
+                if point == 0:
+                    values = np.column_stack([values, node[row : row + m]])
+                lo, hi = _column(c.lower, m)[:, None], _column(c.upper, m)[:, None]
+                excess = float(np.max(np.maximum(lo - values, 0.0) + np.maximum(values - hi, 0.0))) / c.scale
+                out[c.name] = max(out.get(c.name, 0.0), excess)
+                row += m
         if self.u_bounds is not None:
-            lo, hi = (np.asarray(b, dtype=float).reshape(self.nu, 1) / self.u_scale[:, None] for b in self.u_bounds)
-            opti.subject_to(opti.bounded(ca.repmat(lo, 1, K), V, ca.repmat(hi, 1, K)))
-        opti.minimize(J)
-        opti.solver(
-            "ipopt",
-            # Not expanded: the mapped interval Function keeps its derivatives small; expanding the
-            # whole NLP to SX made building the Hessian take a minute (measured).
-            {"expand": False, "print_time": False, "record_time": True},
-            {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter, "mu_strategy": "adaptive"},
-        )
-        started = time.perf_counter()
-        try:
-            sol = opti.solve()
-            values = sol.value
-            stats = sol.stats()
-        except RuntimeError:
-            values = opti.debug.value
-            stats = opti.stats()
-        elapsed = time.perf_counter() - started
-        status = str(stats.get("return_status", "unknown"))
-        Xs = np.array(values(X)).reshape(self.nx, K + 1)
-        Us = np.array(values(U)).reshape(self.nu, K)
-        if self.u_bounds is not None:
-            # IPOPT relaxes bounds by ~1e-8; the controls handed on are inside them.
             lo, hi = (np.asarray(b, dtype=float).reshape(self.nu, 1) for b in self.u_bounds)
-            Us = np.clip(Us, lo, hi)
-        violations = self.violations(disc, Xs, Us)
+            span = np.maximum(hi - lo, 1e-12)
+            out[CONTROL_BOUNDS] = float(np.max((np.maximum(lo - U, 0) + np.maximum(U - hi, 0)) / span))
+        return out
+
+
+def _stage_function(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Function, int, int]:
+    """Phi(x, u, z, t, h, p) -> (x_end, equalities, raw path values at the node, the interior points
+    and the interval's end, raw residual at the node): one interval, with no number of a
+    particular solve in it."""
+    nx, nu, npar = ocp.nx, ocp.nu, ocp.p.size
+    nz = disc.extra_variables(nx)
+    x, u, z = ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("z", nz)
+    t, h, p = ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("p", npar)
+    interval = disc.interval(ocp.f, x, u, z, t, h, p)
+    # The node, the scheme's interior points and the interval's end just before the next node:
+    # at a kink of the road the left limit there differs from the next node's value.
+    points = [(x, t)] + interval.interior + [(interval.x_end, t + h - 2e-9)]
+    path = [c.g(xi, u, ti, p) for xi, ti in points for c in ocp.constraints]
+    phi = ca.Function("stage", [x, u, z, t, h, p], [interval.x_end, interval.equalities, ca.vertcat(*path), ocp.residual(x, u, t, p)])
+    return phi, nz, len(points)
+
+
+def _node_path(ocp: OptimalControl) -> ca.Function:
+    """The raw path values at a node (the last one, with the last control held)."""
+    x, u, t, p = ca.SX.sym("x", ocp.nx), ca.SX.sym("u", ocp.nu), ca.SX.sym("t"), ca.SX.sym("p", ocp.p.size)
+    return ca.Function("node_path", [x, u, t, p], [ca.vertcat(*[c.g(x, u, t, p) for c in ocp.constraints])])
+
+
+class Transcription:
+    """The NLP of an :class:`OptimalControl` problem, built once, solved many times.
+
+    Variables, stage by stage: node state x_k / x_scale, scaled control v_k = u_k / u_scale, the
+    scheme's added variables z_k, slacks of the soft constraints; then x_K / x_scale and, for a
+    least-violation problem, tau. Constraints, stage by stage: the gap, the scheme's equalities,
+    the path constraints at the node, the interior points and the interval's end (which is the
+    next node's left limit: the last node needs no block of its own). NLP parameters:
+    [p, t_offset]. This is the structure HPIPM's interface detects.
+    """
+
+    def __init__(self, ocp: OptimalControl, disc: Discretisation, solver: str, relax: tuple[str, ...], compiled: bool,
+                 tol: float, max_iter: int, options: dict[str, Any]) -> None:  # fmt: skip
+        self.ocp, self.disc, self.solver, self.relax = ocp, disc, solver, relax
+        nx, nu = ocp.nx, ocp.nu
+        grid = ocp.grid
+        K = grid.size - 1
+        h = np.diff(grid)
+        phi, nz, points = _stage_function(ocp, disc)
+        if compiled:
+            built = compile_functions([phi, phi.jacobian()], f"wheelhop_ocp_{disc.name}")
+            phi = built["stage"]
+        self.K, self.nz, self.points = K, nz, points
+        soft = [c for c in ocp.constraints if c.soft is not None]
+        if soft and relax:
+            raise ParameterError("relax", relax[0], "a least-violation problem takes no soft constraints")
+        self.n_soft = sum(c.rows for c in soft)
+        ns = nx + nu + nz + self.n_soft
+        self.ns = ns
+        relaxed = bool(relax)
+        nw = ns * K + nx + (1 if relaxed else 0)
+        self.nw = nw
+        W = ca.MX.sym("w", nw)
+        Pn = ca.MX.sym("p", ocp.p.size + 1)
+        p, t_off = Pn[: ocp.p.size], Pn[ocp.p.size]
+        stages = ca.reshape(W[: ns * K], ns, K)
+        D = ca.DM(ocp.x_scale)
+        X, V, Z, S = D * stages[:nx, :], stages[nx : nx + nu, :], stages[nx + nu : nx + nu + nz, :], stages[nx + nu + nz :, :]
+        x_last = D * W[ns * K : ns * K + nx]
+        tau = W[nw - 1] if relaxed else None
+        U = ca.repmat(ca.DM(ocp.u_scale), 1, K) * V
+        t_nodes = ca.DM(grid[None, :-1]) + t_off
+        x_end, eqs, path, r = phi.map(K)(X, U, Z, t_nodes, h[None, :], ca.repmat(p, 1, K))
+        gaps = (x_end - ca.horzcat(X[:, 1:], x_last)) / ca.repmat(D, 1, K)
+        # Rows of every stage block: each constraint at each point, scaled; a soft row's slack
+        # widens it on both sides.
+        stage_rows = _rows([c for _ in range(points) for c in ocp.constraints], soft)
+        path_s = path / ca.repmat(ca.DM(stage_rows["scale"]), 1, K)
+        g_parts = [gaps, eqs]
+        lbg_stage = [np.zeros(nx), np.zeros(nz)]
+        ubg_stage = [np.zeros(nx), np.zeros(nz)]
+        if self.n_soft:
+            Ms = ca.DM(stage_rows["slack_map"])  # (rows, n_soft): which slack relaxes which row
+            g_parts += [path_s + Ms @ S, path_s - Ms @ S]
+            lbg_stage += [stage_rows["lo"], np.full(path.size1(), -np.inf)]
+            ubg_stage += [np.full(path.size1(), np.inf), stage_rows["hi"]]
+        else:
+            g_parts.append(path_s)
+            lbg_stage.append(stage_rows["lo"])
+            ubg_stage.append(stage_rows["hi"])
+        g = ca.vec(ca.vertcat(*g_parts))
+        lbg = np.tile(np.concatenate(lbg_stage), K)
+        ubg = np.tile(np.concatenate(ubg_stage), K)
+        if relaxed:
+            g, lbg, ubg = self._relaxation(g, lbg, ubg, tau, V, stage_rows, K)
+        residuals = [ca.vec(ca.repmat(ca.DM(ocp.residual_weights), 1, K) * r * ca.repmat(ca.DM(np.sqrt(h)).T, r.size1(), 1))]
+        penalty_l1 = 0.0
+        if self.n_soft:
+            rho = np.array([[c.soft[0], c.soft[1]] for c in soft for _ in range(c.rows)])  # type: ignore[index]
+            residuals.append(ca.vec(ca.repmat(ca.DM(np.sqrt(rho[:, 1])), 1, K) * S))
+            penalty_l1 = ca.dot(ca.DM(rho[:, 0]), ca.sum2(S))
+        rvec = ca.vertcat(*residuals)
+        objective = ca.sumsqr(residuals[0])
+        E_hess = None
+        if ocp.terminal is not None:
+            t_last = grid[-1] + t_off
+            objective = objective + ocp.terminal(x_last, t_last, p)
+            xs, ts, ps = ca.SX.sym("xs", nx), ca.SX.sym("ts"), ca.SX.sym("ps", ocp.p.size)
+            E_hess = ca.Function("E_hess", [xs, ts, ps], [ca.hessian(ocp.terminal(xs, ts, ps), xs)[0]])(x_last, t_last, p)
+        total = objective + ca.sumsqr(ca.vertcat(*residuals[1:])) + penalty_l1 if self.n_soft else objective
+        f_nlp = tau + 1e-6 * total if relaxed else total
+        self.objective = ca.Function("objective", [W, Pn], [objective])
+        self.lbg, self.ubg = lbg, ubg
+        opts = self._options(W, Pn, g, rvec, E_hess, relaxed, tol, max_iter)
+        opts.update(options)
+        with native_stderr_silenced(stdout=True):
+            self.nlpsol = ca.nlpsol("ocp", "sqpmethod" if solver == "sqp" else "ipopt", {"x": W, "p": Pn, "f": f_nlp, "g": g}, opts)
+
+    # -- building --------------------------------------------------------------------------------
+
+    def _relaxation(self, g, lbg, ubg, tau, V, stage_rows, K):  # type: ignore[no-untyped-def]
+        """The least-violation form: each relaxed row gets two rows g + tau >= lo and g - tau <= hi
+        (in the constraint's scaled units); relaxed control bounds become |v| <= 1 + tau."""
+        ocp, nx, nz = self.ocp, self.ocp.nx, self.nz
+        stage_flag = np.concatenate([np.zeros(nx + nz), [c.name in self.relax for c in stage_rows["constraint"]]])
+        flag = np.tile(stage_flag, K).astype(bool)
+        hard = ~flag
+        parts = [g[np.nonzero(hard)[0].tolist()]] if hard.any() else []
+        lb, ub = [lbg[hard]], [ubg[hard]]
+        idx = np.nonzero(flag)[0].tolist()
+        if idx:
+            gs = g[idx]
+            parts += [gs + tau, gs - tau]
+            lb += [lbg[flag], np.full(len(idx), -np.inf)]
+            ub += [np.full(len(idx), np.inf), ubg[flag]]
+        if CONTROL_BOUNDS in self.relax and ocp.u_bounds is not None:
+            lo, hi = (np.asarray(b, dtype=float).ravel() / ocp.u_scale for b in ocp.u_bounds)
+            v = ca.vec(V)
+            parts += [v + tau, v - tau]
+            lb += [np.tile(lo, K), np.full(K * ocp.nu, -np.inf)]
+            ub += [np.full(K * ocp.nu, np.inf), np.tile(hi, K)]
+        return ca.vertcat(*parts), np.concatenate(lb), np.concatenate(ub)
+
+    def _options(self, W, Pn, g, rvec, E_hess, relaxed: bool, tol: float, max_iter: int) -> dict[str, Any]:  # type: ignore[no-untyped-def]
+        opts: dict[str, Any] = {"print_time": False, "record_time": True}
+        if self.solver == "ipopt":
+            opts["ipopt"] = {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter, "mu_strategy": "adaptive"}
+            return opts
+        # Gauss-Newton: 2 J_r' J_r, plus the terminal term's exact Hessian (the energy is quadratic).
+        Jr = ca.jacobian(rvec, W)
+        H = 2.0 * ca.mtimes(Jr.T, Jr)
+        if E_hess is not None:
+            nx, nw = self.ocp.nx, self.nw
+            offset = self.ns * self.K
+            H = H + ca.diagcat(ca.MX(offset, offset), E_hess, ca.MX(nw - offset - nx, nw - offset - nx))
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", g.numel())
+        scale = 1e-6 if relaxed else 1.0
+        hess = ca.Function("gauss_newton", [W, Pn, lam_f, lam_g], [lam_f * scale * H], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"])
+        opts.update({
+            "hess_lag": hess, "qpsol": "piqp", "qpsol_options": {"error_on_fail": False}, "max_iter": max_iter,
+            "tol_pr": max(tol, 1e-10), "tol_du": 1e-6, "print_header": False, "print_iteration": False, "print_status": False,
+        })  # fmt: skip
+        return opts
+
+    # -- solving -------------------------------------------------------------------------------------
+
+    def bounds(self, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds of the variables for the initial state ``x0``."""
+        ocp, nx, nu, ns, K = self.ocp, self.ocp.nx, self.ocp.nu, self.ns, self.K
+        lbx, ubx = np.full(self.nw, -np.inf), np.full(self.nw, np.inf)
+        lbx[:nx] = ubx[:nx] = x0 / ocp.x_scale
+        if ocp.u_bounds is not None and CONTROL_BOUNDS not in self.relax:
+            lo, hi = (np.asarray(b, dtype=float).ravel() / ocp.u_scale for b in ocp.u_bounds)
+            for k in range(K):
+                lbx[k * ns + nx : k * ns + nx + nu] = lo
+                ubx[k * ns + nx : k * ns + nx + nu] = hi
+        lbx[[k * ns + nx + nu + self.nz + j for k in range(K) for j in range(self.n_soft)]] = 0.0
+        if self.relax:
+            lbx[-1] = 0.0
+        return lbx, ubx
+
+    def initial(self, X_guess: np.ndarray | None = None, U_guess: np.ndarray | None = None) -> np.ndarray:
+        """An initial point from guesses (nx, K+1) and (nu, K) in physical units."""
+        ocp, K, nu = self.ocp, self.K, self.ocp.nu
+        Xg = np.repeat(ocp.x0[:, None], K + 1, axis=1) if X_guess is None else np.asarray(X_guess, dtype=float)
+        Ug = np.zeros((nu, K)) if U_guess is None else np.asarray(U_guess, dtype=float).reshape(nu, K)
+        Vg = Ug / ocp.u_scale[:, None]
+        if ocp.u_bounds is not None:
+            lo, hi = (np.asarray(b, dtype=float).reshape(nu, 1) / ocp.u_scale[:, None] for b in ocp.u_bounds)
+            Vg = np.clip(Vg, lo, hi)
+        Zg = np.column_stack([self.disc.guess(Xg[:, k], Xg[:, k + 1]) for k in range(K)]) if self.nz else np.zeros((0, K))
+        Xs = Xg / ocp.x_scale[:, None]
+        w0 = np.concatenate([np.vstack([Xs[:, :-1], Vg, Zg, np.zeros((self.n_soft, K))]).ravel(order="F"), Xs[:, -1]])
+        return np.append(w0, 0.0) if self.relax else w0
+
+    def run(self, w0: np.ndarray, x0: np.ndarray | None = None, p: np.ndarray | None = None, t_offset: float = 0.0,
+            lam_g0: np.ndarray | None = None, lam_x0: np.ndarray | None = None) -> dict[str, Any]:  # fmt: skip
+        """One call of the solver from ``w0`` (initial state ``x0``, default the problem's)."""
+        ocp = self.ocp
+        x0 = ocp.x0 if x0 is None else np.asarray(x0, dtype=float)
+        p = ocp.p if p is None else np.asarray(p, dtype=float)
+        lbx, ubx = self.bounds(x0)
+        args: dict[str, Any] = {"x0": w0, "p": np.append(p, t_offset), "lbx": lbx, "ubx": ubx, "lbg": self.lbg, "ubg": self.ubg}
+        if lam_g0 is not None:
+            args["lam_g0"] = lam_g0
+        if lam_x0 is not None:
+            args["lam_x0"] = lam_x0
+        started = time.perf_counter()
+        with native_stderr_silenced(stdout=True):
+            sol = self.nlpsol(**args)
+        elapsed = time.perf_counter() - started
+        return {
+            "w": np.array(sol["x"]).ravel(), "lam_g": np.array(sol["lam_g"]).ravel(), "lam_x": np.array(sol["lam_x"]).ravel(),
+            "stats": self.nlpsol.stats(), "elapsed": elapsed, "x0": x0, "p": p, "t_offset": t_offset,
+        }  # fmt: skip
+
+    def unpack(self, w: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+        """(X (nx, K+1), U (nu, K) in physical units, Z or None) from the variables."""
+        ocp, nx, nu, ns, K = self.ocp, self.ocp.nx, self.ocp.nu, self.ns, self.K
+        st = w[: ns * K].reshape(K, ns).T
+        X = np.column_stack([st[:nx], w[ns * K : ns * K + nx]]) * ocp.x_scale[:, None]
+        U = st[nx : nx + nu] * ocp.u_scale[:, None]
+        Z = st[nx + nu : nx + nu + self.nz] if self.nz else None
+        return X, U, Z
+
+    def solution(self, raw: dict[str, Any], violation_tol: float = 1e-5) -> OCPSolution:
+        """The :class:`OCPSolution` of a run, checked.
+
+        Raises
+        ------
+        InfeasibleError
+            If the solver did not succeed, or the solution violates a hard constraint, a bound or
+            the dynamics by more than ``violation_tol`` (relative).
+        """
+        ocp = self.ocp
+        X, U, Z = self.unpack(raw["w"])
+        if ocp.u_bounds is not None and CONTROL_BOUNDS not in self.relax:
+            # The solver relaxes bounds by ~1e-8; the controls handed on are inside them.
+            lo, hi = (np.asarray(b, dtype=float).reshape(ocp.nu, 1) for b in ocp.u_bounds)
+            U = np.clip(U, lo, hi)
+        violations = ocp.violations(self.disc, X, U, raw["p"], raw["t_offset"])
+        exempt = set(self.relax) | {c.name for c in ocp.constraints if c.soft is not None}
+        checked = {k: v for k, v in violations.items() if k not in exempt}
+        stats = raw["stats"]
+        status = str(stats.get("return_status", "unknown"))
         solution = OCPSolution(
-            t=self.grid.copy(),
-            X=Xs,
-            U=Us,
-            cost=float(values(J)),
-            status=status,
-            iterations=int(stats.get("iter_count", -1)),
-            solve_time=elapsed,
-            max_violation=max(violations.values(), default=0.0),
-            discretisation=disc.name,
-            violations=violations,
-        )
-        if status not in _SUCCESS or solution.max_violation > violation_tol:
-            worst = max(violations, key=violations.get) if violations else "none"
+            t=ocp.grid + raw["t_offset"], X=X, U=U, cost=float(self.objective(raw["w"], np.append(raw["p"], raw["t_offset"]))),
+            status=status, iterations=int(stats.get("iter_count", -1)), solve_time=raw["elapsed"],
+            max_violation=max(checked.values(), default=0.0), discretisation=self.disc.name, violations=violations,
+            timing=_timing(stats, raw["elapsed"]), relaxation=float(raw["w"][-1]) if self.relax else None, Z=Z,
+        )  # fmt: skip
+        if not bool(stats.get("success")) or solution.max_violation > violation_tol:
+            worst = max(checked, key=checked.get) if checked else "none"
             raise InfeasibleError(
-                f"IPOPT: {status} after {solution.iterations} iterations; largest violation "
+                f"{self.solver}: {status} after {solution.iterations} iterations; largest violation "
                 f"{solution.max_violation:.3g} ({worst})"
             )
         return solution
 
-    def violations(self, disc: Discretisation, X: np.ndarray, U: np.ndarray) -> dict[str, float]:
-        """Largest relative violation of each constraint group at a numeric solution."""
-        K = self.grid.size - 1
-        out: dict[str, float] = {}
-        F = disc.transition(self.f).map(K)
-        x_next = np.array(F(X[:, :-1], U, self.grid[None, :-1], np.diff(self.grid)[None, :], self.p))
-        scale = np.maximum(np.abs(X[:, 1:]).max(axis=1, keepdims=True), 1e-12)
-        out["dynamics"] = float(np.max(np.abs(x_next - X[:, 1:]) / scale))
-        out["initial state"] = float(np.max(np.abs(X[:, 0] - self.x0)))
-        U_all = np.column_stack([U, U[:, -1]])
-        interior = disc.interior_states(self.f, X, U, self.grid, self.p)
-        for c in self.constraints:
-            g = np.array(c.g.map(K + 1)(X, U_all, self.grid[None, :], self.p))
-            for Xi, ti in interior:
-                g = np.column_stack([g, np.array(c.g.map(K)(Xi, U, ti[None, :], self.p))])
-            lo, hi = _row(c.lower, g.shape[0]), _row(c.upper, g.shape[0])
-            excess = np.maximum(lo - g, 0.0) + np.maximum(g - hi, 0.0)
-            out[c.name] = float(np.max(excess)) / c.scale
-        if self.u_bounds is not None:
-            lo, hi = (np.asarray(b, dtype=float).reshape(self.nu, 1) for b in self.u_bounds)
-            span = np.maximum(hi - lo, 1e-12)
-            out["control bounds"] = float(np.max((np.maximum(lo - U, 0) + np.maximum(U - hi, 0)) / span))
-        return out
+
+def _rows(constraints: list[PathConstraint], soft: list[PathConstraint]) -> dict[str, Any]:
+    """Scales, bounds, slack map and constraint of each scaled path row of a block."""
+    scale, lo, hi, owner = [], [], [], []
+    n_soft = sum(c.rows for c in soft)
+    offsets, offset = {}, 0
+    for c in soft:
+        offsets[c.name] = offset
+        offset += c.rows
+    slack_map = []
+    for c in constraints:
+        for j in range(c.rows):
+            scale.append(c.scale)
+            lo.append(_column(c.lower, c.rows)[j] / c.scale)
+            hi.append(_column(c.upper, c.rows)[j] / c.scale)
+            owner.append(c)
+            row = np.zeros(n_soft)
+            if c.soft is not None:
+                row[offsets[c.name] + j] = 1.0
+            slack_map.append(row)
+    return {"scale": np.array(scale), "lo": np.array(lo), "hi": np.array(hi), "constraint": owner,
+            "slack_map": np.array(slack_map).reshape(len(scale), n_soft)}  # fmt: skip
 
 
-def _row(value: float | np.ndarray, rows: int) -> np.ndarray:
+def _column(value: float | np.ndarray, rows: int) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
-    return np.full((rows, 1), float(arr)) if arr.ndim == 0 else arr.reshape(rows, 1)
+    return np.full(rows, float(arr)) if arr.ndim == 0 else arr.reshape(rows)
+
+
+def _timing(stats: dict[str, Any], elapsed: float) -> dict[str, float]:
+    """Where the solve's wall time went: function (and derivative) evaluations, the QP or the
+    solver's own linear algebra, and the rest."""
+    functions = sum(v for k, v in stats.items() if k.startswith("t_wall_nlp_"))
+    qp = float(stats.get("t_wall_QP", 0.0))
+    return {"functions": float(functions), "qp": qp, "solver": max(elapsed - functions - qp, 0.0), "total": elapsed}

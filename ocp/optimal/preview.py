@@ -1,20 +1,25 @@
 """Full-preview optimal control of the active suspension across a bump, and its hybrid variant.
 
-The road ahead is known over the whole horizon. The problem, on wheelhop's own symbolic model with
-the actuator force u between body and wheel:
+The road ahead is known over the whole horizon. The problem, on the simulator's own symbolic
+problem with the actuator force u between body and wheel:
 
     minimise   integral (acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt + w_T (E(x_end) - E(x0))
     subject to |u| <= u_max, |travel - travel0| <= travel_max, and, to keep the wheel on the road,
-               Q >= Q_min at every node (contact model "bonded", s = 1).
+               Q >= Q_min at every node and every RK4 substep (contact law "bonded", s = 1).
 
-Where the limits make lift-off unavoidable, that problem is infeasible and the **hybrid OCP** is
-solved instead: the contact state is replaced by a smooth switch of the state (see
-:mod:`wheelhop.ocp.optimal.plant`), which reproduces the unilateral law as its width shrinks; the width
-is reduced by homotopy (2000 N down to ``ControllerSettings.contact_smoothing``), each solve warm
-started from the previous one. A smooth contact force was chosen over relaxed complementarity
-and a multi-phase formulation because it needs no mode sequence guessed in advance (the number of
-flights is not known), keeps the NLP the same size and lets IPOPT work as on the smooth problem;
-its approximation is then checked where it matters, on the true hybrid dynamics.
+Each problem is first posed as its **least-violation** problem (minimise the largest relative
+violation tau of the travel and force limits; 0 where the limits admit a solution), which is
+always feasible and is solved in one or two SQP iterations. Where tau = 0 the OCP itself is then
+solved from that point; where it is not, no SQP iterations are spent on an infeasible problem:
+
+1. keeping contact is feasible: the contact-keeping OCP is solved;
+2. otherwise (``hybrid="auto"``) the **hybrid OCP**, which lets the wheel fly: the contact state is
+   replaced by the unilateral law's smooth switch (:mod:`wheelhop.ocp.optimal.plant`), whose width
+   is reduced by homotopy (2000 N to ``ControllerSettings.contact_smoothing``), each solve warm
+   started from the previous one, all with one NLP built once (eps is a parameter);
+3. where even that is infeasible, :class:`PreviewInfeasible` reports the least violation:
+   "needs 0.163 m of travel (limit 0.15 m) and 15.9 kN (limit 14.7 kN)". A violated solution is
+   never presented as feasible.
 
 Every solution is replayed on the IDAS hybrid simulator (unilateral law) with the optimal force
 held over each interval; the replay must match the prediction: switch times within 1 ms and
@@ -37,7 +42,8 @@ from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.model.solvers.simulate import simulate
 from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
-from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl, PathConstraint
+from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
+from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
 
@@ -93,6 +99,50 @@ class ReplayCheck:
 
 
 @dataclass(frozen=True)
+class LeastViolation:
+    """The least growth of the limits that admits a solution: both limits times (1 + tau).
+
+    Attributes
+    ----------
+    contact : str
+        ``"bonded"`` (keeping the wheel on the road) or ``"unilateral"`` (flight allowed).
+    tau : float
+        The least largest relative violation of the travel and force limits.
+    limits : ControlLimits
+        The limits in force.
+    """
+
+    contact: str
+    tau: float
+    limits: ControlLimits
+
+    @property
+    def travel_needed(self) -> float:
+        return float(self.limits.travel_max) * (1.0 + self.tau)  # type: ignore[arg-type]
+
+    @property
+    def force_needed(self) -> float:
+        return float(self.limits.u_max) * (1.0 + self.tau)  # type: ignore[arg-type]
+
+    def message(self) -> str:
+        how = "keeping the wheel on the road" if self.contact == "bonded" else "even letting the wheel fly"
+        return (f"{how} needs {self.travel_needed:.3f} m of travel (limit {self.limits.travel_max:.3f} m) and "
+                f"{self.force_needed / 1e3:.2f} kN of force (limit {self.limits.u_max / 1e3:.2f} kN), {100 * self.tau:.1f} % more of both")  # fmt: skip
+
+    def as_dict(self) -> dict[str, Any]:
+        return {"contact": self.contact, "tau": self.tau, "travel_needed_m": self.travel_needed, "force_needed_N": self.force_needed,
+                "message": self.message()}  # fmt: skip
+
+
+class PreviewInfeasible(InfeasibleError):
+    """No solution within the limits; ``reports`` hold the least violations found."""
+
+    def __init__(self, reports: list[LeastViolation]) -> None:
+        self.reports = reports
+        super().__init__("the limits admit no solution: " + "; ".join(r.message() for r in reports))
+
+
+@dataclass(frozen=True)
 class PreviewResult:
     """A full-preview (or hybrid) OCP solution with its replay on the hybrid simulator."""
 
@@ -100,8 +150,10 @@ class PreviewResult:
     contact: str  # the contact law: "bonded" (wheel kept on the road) or "unilateral" (smoothed: the hybrid OCP)
     replay: SimulationResult
     check: ReplayCheck
+    limits: ControlLimits
     solves: list[dict[str, Any]] = field(default_factory=list)
-    infeasible_reason: str | None = None
+    keeping_contact: LeastViolation | None = None  # why contact could not be kept, if it could not
+    smooth_cost: float | None = None  # the smooth-contact objective, where the multi-phase OCP refined it
 
     @property
     def hybrid(self) -> bool:
@@ -141,23 +193,48 @@ def build_problem(
     limits: ControlLimits,
     weights: ControlWeights,
     keep_contact: bool,
+    soft: tuple[float, float] | None = None,
+    terminal: ca.Function | None = None,
+    p: np.ndarray | None = None,
+    x_scale: np.ndarray | None = None,
 ) -> OptimalControl:
-    """The OCP of the module docstring on a plant and grid (the parameter p is the smoothing eps)."""
-    x, u, t, p = ca.SX.sym("x", plant.nx), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("p")
-    acc, Q, Q_raw, travel, _, _ = plant.outputs(x, u, t, p)
-    stage = ca.Function("stage", [x, u, t, p], [acc**2 + weights.w_u * u**2 + weights.w_Q * (Q - plant.Q0) ** 2])
-    terminal = ca.Function("terminal", [x, p], [weights.w_T * (plant.energy(x) - plant.E0)])
-    constraints = [
-        PathConstraint("travel", ca.Function("travel", [x, u, t, p], [travel - plant.travel0]), -limits.travel_max,
-                       limits.travel_max, scale=limits.travel_max)
-    ]  # fmt: skip
+    """The OCP of the module docstring on a plant and grid, with resolved limits; its parameter
+    vector is the plant's q = [base, eps] (default value: eps = 1 N).
+
+    ``soft`` makes the travel and tyre-force constraints soft with these (L1, quadratic)
+    penalties; ``terminal`` replaces the energy term (the NMPC's cost-to-go).
+    """
+    x, u, t, q = ca.SX.sym("x", plant.nx), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("q", plant.q.size)
+    acc, Q, Q_raw, travel, _, _ = plant.outputs(x, u, t, q)
+    residual = ca.Function("residual", [x, u, t, q], [ca.vertcat(acc, u, Q - plant.static_load(q))])
+    if terminal is None:
+        terminal = ca.Function("terminal", [x, t, q], [weights.w_T * (plant.energy(x) - plant.E0)])
+    constraints = [PathConstraint("travel", ca.Function("travel", [x, u, t, q], [travel - plant.static_travel(q)]),
+                                  -limits.travel_max, limits.travel_max, scale=limits.travel_max, soft=soft)]  # fmt: skip
     if keep_contact:
-        constraints.append(PathConstraint("tyre force", ca.Function("tyre", [x, u, t, p], [Q_raw]), limits.Q_min, np.inf, scale=plant.Q0))
-    f = ca.Function("f", [x, u, t, p], [plant.f(x, u, t, p)])
+        constraints.append(
+            PathConstraint("tyre force", ca.Function("tyre", [x, u, t, q], [Q_raw]), limits.Q_min, np.inf, scale=plant.Q0, soft=soft)
+        )
     return OptimalControl(
-        f, grid, stage, plant.x0, terminal=terminal, u_bounds=(np.array([-limits.u_max]), np.array([limits.u_max])),
-        constraints=constraints, p=np.array([1.0]), u_scale=np.array([limits.u_max]),
+        plant.f, grid, residual, plant.x0, terminal=terminal, u_bounds=(np.array([-limits.u_max]), np.array([limits.u_max])),
+        constraints=constraints, p=plant.with_eps(1.0) if p is None else p, u_scale=np.array([limits.u_max]),
+        residual_weights=np.array([1.0, np.sqrt(weights.w_u), np.sqrt(weights.w_Q)]), x_scale=x_scale,
     )  # fmt: skip
+
+
+#: Relative violation below which the limits count as met.
+FEASIBLE = 1e-6
+#: The constraints a least-violation problem relaxes: the limits a designer can change.
+LIMITS = ("travel", CONTROL_BOUNDS)
+
+
+def least_violation(
+    ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, U_guess: np.ndarray | None, p: np.ndarray, compiled: bool
+) -> OCPSolution:
+    """The least-violation problem of ``ocp``: the smallest tau such that travel and force limits
+    times (1 + tau) admit a solution."""
+    nlp = ocp.transcribe(disc, relax=LIMITS, compiled=compiled, max_iter=30)
+    return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess), p=p))
 
 
 def solve_full_preview(
@@ -169,6 +246,7 @@ def solve_full_preview(
     settings: ControllerSettings | None = None,
     discretisation: Discretisation | None = None,
     hybrid: str = "auto",
+    compiled: bool = False,
 ) -> PreviewResult:
     """Solve the full-preview OCP over the bump and replay it on the hybrid simulator.
 
@@ -181,17 +259,25 @@ def solve_full_preview(
     structure : Structure, optional
         Beam modes, pressure law, load width.
     limits, weights, settings : optional
-        Actuator and travel limits, objective weights, horizon and grid.
+        Actuator and travel limits (unset ones derived, see :class:`ControlLimits`), objective
+        weights, horizon and grid.
     discretisation : Discretisation, optional
-        ``MultipleShooting`` (default, 2 RK4 steps per interval) or ``Collocation``.
+        ``MultipleShooting`` (default, 3 RK4 steps per interval) or ``Collocation``.
     hybrid : {"auto", "never", "always"}
-        ``"auto"``: solve the hybrid OCP where keeping contact is infeasible; ``"never"``: raise
-        :class:`InfeasibleError` there; ``"always"``: solve the hybrid OCP directly.
+        ``"auto"``: solve the hybrid OCP where keeping contact is infeasible; ``"never"``: report
+        the least violation there; ``"always"``: solve the hybrid OCP directly.
+    compiled : bool
+        Compile the interval Function and its Jacobian (cached on disk).
+
+    Raises
+    ------
+    PreviewInfeasible
+        Where the limits admit no solution; it carries the least violation.
     """
     if hybrid not in ("auto", "never", "always"):
         raise ParameterError("hybrid", hybrid, "must be 'auto', 'never' or 'always'")
     scenario = scenario or Scenario()
-    limits = limits or ControlLimits()
+    limits = (limits or ControlLimits()).resolved(params, scenario)
     weights = weights or ControlWeights()
     settings = settings or ControllerSettings()
     disc = discretisation or MultipleShooting()
@@ -199,34 +285,85 @@ def solve_full_preview(
     passive = simulate(params, scenario, structure=structure, contact="bonded")
     X_guess = sample(passive, grid)
     solves: list[dict[str, Any]] = []
-    reason = None
+    reports: list[LeastViolation] = []
     if hybrid != "always":
         plant = Plant(params, scenario, structure, "bonded")
-        try:
-            sol = build_problem(plant, grid, limits, weights, keep_contact=True).solve(disc, X_guess)
+        ocp = build_problem(plant, grid, limits, weights, keep_contact=True)
+        nlp = ocp.transcribe(disc, compiled=compiled)
+        relaxed = least_violation(ocp, disc, X_guess, None, plant.q, compiled)
+        solves.append({"contact": "bonded", "problem": "least violation", "tau": relaxed.relaxation, **relaxed.report()})
+        if relaxed.relaxation <= FEASIBLE:  # type: ignore[operator]
+            sol = nlp.solution(nlp.run(nlp.initial(relaxed.X, relaxed.U)))
             solves.append({"contact": "bonded", **sol.report()})
-            return _finish(plant, sol, structure, solves, None, 1.0)
-        except InfeasibleError as exc:
-            if hybrid == "never":
-                raise InfeasibleError(f"keeping the wheel on the road is infeasible with these limits: {exc}") from None
-            reason = str(exc)
-            solves.append({"contact": "bonded", "status": str(exc)})
+            return _finish(plant, sol, structure, limits, solves, None, 1.0)
+        reports.append(LeastViolation("bonded", float(relaxed.relaxation), limits))  # type: ignore[arg-type]
+        if hybrid == "never":
+            raise PreviewInfeasible(reports)
     plant = Plant(params, scenario, structure, "unilateral")
-    U_guess = None
+    ocp = build_problem(plant, grid, limits, weights, keep_contact=False)
+    # IPOPT with the exact Hessian: the smooth contact switch curves the dynamics, and the
+    # Gauss-Newton SQP does not converge on it (measured: 100+ iterations at eps = 2000 N).
+    nlp = ocp.transcribe(disc, solver="ipopt", max_iter=500)
+    guess: tuple[np.ndarray, np.ndarray | None] = (X_guess, None)
+    keeping_contact = reports[0] if reports else None
+    best: PreviewResult | None = None
     for eps in [*HOMOTOPY, settings.contact_smoothing]:
-        ocp = build_problem(plant, grid, limits, weights, keep_contact=False)
-        ocp.p = np.array([eps])
-        sol = ocp.solve(disc, X_guess, U_guess)
+        try:
+            sol = nlp.solution(nlp.run(nlp.initial(*guess), p=plant.with_eps(eps)))
+        except InfeasibleError:
+            relaxed = least_violation(ocp, disc, *guess, plant.with_eps(eps), compiled)
+            solves.append({"contact": "unilateral", "eps_N": eps, "problem": "least violation", "tau": relaxed.relaxation})
+            reports.append(LeastViolation("unilateral", float(relaxed.relaxation), limits))  # type: ignore[arg-type]
+            raise PreviewInfeasible(reports) from None
         solves.append({"contact": "unilateral", "eps_N": eps, **sol.report()})
-        X_guess, U_guess = sol.X, sol.U
-    return _finish(plant, sol, structure, solves, reason, settings.contact_smoothing)
+        guess = (sol.X, sol.U)
+        if eps > HOMOTOPY[-1]:
+            continue
+        # From eps = 100 N on, the smooth solution gives the mode sequence the multi-phase OCP
+        # refines on the exact hybrid dynamics; the homotopy goes on only if that fails.
+        smooth = _finish(plant, sol, structure, limits, solves, keeping_contact, eps)
+        if smooth.check.passed:
+            return smooth
+        refined = _refine(plant, smooth, structure, limits, weights, settings, disc)
+        if refined is not None and refined.check.passed:
+            return refined
+        candidates = [c for c in (best, smooth, refined) if c is not None]
+        best = min(candidates, key=lambda c: (not c.check.passed, c.check.displacement_error))
+    return best  # type: ignore[return-value]
+
+
+def _refine(
+    plant: Plant, smooth: PreviewResult, structure: Structure | None, limits: ControlLimits, weights: ControlWeights,
+    settings: ControllerSettings, disc: Discretisation,
+) -> PreviewResult | None:  # fmt: skip
+    """The smooth hybrid solution refined by the multi-phase OCP, if it solves and its replay
+    passes where the smooth one's did not."""
+    sol = smooth.solution
+    kinks = plant.scenario.kink_times()
+    eps = smooth.solves[-1].get("eps_N", settings.contact_smoothing)
+    phases = phases_of(sol, plant, eps, kinks, settings.ocp_dt)
+    try:
+        refined, events = solve_multiphase(plant, phases, sol.X, sol.t, sol.U[0], limits, weights, getattr(disc, "substeps", 3))
+    except InfeasibleError as exc:
+        smooth.solves.append({"contact": "unilateral", "problem": "multi-phase", "status": str(exc)})
+        return None
+    actuator = PiecewiseConstantForce(refined.t[:-1], refined.U[0], refined.t[-1])
+    replay = simulate(plant.params, plant.scenario, structure=structure, contact="unilateral", actuator=actuator)
+    check = replay_check(plant, refined, replay, events)
+    solves = [*smooth.solves, {"contact": "unilateral", "problem": "multi-phase", "phases": len(phases), **refined.report()}]
+    if not check.passed and check.displacement_error >= smooth.check.displacement_error:
+        smooth.solves.append(solves[-1])
+        return None
+    return PreviewResult(refined, "unilateral", replay, check, limits, solves, smooth.keeping_contact, smooth_cost=sol.cost)
 
 
 def _finish(
-    plant: Plant, sol: OCPSolution, structure: Structure | None, solves: list[dict[str, Any]], reason: str | None, eps: float
-) -> PreviewResult:
+    plant: Plant, sol: OCPSolution, structure: Structure | None, limits: ControlLimits, solves: list[dict[str, Any]],
+    keeping_contact: LeastViolation | None, eps: float,
+) -> PreviewResult:  # fmt: skip
     actuator = PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1])
     replay = simulate(plant.params, plant.scenario, structure=structure, contact="unilateral", actuator=actuator)
     bonded = plant.contact_law.name == "bonded"
     predicted = [] if bonded else _predicted_events(plant, sol, eps)
-    return PreviewResult(sol, plant.contact_law.name, replay, replay_check(plant, sol, replay, predicted), solves, reason)
+    check = replay_check(plant, sol, replay, predicted)
+    return PreviewResult(sol, plant.contact_law.name, replay, check, limits, solves, keeping_contact)

@@ -230,9 +230,11 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert code == 0
     for key in ("acc_rms", "acc_peak", "Q_min", "t_lc", "travel_max", "u_max", "energy"):
         assert key in rows["passive"] and key in rows["skyhook"]
-    # Default limits on the rigid road: contact cannot be kept, so the hybrid OCP is reported with
-    # its replay check.
-    assert rows["ocp"]["status"] == "solved" and rows["ocp"]["hybrid"]
-    assert rows["ocp"]["keeping_contact"].startswith("infeasible") and "replay_check" in rows["ocp"]
+    # The derived limits (m1 g, the bump's height) on the rigid road: the OCP keeps contact, and
+    # its replay on the hybrid simulator agrees.
+    assert rows["ocp"]["status"] == "solved" and not rows["ocp"]["hybrid"] and rows["ocp"]["t_lc"] == 0.0
+    assert rows["ocp"]["replay_check"]["passed"]
+    assert data["limits"]["u_max_from"] == "m1 g" and data["limits"]["travel_max"] == 0.15
+    assert rows["ocp"]["acc_rms"] < 0.5 * rows["passive"]["acc_rms"]
     assert (tmp_path / "p.png").stat().st_size > 0
     one_line_error(capsys, ["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'")

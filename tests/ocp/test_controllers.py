@@ -82,3 +82,30 @@ def test_mpc_respects_limits_on_a_small_bump(small_bump) -> None:
     assert result.travel_max <= limits.travel_max + 2e-3  # linear model, nonlinear plant
     assert result.t_lc == 0.0
     assert np.median(mpc.stats.solve_times) < 0.05 and mpc.stats.failures == 0
+
+
+def test_unconstrained_mpc_is_the_preview_lqr(small_bump) -> None:
+    """With no constraint active, the MPC's QP (horizon H, Riccati terminal cost) has the same
+    minimiser as the preview LQR with H samples of preview: the two are built independently
+    (condensed prediction against the Tomizuka recursion) and must give the same forces."""
+    params, road = small_bump
+    wide = ControlLimits(u_max=1e6, travel_max=10.0, Q_min=0.0)
+    settings = ControllerSettings(mpc_horizon=0.3, preview=0.3)
+    mpc = simulate(params, road, structure=RIGID, actuator=MPC(params, road, RIGID, limits=wide, settings=settings))
+    lqr = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, limits=wide, settings=settings))
+    assert np.abs(mpc.u).max() > 100.0
+    np.testing.assert_allclose(mpc.u, lqr.u, rtol=0, atol=1e-6 * np.abs(lqr.u).max())
+
+
+def test_mpc_keeps_contact_over_the_paper_bump_and_beats_the_preview_lqr(paper: Parameters) -> None:
+    """The paper's bump on the rigid road, where the bonded linear model is exact in contact, with
+    the derived limits. The MPC's tyre-force row sees the road velocity at each sample (with the
+    interval mean, as the state uses, it put Q 10 kN low on the crest and lost contact for 5 ms at
+    a cost of 20 against the preview LQR's 11): it keeps the wheel on the road, and so pays less
+    than the preview LQR, which has no tyre-force row and flies for 49 ms."""
+    road = Scenario(tmax=2.0)
+    weights = ControlWeights()
+    mpc = simulate(paper, road, structure=RIGID, actuator=MPC(paper, road, RIGID))
+    lqr = simulate(paper, road, structure=RIGID, actuator=PreviewLQR(paper, road, RIGID))
+    assert mpc.t_lc == 0.0 and lqr.t_lc > 0.02
+    assert control_cost(mpc, weights) < 0.6 * control_cost(lqr, weights)

@@ -24,10 +24,10 @@ def linear_ocp(h: float = 0.01, K: int = 60, u_bounds=None) -> tuple[OptimalCont
     R = np.array([[1e-6]])
     Qf = 5.0 * Q
     f = ca.Function("f", [x, u, t, p], [ca.DM(A) @ x + ca.DM(B) * u])
-    stage = ca.Function("L", [x, u, t, p], [ca.bilin(ca.DM(Q), x, x) + R[0, 0] * u**2])
-    terminal = ca.Function("E", [x, p], [ca.bilin(ca.DM(Qf), x, x)])
+    residual = ca.Function("r", [x, u, t, p], [ca.vertcat(ca.DM(np.sqrt(np.diag(Q))) * x, np.sqrt(R[0, 0]) * u)])
+    terminal = ca.Function("E", [x, t, p], [ca.bilin(ca.DM(Qf), x, x)])
     x0 = np.array([0.05, 0.0, -0.02, 0.3])
-    ocp = OptimalControl(f, h * np.arange(K + 1), stage, x0, terminal=terminal, u_bounds=u_bounds, p=np.zeros(1))
+    ocp = OptimalControl(f, h * np.arange(K + 1), residual, x0, terminal=terminal, u_bounds=u_bounds, p=np.zeros(1))
     return ocp, Q, R, Qf
 
 
@@ -56,11 +56,12 @@ def riccati_lq(h: float, K: int, Q: np.ndarray, R: np.ndarray, Qf: np.ndarray, x
 def test_unconstrained_linear_ocp_equals_riccati() -> None:
     h, K = 0.01, 60
     ocp, Q, R, Qf = linear_ocp(h, K)
-    sol = ocp.solve(MultipleShooting(substeps=1), tol=1e-12)
     U, cost = riccati_lq(h, K, Q, R, Qf, ocp.x0)
-    np.testing.assert_allclose(sol.U[0], U, rtol=1e-6, atol=1e-6 * np.abs(U).max())
-    assert sol.cost == pytest.approx(cost, rel=1e-6)
-    assert sol.status == "Solve_Succeeded" and sol.iterations >= 1 and sol.solve_time > 0
+    for solver in ("sqp", "ipopt"):
+        sol = ocp.solve(MultipleShooting(substeps=1), tol=1e-10, solver=solver)
+        np.testing.assert_allclose(sol.U[0], U, rtol=1e-6, atol=1e-6 * np.abs(U).max())
+        assert sol.cost == pytest.approx(cost, rel=1e-6)
+        assert sol.iterations >= 1 and sol.solve_time > 0
 
 
 @pytest.mark.parametrize("disc,order", [(MultipleShooting(substeps=1), 4), (Collocation(3, "radau"), 5), (Collocation(2, "legendre"), 4)])
@@ -104,7 +105,7 @@ def test_infeasible_is_an_error_not_a_solution() -> None:
     x, u, t, p = ca.SX.sym("x", 4), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("p")
     # x0[0] = 0.05, but ask for |x[0]| <= 0.01 everywhere, the initial node included
     ocp.constraints.append(PathConstraint("x0 small", ca.Function("g", [x, u, t, p], [x[0]]), -0.01, 0.01))
-    with pytest.raises(InfeasibleError, match=r"IPOPT: \w+ after \d+ iterations; largest violation"):
+    with pytest.raises(InfeasibleError, match=r"sqp: \w+ after \d+ iterations; largest violation"):
         ocp.solve()
 
 

@@ -1,18 +1,33 @@
-"""The full-preview OCP across the paper's bump, its hybrid variant, and the replays."""
+"""The full-preview OCP across the paper's bump: derived limits, the least-violation report, the
+hybrid and multi-phase OCPs, and the replays on the hybrid simulator."""
 
 from __future__ import annotations
+
+import dataclasses
 
 import numpy as np
 import pytest
 
-from wheelhop.model import Parameters, Structure, simulate
-from wheelhop.model.errors import InfeasibleError, ParameterError
+from wheelhop.model import ContactState, Parameters, Scenario, Structure, from_kmh, simulate
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.roads import Pothole
+from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.optimal.preview import REPLAY_DISPLACEMENT_TOL, REPLAY_TIME_TOL, solve_full_preview
-from wheelhop.ocp.settings import ControlLimits
+from wheelhop.ocp.optimal.preview import (
+    REPLAY_DISPLACEMENT_TOL,
+    REPLAY_TIME_TOL,
+    PreviewInfeasible,
+    build_problem,
+    horizon_grid,
+    sample,
+    solve_full_preview,
+)
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
+
+RIGID = Structure(N=0)
 
 
-def check_constraints(result, plant: Plant, limits: ControlLimits) -> None:
+def check_constraints(result, plant: Plant, limits: ControlLimits) -> dict:
     """Every node of the OCP and every output point of the replay within the limits."""
     sol = result.solution
     assert np.abs(sol.U).max() <= limits.u_max * (1 + 1e-6)
@@ -24,45 +39,103 @@ def check_constraints(result, plant: Plant, limits: ControlLimits) -> None:
     return out
 
 
+def test_default_limits_are_derived_from_the_vehicle_and_the_road(paper: Parameters) -> None:
+    limits = ControlLimits().resolved(paper, Scenario())
+    assert limits.u_max == pytest.approx(paper.vehicle.m1 * paper.g)  # m1 g = 14.7 kN
+    assert limits.travel_max == pytest.approx(0.15)  # the bump's height
+    pothole = Scenario(road=Pothole(0.08, 0.6, 0.05, start=3.0), tmax=2.0)
+    assert ControlLimits().resolved(paper, pothole).travel_max == pytest.approx(0.08)
+    assert ControlLimits(u_max=5e3).resolved(paper, Scenario()).u_max == 5e3  # a set limit stays
+    with pytest.raises(ParameterError, match="u_max = -1.0: must be > 0"):
+        ControlLimits(u_max=-1.0)
+
+
 @pytest.mark.parametrize("N", [0, 5])
-def test_enough_force_keeps_the_wheel_on_the_road(paper: Parameters, N: int) -> None:
-    """With 15 kN the OCP keeps Q >= Q_min at every node and substep; the replay on the hybrid
-    simulator keeps contact (T_LC = 0), matches the prediction within 1 mm, and the body
-    acceleration RMS over [0, tmax] is cut by more than half against the passive car."""
+def test_default_limits_keep_the_wheel_on_the_road(paper: Parameters, N: int) -> None:
+    """With the derived limits the OCP keeps Q >= Q_min at every node and substep at 15 km/h; the
+    replay keeps contact (T_LC = 0), matches the prediction within 1 mm, and the body acceleration
+    RMS over [0, tmax] is cut by more than half against the passive car."""
     structure = Structure(N=N)
-    limits = ControlLimits(u_max=15e3)
-    result = solve_full_preview(paper, structure=structure, limits=limits, hybrid="never")
+    result = solve_full_preview(paper, structure=structure, hybrid="never")
+    limits = result.limits
     out = check_constraints(result, Plant(paper, structure=structure), limits)
     assert out["Q_if_contact"].min() >= limits.Q_min * (1 - 1e-6)
     assert result.contact == "bonded" and not result.hybrid
     assert result.replay.t_lc == 0.0 and result.replay.Q_min > 0.0
     assert result.check.passed and result.check.displacement_error <= REPLAY_DISPLACEMENT_TOL
-    passive = simulate(paper, structure=structure)
-    assert result.replay.acc_rms <= 0.5 * passive.acc_rms
-    assert result.solves[0]["status"] == "Solve_Succeeded" and result.solves[0]["iterations"] > 0
+    assert result.replay.acc_rms <= 0.5 * simulate(paper, structure=structure).acc_rms
+    assert result.solves[-1]["status"] == "Solve_Succeeded" and result.solves[-1]["iterations"] <= 5
 
 
-def test_default_limits_cannot_keep_contact(paper: Parameters) -> None:
-    """With 5 kN and +-0.10 m the 15 cm bump cannot be crossed in contact: a clear error, never a
-    violated solution."""
-    with pytest.raises(InfeasibleError, match="keeping the wheel on the road is infeasible with these limits: IPOPT"):
-        solve_full_preview(paper, structure=Structure(N=0), hybrid="never")
+def test_gauss_newton_sqp_reaches_ipopts_optimum(paper: Parameters) -> None:
+    """The fast solver (SQP, Gauss-Newton, PIQP) and IPOPT with the exact Hessian on one OCP:
+    the same objective within 1e-6 (relative)."""
+    scenario = Scenario()
+    plant = Plant(paper, scenario, RIGID, "bonded")
+    grid = horizon_grid(scenario, ControllerSettings())
+    ocp = build_problem(plant, grid, ControlLimits().resolved(paper, scenario), ControlWeights(), keep_contact=True)
+    guess = sample(simulate(paper, scenario, structure=RIGID, contact="bonded"), grid)
+    fast = ocp.solve(X_guess=guess)
+    exact = ocp.solve(X_guess=guess, solver="ipopt")
+    assert fast.cost == pytest.approx(exact.cost, rel=1e-6)
+    assert fast.iterations <= 3 < exact.iterations
+    assert set(fast.timing) == {"functions", "qp", "solver", "total"}
+
+
+def test_tight_limits_report_the_least_violation(paper: Parameters) -> None:
+    """5 kN and 0.10 m cannot take the 15 cm bump in contact: the report names the travel and
+    force needed, and those are the least: 0.1 % more admits a solution, 5 % less does not."""
+    with pytest.raises(PreviewInfeasible) as info:
+        solve_full_preview(paper, structure=RIGID, limits=TIGHT_LIMITS, hybrid="never")
+    (report,) = info.value.reports
+    assert report.contact == "bonded" and report.tau > 0.1
+    assert report.travel_needed == pytest.approx(0.10 * (1 + report.tau))
+    assert "keeping the wheel on the road needs" in str(info.value) and "of travel (limit 0.100 m)" in str(info.value)
+    grown = dataclasses.replace(TIGHT_LIMITS, u_max=report.force_needed * 1.001, travel_max=report.travel_needed * 1.001)
+    assert solve_full_preview(paper, structure=RIGID, limits=grown, hybrid="never").check.passed
+    shrunk = dataclasses.replace(TIGHT_LIMITS, u_max=report.force_needed * 0.95, travel_max=report.travel_needed * 0.95)
+    with pytest.raises(PreviewInfeasible):
+        solve_full_preview(paper, structure=RIGID, limits=shrunk, hybrid="never")
 
 
 def test_hybrid_ocp_replays_on_the_hybrid_simulator(paper: Parameters) -> None:
-    """Where contact cannot be kept (here 5 kN, travel +-0.2 m), the hybrid OCP lets the wheel fly;
-    the replay reproduces its switch times within 1 ms and its displacements within 1 mm."""
-    structure = Structure(N=0)
-    limits = ControlLimits(travel_max=0.2)
-    result = solve_full_preview(paper, structure=structure, limits=limits, hybrid="auto")
-    assert result.hybrid and result.infeasible_reason
-    assert [s["eps_N"] for s in result.solves if "eps_N" in s] == [2000.0, 500.0, 100.0, 20.0]
-    check_constraints(result, Plant(paper, structure=structure, contact="unilateral"), limits)
+    """At 25 km/h the derived limits cannot keep contact; the hybrid OCP lets the wheel fly and
+    its replay reproduces its switch times within 1 ms and its displacements within 1 mm."""
+    scenario = Scenario(V=from_kmh(25))
+    result = solve_full_preview(paper, scenario, RIGID)
+    assert result.hybrid and result.keeping_contact is not None and result.keeping_contact.tau > 0
+    check_constraints(result, Plant(paper, scenario, RIGID, "unilateral"), result.limits)
     check = result.check
     assert check.predicted_events and [k for _, k in check.predicted_events] == [k for _, k in check.replay_events]
-    assert check.event_time_error <= REPLAY_TIME_TOL
-    assert check.displacement_error <= REPLAY_DISPLACEMENT_TOL
+    assert check.event_time_error <= REPLAY_TIME_TOL and check.displacement_error <= REPLAY_DISPLACEMENT_TOL
     assert check.passed
+
+
+def test_multiphase_meets_its_guards_and_replays_exactly(paper: Parameters) -> None:
+    """The multi-phase OCP on the exact hybrid dynamics: Q = 0 at every lift-off, dz = 0 at every
+    touch-down (a flight that takes the wheel above the road), and a replay within 0.1 ms and
+    0.1 mm, tighter than the smooth OCP it starts from."""
+    scenario = Scenario(V=from_kmh(25))
+    limits = ControlLimits().resolved(paper, scenario)
+    smooth = solve_full_preview(paper, scenario, RIGID, limits=limits, hybrid="always")
+    plant = Plant(paper, scenario, RIGID, "unilateral")
+    phases = phases_of(smooth.solution, plant, 100.0, scenario.kink_times(), 0.005)
+    assert [p.state for p in phases].count(ContactState.FLIGHT) >= 1
+    sol, events = solve_multiphase(plant, phases, smooth.solution.X, smooth.solution.t, smooth.solution.U[0], limits, ControlWeights())
+    contact_out = plant.in_state(ContactState.CONTACT)[1]
+    for t_switch, name in events:
+        k = int(np.argmin(np.abs(sol.t - t_switch)))
+        _, _, Q_raw, _, dz, _ = (float(v) for v in contact_out(sol.X[:, k], sol.U[0, min(k, sol.U.shape[1] - 1)], t_switch, plant.q))
+        if name == "lift-off":
+            assert abs(Q_raw) < 1e-6 * plant.Q0
+        else:
+            assert abs(dz) < 1e-9 or abs(Q_raw) < 1e-6 * plant.Q0
+    from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
+    from wheelhop.ocp.optimal.preview import replay_check
+
+    replay = simulate(paper, scenario, structure=RIGID, actuator=PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1]))
+    check = replay_check(plant, sol, replay, events)
+    assert check.event_time_error <= 1e-4 and check.displacement_error <= 1e-4
 
 
 def test_bad_hybrid_option(paper: Parameters) -> None:

@@ -24,6 +24,8 @@ from wheelhop.model.linearise import linearise, mechanical_part
 from wheelhop.model.physics.iso8608 import ISO8608Profile
 from wheelhop.model.physics.roads import CosineBump, Pothole, RampedStep, Sine
 from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook
+from wheelhop.ocp.settings import TIGHT_LIMITS
+
 
 def test_roads_laws_and_solvers(paper: Parameters) -> None:
     S2, sc = Structure(N=2), Scenario(tmax=2.0)
@@ -65,12 +67,13 @@ def test_linear_studies(paper: Parameters) -> None:
 def test_baseline_controllers(paper: Parameters) -> None:
     rigid = Structure(N=0)
     scenario = Scenario(tmax=2.5).with_values(hE=0.03)
-    lqr = LQR(paper, scenario, rigid)
-    preview = PreviewLQR(paper, scenario, rigid)
+    # The limits in force when the values were recorded (the defaults then; derived ones now).
+    lqr = LQR(paper, scenario, rigid, TIGHT_LIMITS)
+    preview = PreviewLQR(paper, scenario, rigid, TIGHT_LIMITS)
     same(lqr.K.tolist(), BEFORE["controllers"]["lqr_K"], 1e-9)
     same(preview.Kx.tolist(), BEFORE["controllers"]["preview_Kx"], 1e-9)
     same(preview.Kw.tolist(), BEFORE["controllers"]["preview_Kw"], 1e-9)
-    for name, actuator in (("skyhook", Skyhook(paper, scenario, rigid)), ("lqr", lqr), ("preview-lqr", preview)):
+    for name, actuator in (("skyhook", Skyhook(paper, scenario, rigid, TIGHT_LIMITS)), ("lqr", lqr), ("preview-lqr", preview)):
         result = simulate(paper, scenario, structure=rigid, actuator=actuator)
         assert result.acc_rms == pytest.approx(BEFORE["controllers"][name]["acc_rms"], rel=REL), name
         assert result.travel_max == pytest.approx(BEFORE["controllers"][name]["travel_max"], rel=REL), name
