@@ -9,6 +9,14 @@
   of the symbolic one.
 """
 
+from importlib.metadata import PackageNotFoundError as _NotInstalled
+from importlib.metadata import version as _version
+
+try:
+    __version__ = _version("wheelhop")
+except _NotInstalled:  # pragma: no cover - a source tree that was not installed
+    __version__ = "unknown"
+
 _LAZY = {
     "Bonded": "wheelhop.model.physics.contact",
     "Bump": "wheelhop.model.scenario",
@@ -64,6 +72,7 @@ def __dir__() -> list[str]:
 
 
 __all__ = [
+    "__version__",
     "CONTACT_LAWS",
     "MODEL_PARAMETERS",
     "IDAS",

@@ -11,6 +11,12 @@ class WheelhopError(Exception):
     """Base class of every error raised by wheelhop."""
 
 
+class WheelhopWarning(UserWarning):
+    """A result was computed, but a condition of its method is not met (the message says which,
+    what it does to the result, and what to change). The CLI prints each as one line on stderr
+    and lists them in its JSON output under ``"warnings"``."""
+
+
 class ParameterError(WheelhopError, ValueError):
     """A parameter, option or input value is out of its allowed range.
 

@@ -39,10 +39,11 @@ def write_with_atomic(path: str | os.PathLike[str], writer: Callable[[str], obje
     """
     path = Path(path)
     check_writable(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{suffix}")
-    os.close(fd)
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=f".tmp{suffix}")
+        os.close(fd)
         writer(tmp)
         # mkstemp creates the file 0600; give it the mode an ordinary open() would.
         os.chmod(tmp, 0o666 & ~current_umask())
@@ -50,10 +51,12 @@ def write_with_atomic(path: str | os.PathLike[str], writer: Callable[[str], obje
             os.fsync(fh.fileno())
         os.replace(tmp, path)
     except OSError as exc:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
         raise OSError(exc.errno, exc.strerror, str(path)) from None
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        if tmp is not None:
+            Path(tmp).unlink(missing_ok=True)
         raise
 
 
@@ -70,10 +73,24 @@ def check_writable(path: str | os.PathLike[str]) -> None:
     path = Path(path)
     if path.is_dir():
         raise ParameterError("output file", str(path), "is a folder")
+    _check_parents(path, "output file")
+
+
+def check_folder(path: str | os.PathLike[str]) -> None:
+    """Raise ParameterError, before any work, if ``path`` cannot be an output folder: a file, or
+    a parent that is a file or not writable."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise ParameterError("output folder", str(path), "is a file, not a folder")
+    _check_parents(path / "x", "output folder", shown=path)
+
+
+def _check_parents(path: Path, what: str, shown: Path | None = None) -> None:
+    """The nearest existing parent of ``path`` must be a writable folder."""
     for parent in path.parents:
         if parent.exists():
             if not parent.is_dir():
-                raise ParameterError("output file", str(path), f"cannot be created: {parent} is a file, not a folder")
+                raise ParameterError(what, str(shown or path), f"cannot be created: {parent} is a file, not a folder")
             if not os.access(parent, os.W_OK):
-                raise ParameterError("output file", str(path), f"cannot be created: {parent} is not writable")
+                raise ParameterError(what, str(shown or path), f"cannot be created: {parent} is not writable")
             break

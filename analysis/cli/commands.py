@@ -15,7 +15,9 @@ from wheelhop.analysis.cli.options import (
     add_contact,
     add_road,
     add_run,
+    check_not_set,
     check_plot,
+    check_size,
     config_from,
     road_from,
     solver_from,
@@ -61,6 +63,7 @@ def setup_simulate(p: argparse.ArgumentParser) -> None:
 
 
 def run_simulate(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.analysis.studies.progress import time_progress
     from wheelhop.analysis.studies.reports import format_run
     from wheelhop.model.errors import ParameterError
     from wheelhop.model.files import check_writable
@@ -76,13 +79,17 @@ def run_simulate(args: argparse.Namespace, out: Output) -> int:
         check_writable(args.save)
     check_plot(args)
     run = dict(structure=config.structure, solver=solver)
-    result = simulate(config.params, scenario, contact=args.contact, **run)
+    with time_progress(scenario.tmax, f"simulate ({args.contact})") as progress:
+        result = simulate(config.params, scenario, contact=args.contact, progress=progress, **run)
     if args.save:
         result.save(args.save)
     if args.plot:
         from wheelhop.analysis.studies.plots import save_figure, simulation_figure
 
-        bonded = result if args.contact == "bonded" else simulate(config.params, scenario, contact="bonded", **run)
+        bonded = result
+        if args.contact != "bonded":
+            with time_progress(scenario.tmax, "simulate (bonded, for the figure)") as progress:
+                bonded = simulate(config.params, scenario, contact="bonded", progress=progress, **run)
         save_figure(simulation_figure(result, bonded), args.plot)
     out.emit(args.json, lambda: result.summary(), lambda: format_run(result))
     return 0
@@ -104,6 +111,7 @@ def run_convergence(args: argparse.Namespace, out: Output) -> int:
     config = config_from(args)
     if args.max_modes < 1:
         raise ParameterError("--max-modes", args.max_modes, "must be >= 1")
+    check_size(args, "--max-modes", args.max_modes)
     check_plot(args)
     paper_N = 5
     rows = convergence(config.params, config.structure, config.scenario, range(1, args.max_modes + 1), contact=args.contact)
@@ -195,6 +203,7 @@ def run_random_road(args: argparse.Namespace, out: Output) -> int:
     config = config_from(args)
     if args.runs < 1:
         raise ParameterError("--runs", args.runs, "must be >= 1")
+    check_size(args, "--runs", args.runs)
     if not args.duration > 0:
         raise ParameterError("--duration", args.duration, "must be > 0 s")
     if args.seed < 0:
@@ -222,6 +231,7 @@ def run_iri(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.iri import format_result, iri_of_file
 
     config = config_from(args)
+    _only_the_golden_car(args)
     check_plot(args)
     result = iri_of_file(args.profile, segment=args.segment, car=config.golden_car)
     if args.plot:
@@ -230,6 +240,28 @@ def run_iri(args: argparse.Namespace, out: Output) -> int:
         save_figure(iri_figure(result), args.plot)
     out.emit(args.json, lambda: result.as_dict(), lambda: format_result(result))
     return 0
+
+
+def _only_the_golden_car(args: argparse.Namespace) -> None:
+    """The IRI is defined by its golden car alone: a ``--set`` of another field is refused, and a
+    ``--params`` file's other sections are said to be ignored."""
+    import dataclasses
+    import tomllib
+    import warnings
+
+    from wheelhop.analysis.studies.iri import GoldenCar
+    from wheelhop.model.errors import ParameterError, WheelhopWarning
+
+    own = {f.name for f in dataclasses.fields(GoldenCar)}
+    for item in args.assignments:
+        name = item.partition("=")[0].strip()
+        if name not in own:
+            raise ParameterError(f"--set {name}", None, f"does not apply to the IRI, whose car is the golden car ({', '.join(sorted(own))})")
+    if args.params:
+        with open(args.params, "rb") as fh:
+            others = sorted(k for k in tomllib.load(fh) if k != "golden_car")
+        if others:
+            warnings.warn(f"{args.params}: the IRI uses only the [golden_car] section; {', '.join(others)} ignored", WheelhopWarning, stacklevel=2)
 
 
 # -- preview -----------------------------------------------------------------------------------
@@ -294,17 +326,26 @@ def run_sweep(args: argparse.Namespace, out: Output) -> int:
 
     config = config_from(args)
     axes = [parse_axis(text, random=args.samples is not None) for text in args.vary]
+    check_not_set(args, [a.name for a in axes], "--vary")
     setup = RunSetup(config, road_from(args), args.contact, solver_from(args))
     check_plot(args)
     plan = plan_sweep(setup, axes, args.out, args.samples, args.design_seed, args.workers, args.scheduler)
     rows = list(sweep(plan, retry_failed=args.retry_failed))
     failed = [r for r in rows if r["status"] != "ok"]
+    held = plan.file.rows()
+    failed_in_file = sum(1 for r in held if r.get("status") != "ok")
     if args.plot:
         from wheelhop.analysis.studies.plots import save_figure, sweep_figure
 
-        save_figure(sweep_figure(plan.file.rows(), [a.name for a in axes]), args.plot)
-    out.emit(args.json, lambda: {"out": args.out, "new_runs": len(rows), "failed": len(failed), "rows": rows}, lambda: format_summary(rows, args.out))
-    return EXIT_FAILED if failed else 0
+        save_figure(sweep_figure(held, [a.name for a in axes]), args.plot)
+    out.emit(
+        args.json,
+        lambda: {"out": args.out, "new_runs": len(rows), "failed": len(failed), "failed_in_file": failed_in_file, "runs_in_file": len(held),
+                 "rows": rows},
+        lambda: format_summary(rows, args.out, failed_in_file, len(held)),
+    )  # fmt: skip
+    # A file that still holds failed runs is not a complete sweep, whichever invocation ran them.
+    return EXIT_FAILED if failed or failed_in_file else 0
 
 
 # -- liftoff-map -------------------------------------------------------------------------------
@@ -335,6 +376,7 @@ def run_liftoff_map(args: argparse.Namespace, out: Output) -> int:
     if args.values is None and default is None:
         raise ParameterError("--range", None, f"is required with --param {args.param}")
     values = parse_axis(f"{args.param}={args.values or default}", random=False).values
+    check_not_set(args, ["speed", args.param], "the map's axis")
     args.method, args.events = "idas", None
     setup = RunSetup(config, RoadSpec(), args.contact, solver_from(args))
     check_plot(args)
@@ -383,7 +425,10 @@ def setup_export(p: argparse.ArgumentParser) -> None:
 def run_export(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.model.export import export_model
 
+    from wheelhop.model.files import check_folder
+
     config = config_from(args)
+    check_folder(args.out)
     check_plot(args)
     paths = export_model(config.params, args.format, args.out, config.structure)
     if args.plot:

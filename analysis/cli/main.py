@@ -8,9 +8,11 @@ some runs of a study) exits with 1; nothing that failed exits 0.
 from __future__ import annotations
 
 import argparse
+import errno
 import signal
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from wheelhop.analysis.cli.commands import EXIT_FAILED, command_table
@@ -32,21 +34,14 @@ class Terminated(Exception):
     cleaned up."""
 
 
-def _version() -> str:
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("wheelhop")
-    except PackageNotFoundError:  # pragma: no cover - running from a source tree
-        return "unknown"
-
-
 def build_parser(argv: Sequence[str]) -> argparse.ArgumentParser:
     """The parser; only the command named in ``argv`` gets its options (the others are listed),
     so that ``wheelhop --help`` imports nothing heavy."""
     doc = (__doc__ or "").splitlines()
     parser = _Parser(prog="wheelhop", description=doc[0], epilog=" ".join(doc[2:]).strip())
-    parser.add_argument("--version", action="version", version=f"wheelhop {_version()}")
+    from wheelhop.model import __version__
+
+    parser.add_argument("--version", action="version", version=f"wheelhop {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser, metavar="COMMAND")
     chosen = next((a for a in argv if not a.startswith("-")), None)
     for name, (help_text, handler, setup) in command_table().items():
@@ -70,13 +65,33 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command is None:
         parser.print_usage(sys.stderr)
         return EXIT_BAD_INPUT
-    from wheelhop.model.errors import ParameterError, ProfileError, WheelhopError
+    from wheelhop.model.errors import WheelhopWarning
+
+    signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
 
     def terminate(signum: int, frame: object) -> None:
+        signals.append(signum)
         raise Terminated()
 
-    previous = signal.signal(signal.SIGTERM, terminate) if _main_thread() else None
+    def interrupt(signum: int, frame: object) -> None:
+        signals.append(signum)
+        raise KeyboardInterrupt()
+
+    previous = {s: signal.signal(s, h) for s, h in ((signal.SIGTERM, terminate), (signal.SIGINT, interrupt))} if _main_thread() else {}
     out = Output()
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", WheelhopWarning)
+        warnings.showwarning = _warning_printer(args.command, out, warnings.showwarning)
+        try:
+            return _run(args, out, signals)
+        finally:
+            for s, h in previous.items():
+                signal.signal(s, h)
+
+
+def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
+    from wheelhop.model.errors import ParameterError, ProfileError, WheelhopError
+
     try:
         return args.handler(args, out)
     except (ParameterError, ProfileError) as exc:
@@ -84,21 +99,42 @@ def main(argv: Sequence[str] | None = None) -> int:
         _error(args.command, f"{flag}: {exc}" if flag and not str(exc).startswith(flag) else str(exc))
         return EXIT_BAD_INPUT
     except WheelhopError as exc:
+        if signals:  # the failure is the interrupt, as a native solver saw it
+            _error(args.command, "interrupted", prefix=False)
+            return EXIT_INTERRUPTED
         _error(args.command, str(exc))
         return EXIT_FAILED
     except OSError as exc:
         _error(args.command, f"{exc.strerror or exc}: {exc.filename or ''}".rstrip(": "))
-        return EXIT_BAD_INPUT
+        # A path that cannot be used is bad input; a device that fails (full, I/O error) is not.
+        return EXIT_FAILED if exc.errno in (errno.ENOSPC, errno.EIO, errno.EDQUOT) else EXIT_BAD_INPUT
     except (KeyboardInterrupt, Terminated):
         _error(args.command, "interrupted", prefix=False)
         return EXIT_INTERRUPTED
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+
+
+def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints the package's warnings as one line each (and keeps
+    them for the JSON output); other warnings go to ``fallback``."""
+    from wheelhop.model.errors import WheelhopWarning
+
+    def show(message: Warning | str, category: type[Warning], filename: str, lineno: int, file: object = None,
+             line: str | None = None) -> None:  # fmt: skip
+        if issubclass(category, WheelhopWarning):
+            text = " ".join(str(message).split())
+            out.warnings.append(text)
+            if sys.stderr is not None:
+                print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
+        else:
+            fallback(message, category, filename, lineno, file, line)
+
+    return show
 
 
 def _error(command: str, message: str, prefix: bool = True) -> None:
     line = " ".join(message.split())  # one line, whatever the message holds
+    if sys.stderr is None:  # started with stderr closed: the exit code still tells
+        return
     print(f"wheelhop {command}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
 
 

@@ -65,6 +65,26 @@ def add_common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params", metavar="FILE", help="read the configuration from a TOML file first")
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
     parser.add_argument("--plot", metavar="FILE", help="save a figure (png, pdf, svg, ...)")
+    parser.add_argument("--no-limits", action="store_true", help="let through sizes that take minutes or gigabytes (see LIMITS)")
+
+
+#: Sizes above which a command takes minutes or gigabytes, and why; ``--no-limits`` lets them through.
+LIMITS = {
+    "N": (60, "more than 60 beam modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2"),
+    "output points": (2_000_000, "tmax / dt output points above 2e6 take gigabytes; choose a larger --dt"),
+    "--max-modes": (60, "each N up to it is a run, and more than 60 modes take minutes each"),
+    "--runs": (200, "Monte Carlo runs above 200 take hours"),
+}
+
+
+def check_size(args: argparse.Namespace, name: str, value: float, source: str | None = None) -> None:
+    """Refuse a size above :data:`LIMITS` unless ``--no-limits`` was given; ``source`` names
+    where the value came from (default ``name``)."""
+    from wheelhop.model.errors import ParameterError
+
+    limit, why = LIMITS[name]
+    if value > limit and not getattr(args, "no_limits", False):
+        raise ParameterError(source or name, value, f"is above {limit:g}: {why}; add --no-limits to run it anyway")
 
 
 def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
@@ -106,7 +126,10 @@ def config_from(args: argparse.Namespace) -> Any:
     from wheelhop.model.physics.parameters import from_kmh
 
     config = Config.load(args.params) if args.params else Config()
-    config = config.with_assignments(args.assignments)
+    try:
+        config = config.with_assignments(args.assignments)
+    except ParameterError as exc:  # name the option the value came from, not a field's own flag
+        raise ParameterError(f"--set {exc.field}", exc.value, exc.rule) from None
     set_names = {item.partition("=")[0].strip() for item in args.assignments}
     values: dict[str, Any] = {}
     speed = getattr(args, "speed", None)
@@ -120,7 +143,23 @@ def config_from(args: argparse.Namespace) -> Any:
     for name in values:
         if name in set_names or (name == "pressure_law" and "law" in set_names):
             raise ParameterError("--set", name, f"is also given by its own option ({FLAGS.get(name, '--speed')}): give it once")
-    return config.with_values(**values) if values else config
+    config = config.with_values(**values) if values else config
+    source = "--modes" if getattr(args, "modes", None) is not None else "--set N" if "N" in set_names else "N"
+    check_size(args, "N", config.structure.N, source)
+    check_size(args, "output points", round(config.scenario.tmax / config.scenario.dt), "tmax / dt")
+    return config
+
+
+def check_not_set(args: argparse.Namespace, names: list[str], option: str) -> None:
+    """Refuse a field that ``option`` varies and ``--set`` (or ``--params``' file, which is only
+    a default) also sets: one of the two would be silently ignored."""
+    from wheelhop.model.errors import ParameterError
+
+    field = {"speed": "V"}
+    set_names = {item.partition("=")[0].strip() for item in args.assignments}
+    for name in names:
+        if field.get(name, name) in set_names:
+            raise ParameterError(f"--set {field.get(name, name)}", None, f"is varied by {option} {name}: give it once")
 
 
 def road_from(args: argparse.Namespace) -> Any:
@@ -167,9 +206,11 @@ class Output:
 
     def __init__(self) -> None:
         self.closed = False
+        self.warnings: list[str] = []  # the run's WheelhopWarnings, added to the JSON output
 
     def print(self, text: str = "") -> None:
-        if self.closed:
+        if self.closed or sys.stdout is None:  # None: started with stdout closed (>&-)
+            self.closed = True
             return
         try:
             print(text)
@@ -188,7 +229,10 @@ class Output:
             self.print(text())
 
     def json(self, payload: Any) -> None:
-        """Print ``payload`` as JSON; NaN and infinities are refused rather than printed."""
+        """Print ``payload`` as JSON (with the run's warnings); NaN and infinities are refused
+        rather than printed."""
+        if self.warnings and isinstance(payload, dict):
+            payload = {**payload, "warnings": list(self.warnings)}
         self.print(json.dumps(payload, indent=2, allow_nan=False, default=_plain))
 
 

@@ -106,7 +106,11 @@ def format_peaks(study: dict[str, Any]) -> str:
             unit = study["units"][out]
             if data["peaks"]:
                 p = data["peaks"][0]
-                parts.append(f"{out} peak {p['magnitude']:.4g} {unit} at {p['f_hz']:.3g} Hz")
+                text = f"{out} peak {p['magnitude']:.4g} {unit} at {p['f_hz']:.3g} Hz"
+                end = data["magnitude"][-1]
+                if end > p["magnitude"]:
+                    text += f" (a local one: |H| rises beyond it, to {end:.4g} {unit} at {f[-1]:g} Hz)"
+                parts.append(text)
             else:
                 edge = "rising to" if data["magnitude"][-1] >= data["magnitude"][0] else "falling from"
                 parts.append(f"{out}: no peak inside the range ({edge} {max(data['magnitude']):.4g} {unit} at its end)")

@@ -10,15 +10,22 @@ accumulation divided by the distance, in m/km (mm/m).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
 import scipy.signal
 
-from wheelhop.model.errors import ParameterError, ProfileError
+from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.roads import check_samples, read_profile_csv
+
+
+#: The largest sample interval [m] below which the IRI is computed without a warning.
+MAX_INTERVAL = 0.3
+#: An IRI above this [m/km] is beyond any road: rough unpaved roads reach about 20 m/km.
+MAX_PLAUSIBLE_IRI = 50.0
 
 
 @dataclass(frozen=True)
@@ -103,6 +110,13 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
         raise ProfileError(f"IRI profile: the sample interval must be constant; it is {steps[row]} m after point {row + 1}, {dx} m on average")
     if segment is not None and not (math.isfinite(segment) and segment > 0):
         raise ParameterError("segment", segment, "must be a length > 0 [m]")
+    if dx > MAX_INTERVAL:
+        warnings.warn(
+            f"IRI profile: samples {dx:g} m apart, more than {MAX_INTERVAL} m; they resolve only waves longer than {2 * dx:g} m, "
+            f"while the golden car responds to waves from about 1.3 m (its wheel hop at 80 km/h is a 2 m wave): the IRI "
+            f"comes out low",
+            WheelhopWarning, stacklevel=2,
+        )  # fmt: skip
     p = smooth(z, dx, car.base)
     if (p.size - 1) * dx < car.initial_length:
         raise ProfileError(f"IRI profile is {(p.size - 1) * dx:.2f} m long after smoothing; the standard needs at least {car.initial_length} m")
@@ -127,7 +141,14 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
                 result_segments.append({"start_m": float(start), "end_m": float(min(start + segment, ends[-1])), "iri": float(1e3 * rs[sel].mean())})
             start += segment
     position = d[0] + dx * np.arange(1, rs.size + 1)
-    return IRIResult(iri=float(1e3 * rs.mean()), length=float(rs.size * dx), segments=result_segments, position=position, rectified_slope=rs)
+    value = float(1e3 * rs.mean())
+    if value > MAX_PLAUSIBLE_IRI:
+        warnings.warn(
+            f"IRI = {value:.0f} m/km is beyond any road (rough unpaved roads reach about 20 m/km): are the heights in "
+            f"millimetres? The profile's heights must be in metres",
+            WheelhopWarning, stacklevel=2,
+        )  # fmt: skip
+    return IRIResult(iri=value, length=float(rs.size * dx), segments=result_segments, position=position, rectified_slope=rs)
 
 
 def iri_of_file(path: str, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:

@@ -17,16 +17,17 @@ import numpy as np
 
 from wheelhop.analysis.studies.parallel import RunSetup, RunTask, run_many, run_task
 from wheelhop.analysis.studies.progress import progress
-from wheelhop.analysis.studies.sweep import Axis, check_axis
+from wheelhop.analysis.studies.sweep import Axis, check_axis, field_metadata
 from wheelhop.model.errors import ParameterError
 
 
-def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float, tol: float) -> dict[str, Any]:
+def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float, tol: float, integer: bool = False) -> dict[str, Any]:
     """Bisection for the value of ``name`` in [low, high] where lift-off starts, to ``tol``.
 
     The direction is found from the ends: the onset is where the lift-off count changes from
-    zero. Returns ``{"speed_kmh", "onset", "evaluations", "note"}``; onset is None when both ends
-    agree (no onset in the range).
+    zero. An integer field (N) is bisected over the integers, and its onset is the first integer
+    with lift-off. Returns ``{"speed_kmh", "onset", "evaluations", "note"}``; onset is None when
+    both ends agree (no onset in the range).
     """
 
     def lifts(value: float) -> bool:
@@ -41,14 +42,15 @@ def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float,
         note = "lift-off across the whole range" if at_low else "no lift-off in the range"
         return {"speed_kmh": speed_kmh, "onset": None, "evaluations": evaluations, "note": note}
     lo, hi = (low, high) if at_high else (high, low)  # lo: no lift-off, hi: lift-off
-    while abs(hi - lo) > tol:
-        mid = 0.5 * (lo + hi)
+    while abs(hi - lo) > (1 if integer else tol):
+        mid = (lo + hi) // 2 if integer else 0.5 * (lo + hi)
         evaluations += 1
         if lifts(mid):
             hi = mid
         else:
             lo = mid
-    return {"speed_kmh": speed_kmh, "onset": 0.5 * (lo + hi), "evaluations": evaluations, "note": f"bracket [{min(lo, hi):.6g}, {max(lo, hi):.6g}]"}
+    found = hi if integer else 0.5 * (lo + hi)
+    return {"speed_kmh": speed_kmh, "onset": found, "evaluations": evaluations, "note": f"bracket [{min(lo, hi):.6g}, {max(lo, hi):.6g}]"}
 
 
 @dataclass(frozen=True)
@@ -62,9 +64,10 @@ class OnsetTask:
     low: float
     high: float
     tol: float
+    integer: bool = False
 
     def run(self) -> dict[str, Any]:
-        return {"id": self.id, **onset(self.setup, self.speed_kmh, self.name, self.low, self.high, self.tol)}
+        return {"id": self.id, **onset(self.setup, self.speed_kmh, self.name, self.low, self.high, self.tol, self.integer)}
 
 
 def liftoff_map(
@@ -92,8 +95,10 @@ def liftoff_map(
         raise ParameterError("speeds", speeds, "must all be > 0 km/h")
     check_axis(Axis(name, tuple(vals)))  # each value against its field's rule, before any run
     setup.validate()
+    integer = field_metadata(name)["kind"] == "integer"
+    tol = 1 if integer else tol
     tasks: list[Any] = [RunTask(f"{i}:{j}", setup, (("speed", s), (name, v))) for i, v in enumerate(vals) for j, s in enumerate(speeds)]
-    tasks += [OnsetTask(f"onset:{j}", setup, s, name, min(vals), max(vals), tol) for j, s in enumerate(speeds)]
+    tasks += [OnsetTask(f"onset:{j}", setup, s, name, min(vals), max(vals), tol, integer) for j, s in enumerate(speeds)]
     t_lc = np.full((len(vals), len(speeds)), math.nan)
     lifts = np.full((len(vals), len(speeds)), -1)
     failures: list[dict[str, Any]] = []
@@ -120,6 +125,7 @@ def liftoff_map(
         "lift_offs": [[None if x < 0 else int(x) for x in row] for row in lifts],
         "onset": [onsets[j] for j in range(len(speeds))],
         "tolerance": tol,
+        "unit": field_metadata(name).get("unit", "-"),
         "failures": failures,
     }
 
@@ -127,7 +133,8 @@ def liftoff_map(
 def format_map(found: dict[str, Any], contact: str) -> str:
     """The onset at each speed, and the failures."""
     name = found["name"]
-    lines = [f"lift-off onset in {name} (bisection to {found['tolerance']:g}), {contact} contact"]
+    how = "the first integer" if found["tolerance"] == 1 and isinstance(found["values"][0], int) else f"bisection to {found['tolerance']:g}"
+    lines = [f"lift-off onset in {name} [{found['unit']}] ({how}), {contact} contact"]
     for o in found["onset"]:
         value = "-" if o["onset"] is None else f"{o['onset']:.4g}"
         lines.append(f"  {o['speed_kmh']:6.1f} km/h: onset {name} = {value}   ({o['note']})")

@@ -42,7 +42,7 @@ def statics_figure(params: Parameters, structure: Structure, state: StaticState)
     ax_beam.axvline(L / 2, color="0.6", lw=0.8, ls=":")
     ax_beam.set_xlabel("x [m]")
     ax_beam.set_ylabel("w0(x) [mm], positive down")
-    ax_beam.set_title(f"Static road deflection, N = {structure.N}")
+    ax_beam.set_title(f"Static road deflection: the {structure.N}-mode Galerkin shape (Eq. 37, truncated)")
     law = pressure_law(structure.pressure_law)
     xi = np.linspace(-state.dC0 / 2, state.dC0 / 2, 201)
     P = state.Q0 / (law.I0(state.dC0) * params.vehicle.bL)
@@ -65,8 +65,9 @@ def _shade_flight(ax, result: SimulationResult) -> None:
         ax.axvspan(start, end, color="C3", alpha=0.15, lw=0, label="flight" if k == 0 else None)
 
 
-def time_histories(axes, results: dict[str, SimulationResult], window: tuple[float, float] | None = None) -> None:
-    """Body acceleration (paper's Fig. 7) and tyre force (Fig. 8) over time on two axes."""
+def time_histories(axes, results: dict[str, SimulationResult], window: tuple[float, float] | None = None, what: str | None = None) -> None:
+    """Body acceleration and tyre force over time on two axes (the paper's Figs. 7 and 8 for
+    its bump), flight shaded; y-limits fit the window and leave out isolated spikes (noted)."""
     ax_acc, ax_Q = axes
     shaded = False
     for k, (label, r) in enumerate(results.items()):
@@ -76,16 +77,82 @@ def time_histories(axes, results: dict[str, SimulationResult], window: tuple[flo
             _shade_flight(ax_acc, r)
             _shade_flight(ax_Q, r)
             shaded = True
-    V = next(iter(results.values())).scenario.V
+    what = what or describe_run(next(iter(results.values())))
     ax_acc.set_ylabel("body acceleration d2u1/dt2 [m/s^2] (down +)")
-    ax_acc.set_title(f"Fig. 7: body acceleration, V = {to_kmh(V):.0f} km/h")
+    ax_acc.set_title(f"body acceleration: {what}", fontsize=10)
     ax_Q.set_ylabel("tyre force Q [kN]")
-    ax_Q.set_title(f"Fig. 8: contact force, V = {to_kmh(V):.0f} km/h")
-    for ax in axes:
+    ax_Q.set_title(f"tyre force: {what}", fontsize=10)
+    for ax, signal in ((ax_acc, lambda r: r.body_acc), (ax_Q, lambda r: 1e-3 * r.Q)):
         ax.set_xlabel("t [s]")
         ax.legend(loc="upper right", fontsize=8)
         if window:
             ax.set_xlim(*window)
+        robust_ylim(ax, [signal(r)[_inside(r.t, window)] for r in results.values()])
+
+
+def describe_run(result: SimulationResult, figures: bool = True) -> str:
+    """What was run, for a title: road, speed, modes (and the paper's figures where they apply)."""
+    road = result.road.get("road", "road")
+    text = f"{road} at {to_kmh(result.scenario.V):g} km/h, N = {result.structure.N}"
+    return text + " (the paper's Figs. 7-8)" if figures and _is_papers_case(result) else text
+
+
+def _is_papers_case(result: SimulationResult) -> bool:
+    from wheelhop.model.scenario import Scenario
+
+    return result.road == Scenario(V=result.scenario.V).profile.describe()
+
+
+def _inside(t: np.ndarray, window: tuple[float, float] | None) -> np.ndarray:
+    return np.ones(t.size, dtype=bool) if window is None else (t >= window[0]) & (t <= window[1])
+
+
+#: Time shown before the first road feature or switch, and after the last [s].
+LEAD, SETTLE = 0.2, 1.2
+
+
+def activity_window(results: list[SimulationResult]) -> tuple[float, float]:
+    """The time window worth showing [s]: from just before the road's first kink or the first
+    switch to the response's settling after the last, where the road is flat outside its
+    features (bumps, potholes, steps); the whole run otherwise (sines, random and measured
+    roads)."""
+    first = results[0]
+    scenario, tmax = first.scenario, float(first.t[-1])
+    kinks = scenario.kink_times()
+    marks = kinks + [e.t for r in results for e in r.switches]
+    if not kinks or not marks:
+        return 0.0, tmax
+    xi = scenario.V * np.linspace(max(kinks), tmax, 400)[1:]
+    if np.max(np.abs(scenario.profile.slope_at(xi)), initial=0.0) > 1e-12:
+        return 0.0, tmax  # the road goes on varying after its last kink
+    return max(0.0, min(marks) - LEAD), min(tmax, max(marks) + SETTLE)
+
+
+def robust_ylim(ax, arrays: list[np.ndarray], pad: float = 0.08) -> None:
+    """y-limits that fit the data, except that isolated spikes (beyond the 0.5-99.5 %
+    percentiles by more than half their span: a tyre-force jump at a road kink) are cut off and
+    their extreme written in the corner."""
+    data = np.concatenate([np.asarray(a, dtype=float).ravel() for a in arrays if np.size(a)]) if arrays else np.zeros(0)
+    data = data[np.isfinite(data)]
+    if data.size == 0:
+        return
+    lo_r, hi_r = np.percentile(data, [0.5, 99.5])
+    lo_f, hi_f = float(data.min()), float(data.max())
+    if hi_f - lo_f <= 1e-9 * max(abs(lo_f), abs(hi_f), 1.0):
+        ax.ticklabel_format(axis="y", useOffset=False)
+        return  # constant: matplotlib's own limits
+    span = max(hi_r - lo_r, 1e-3 * (hi_f - lo_f))
+    cut = []
+    lo = lo_f if lo_f >= lo_r - 0.5 * span else lo_r - pad * span
+    hi = hi_f if hi_f <= hi_r + 0.5 * span else hi_r + pad * span
+    if lo != lo_f:
+        cut.append(f"min {lo_f:.4g}")
+    if hi != hi_f:
+        cut.append(f"max {hi_f:.4g}")
+    margin = pad * max(hi - lo, 1e-12)
+    ax.set_ylim(lo - margin, hi + margin)
+    if cut:
+        ax.text(0.01, 0.01, "spikes cut off: " + ", ".join(cut), transform=ax.transAxes, fontsize=7, color="0.35", va="bottom")
 
 
 def road_field(ax, result: SimulationResult, window: tuple[float, float] | None = None):
@@ -101,11 +168,6 @@ def road_field(ax, result: SimulationResult, window: tuple[float, float] | None 
     return image
 
 
-def _event_window(result: SimulationResult) -> tuple[float, float]:
-    t0 = result.scenario.bump.t0
-    return (max(0.0, t0 - 0.2), min(result.t[-1], t0 + 1.5))
-
-
 def simulation_figure(result: SimulationResult, bonded: SimulationResult | None = None) -> Figure:
     """Figs. 7 and 8 (with and without loss of contact, flight shaded) and w(x, t)."""
     fig = Figure(figsize=(16, 4.5))
@@ -113,14 +175,16 @@ def simulation_figure(result: SimulationResult, bonded: SimulationResult | None 
     runs = {f"{result.contact} contact": result}
     if bonded is not None and bonded is not result:
         runs["no loss of contact (bonded)"] = bonded
-    window = _event_window(result)
+    window = activity_window(list(runs.values()))
     time_histories(axes[:2], runs, window)
     if result.structure.N:
         road_field(axes[2], result, window)
     else:
+        keep = _inside(result.t, window)
         axes[2].plot(result.t, 1e3 * (result.q[:, 0] - result.q[:, 1]), label="suspension travel")
         axes[2].plot(result.t, 1e3 * result.dz, label="tyre deflection dz")
         axes[2].set_xlim(*window)
+        robust_ylim(axes[2], [1e3 * (result.q[keep, 0] - result.q[keep, 1]), 1e3 * result.dz[keep]])
         axes[2].set_xlabel("t [s]")
         axes[2].set_ylabel("[mm]")
         axes[2].legend(fontsize=8)
@@ -159,23 +223,33 @@ def table1_figure(rows, highlight_kmh: float = 15.0) -> Figure:
     ax_t.legend(fontsize=7)
     pick = min(rows, key=lambda r: abs(r.paper.speed_kmh - highlight_kmh))
     axes = [fig.add_subplot(grid[1, 0:3]), fig.add_subplot(grid[1, 3:6])]
-    time_histories(axes, {"with loss of contact (unilateral)": pick.yes, "without (bonded)": pick.no}, _event_window(pick.yes))
+    time_histories(axes, {"with loss of contact (unilateral)": pick.yes, "without (bonded)": pick.no}, activity_window([pick.yes, pick.no]),
+                   f"Figs. 7-8 at {pick.paper.speed_kmh:g} km/h")  # fmt: skip
     fig.tight_layout()
     return fig
 
 
 def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure:
-    """T_LC and RMS values against the number of beam modes N."""
+    """T_LC against the number of beam modes N, and the RMS values' relative change from the
+    reference N, with and without loss of contact on one scale each."""
+    from matplotlib.ticker import MaxNLocator
+
     fig = Figure(figsize=(15, 4))
     axes = fig.subplots(1, 3)
     N = [r["N"] for r in rows]
-    for ax, key, label in ((axes[0], "t_lc", "T_LC [s]"), (axes[1], "acc_rms", "acc RMS [m/s^2]"), (axes[2], "Q_rms", "Q RMS [N]")):
-        ax.plot(N, [r[key] for r in rows], "o-", label="with loss of contact")
-        if key != "t_lc":
-            ax.plot(N, [r[f"{key}_no"] for r in rows], "s-", label="bonded")
+    ref = next(r for r in rows if r["N"] == reference)
+    axes[0].plot(N, [r["t_lc"] for r in rows], "o-", label="with loss of contact")
+    axes[0].set_ylabel("T_LC [s]")
+    for ax, key, label in ((axes[1], "acc_rms", "acc RMS"), (axes[2], "Q_rms", "Q RMS")):
+        for suffix, marker, name in (("", "o-", "with loss of contact"), ("_no", "s-", "bonded")):
+            change = [100.0 * (r[f"{key}{suffix}"] / ref[f"{key}{suffix}"] - 1.0) for r in rows]
+            ax.plot(N, change, marker, label=f"{name} (N = {reference}: {ref[f'{key}{suffix}']:.4g})")
+        ax.axhline(0.0, color="0.6", lw=0.8)
+        ax.set_ylabel(f"{label}: change from N = {reference} [%]")
+    for ax in axes:
         ax.axvline(paper_N, color="0.5", ls=":", label=f"paper's N = {paper_N}")
         ax.set_xlabel("beam modes N")
-        ax.set_ylabel(label)
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         ax.legend(fontsize=8)
     axes[0].set_title(f"convergence in N (reference N = {reference})")
     fig.tight_layout()
@@ -206,79 +280,121 @@ def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], s
 
 
 def random_road_figure(params: Parameters, structure: Structure, road, study: dict) -> Figure:
-    """Response PSDs of the linear model on an ISO 8608 road, and RMS values beside Monte Carlo."""
+    """Response PSDs of the linear model on an ISO 8608 road (band edges and the vehicle's two
+    modes marked), and how far the Lyapunov and Monte Carlo RMS values are from the exact band
+    integral."""
     from wheelhop.analysis.studies.random_road import response_psd
-    from wheelhop.model.linearise import linearise
+    from wheelhop.model.linearise import linearise, mechanical_part
 
+    sys = linearise(params, structure)
     lo, hi = road.band_hz
-    f = np.geomspace(lo / 3, hi * 3, 800)
-    psd = response_psd(linearise(params, structure), road, f, ("body_acc", "Q_dyn"))
+    f = np.geomspace(lo / 2, hi * 2, 1200)
+    psd = response_psd(sys, road, f, ("body_acc", "Q_dyn"))
     fig = Figure(figsize=(15, 4.2))
     axes = fig.subplots(1, 3)
+    poles = np.linalg.eigvals(mechanical_part(sys))
+    freqs = np.abs(poles[poles.imag > 0]) / (2 * np.pi)  # the oscillating modes (the wheel hop is overdamped by c2)
+    freqs = np.sort(freqs[(freqs >= f[0]) & (freqs <= f[-1])])
     for ax, key, unit in ((axes[0], "body_acc", "(m/s^2)^2/Hz"), (axes[1], "Q_dyn", "N^2/Hz")):
-        ax.loglog(f[psd[key] > 0], psd[key][psd[key] > 0])
-        ax.axvspan(lo, hi, color="0.9", zorder=0, label="ISO 8608 band")
+        positive = psd[key] > 0
+        ax.loglog(f[positive], psd[key][positive], color="C0")
+        for edge in (lo, hi):
+            ax.axvline(edge, color="0.3", ls="--", lw=0.9)
+        for k, fm in enumerate(freqs):
+            ax.axvline(fm, color="C3", ls=":", lw=0.9, label="oscillating modes" if k == 0 else None)
+        ax.plot([], [], color="0.3", ls="--", lw=0.9, label=f"ISO 8608 band {lo:.3g}-{hi:.3g} Hz")
+        top = float(psd[key][positive].max()) if positive.any() else 1.0
+        ax.set_ylim(top * 1e-6, top * 3)
+        ax.set_xlim(f[0], f[-1])
         ax.set_xlabel("f [Hz]")
         ax.set_ylabel(f"PSD [{unit}]")
-        ax.set_title(f"{key}: class {study['class']}, {study['speed_kmh']:.0f} km/h")
-        ax.legend(fontsize=8)
+        ax.set_title(f"{key}: class {study['class']}, {study['speed_kmh']:g} km/h")
+        ax.legend(fontsize=8, loc="lower left")
     mc = study["monte_carlo"]
     labels = ["body_acc", "Q_dyn"]
     x = np.arange(2)
-    ly = [study["rms_lyapunov"][k] / study["rms_band_integral"][k] for k in labels]
-    sim = [mc["rms_bonded"][k] / study["rms_band_integral"][k] for k in labels]
-    err = [(mc["rms_bonded_sem"][k] or 0.0) / study["rms_band_integral"][k] for k in labels]
+    band = study["rms_band_integral"]
+    ly = [100.0 * (study["rms_lyapunov"][k] / band[k] - 1.0) for k in labels]
+    sim = [100.0 * (mc["rms_bonded"][k] / band[k] - 1.0) for k in labels]
+    err = [100.0 * (mc["rms_bonded_sem"][k] or 0.0) / band[k] for k in labels]
     axes[2].bar(x - 0.2, ly, 0.4, label="Lyapunov")
-    axes[2].bar(x + 0.2, sim, 0.4, yerr=err, label=f"Monte Carlo, {mc['runs']} runs")
-    axes[2].axhline(1.0, color="0.3", lw=0.8)
+    axes[2].bar(x + 0.2, sim, 0.4, yerr=err, capsize=3, label=f"Monte Carlo, {mc['runs']} runs (+- 1 s.e.)")
+    axes[2].axhline(0.0, color="0.3", lw=0.8)
     axes[2].set_xticks(x, labels)
-    axes[2].set_ylabel("RMS / band-integral RMS")
-    axes[2].set_title(f"P(Q<0) = {study['p_loss_of_contact']:.3f}; simulated flight fraction {mc['flight_fraction']:.3f}")
+    axes[2].set_ylabel("RMS against the exact band integral [%]")
+    flight = mc["flight_fraction"]
+    axes[2].set_title(f"P(Q<0) = {study['p_loss_of_contact']:.3f}; simulated flight fraction "
+                      f"{'-' if flight is None else f'{flight:.3f}'}", fontsize=10)  # fmt: skip
     axes[2].legend(fontsize=8)
     fig.tight_layout()
     return fig
 
 
 def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
-    """Body acceleration, tyre force and actuator force over time for each controller."""
+    """Body acceleration, tyre force and actuator force over time for each controller, from
+    where the first controller starts to act (previewing the road) to the response's settling."""
     fig = Figure(figsize=(11, 9))
     axes = fig.subplots(3, 1, sharex=True)
-    window = _event_window(next(iter(runs.values())))
+    lo, hi = activity_window(list(runs.values()))
+    acting = [r.t[np.argmax(np.abs(r.u) > 0.01 * np.abs(r.u).max())] for r in runs.values() if np.abs(r.u).max() > 0]
+    window = (max(0.0, min([lo, *acting]) - 0.05), hi)
+    signals = (lambda r: r.body_acc, lambda r: 1e-3 * r.Q, lambda r: 1e-3 * r.u)
     for k, (name, r) in enumerate(runs.items()):
-        axes[0].plot(r.t, r.body_acc, lw=1.0, color=f"C{k}", label=name)
-        axes[1].plot(r.t, 1e-3 * r.Q, lw=1.0, color=f"C{k}", label=name)
-        axes[2].plot(r.t, 1e-3 * r.u, lw=1.0, color=f"C{k}", label=name)
+        for ax, signal in zip(axes, signals):
+            ax.plot(r.t, signal(r), lw=1.0, color=f"C{k}", label=name)
     axes[0].set_ylabel("body acceleration [m/s^2]")
     axes[1].set_ylabel("tyre force Q [kN]")
     axes[2].set_ylabel("actuator force u [kN]")
     axes[2].set_xlabel("t [s]")
-    axes[0].set_title("preview control across the bump")
-    for ax in axes:
+    axes[0].set_title(f"preview control: {describe_run(next(iter(runs.values())), figures=False)}")
+    for ax, signal in zip(axes, signals):
         ax.set_xlim(*window)
+        robust_ylim(ax, [signal(r)[_inside(r.t, window)] for r in runs.values()])
         ax.legend(fontsize=8, ncol=3)
     fig.tight_layout()
     return fig
 
 
 def liftoff_map_figure(found: dict) -> Figure:
-    """T_LC and the number of lift-offs over (speed, parameter), with the onset curve."""
+    """T_LC and the number of lift-offs (a discrete colour bar) over (speed, parameter), with the
+    onset found at each speed as points (a triangle at the top: lift-off over the whole range;
+    none: no lift-off in it)."""
+    from matplotlib.colors import BoundaryNorm
+
     speeds = np.array(found["speeds_kmh"])
     values = np.array(found["values"])
+    name = f"{found['name']} [{found.get('unit', '-')}]"
     fig = Figure(figsize=(13, 4.8))
     axes = fig.subplots(1, 2)
-    onset_v = [o["speed_kmh"] for o in found["onset"] if o["onset"] is not None]
-    onset_y = [o["onset"] for o in found["onset"] if o["onset"] is not None]
+    onset = [(o["speed_kmh"], o["onset"]) for o in found["onset"] if o["onset"] is not None]
+    whole = [o["speed_kmh"] for o in found["onset"] if o["onset"] is None and o["note"].startswith("lift-off across")]
+    how = "first integer" if found["tolerance"] == 1 and np.issubdtype(values.dtype, np.integer) else f"bisection to {found['tolerance']:g}"
     for ax, key, label in ((axes[0], "t_lc", "T_LC [s]"), (axes[1], "lift_offs", "lift-offs")):
         data = np.array([[np.nan if x is None else x for x in row] for row in found[key]], dtype=float)
-        image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap="magma")
-        fig.colorbar(image, ax=ax, label=label)
-        ax.plot(onset_v, onset_y, "c-o", lw=2, label=f"onset (bisection to {found['tolerance']:g})")
+        if key == "lift_offs":
+            top = int(np.nanmax(data)) if np.isfinite(data).any() else 0
+            cmap = _colormap("magma", top + 1)
+            image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap=cmap, norm=BoundaryNorm(np.arange(-0.5, top + 1.5), cmap.N))
+            fig.colorbar(image, ax=ax, label=label, ticks=range(top + 1))
+        else:
+            image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap="magma")
+            fig.colorbar(image, ax=ax, label=label)
+        if onset:
+            ax.plot(*zip(*onset), "co", ms=6, mec="k", label=f"onset at each speed ({how})")
+        if whole:
+            ax.plot(whole, [values.max()] * len(whole), "c^", ms=7, mec="k", label="lift-off over the whole range")
         ax.set_xlabel("V [km/h]")
-        ax.set_ylabel(found["name"])
+        ax.set_ylabel(name)
         ax.set_title(f"{label} over speed and {found['name']}")
         ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()
     return fig
+
+
+def _colormap(name: str, n: int):  # type: ignore[no-untyped-def]
+    from matplotlib import colormaps
+
+    return colormaps[name].resampled(max(n, 1))
 
 
 def check_figure_path(path: str | os.PathLike[str]) -> None:
@@ -352,9 +468,10 @@ def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
         x = [float(r[first]) for r in ok]
         y = [float(r[key]) for r in ok]
         c = [float(r[names[1]]) for r in ok] if len(names) > 1 else None
-        image = ax.scatter(x, y, c=c, s=14, cmap="viridis")
-        if c is not None:
-            fig.colorbar(image, ax=ax, label=names[1])
+        if c is None:
+            ax.scatter(x, y, s=14)
+        else:
+            fig.colorbar(ax.scatter(x, y, c=c, s=14, cmap="viridis"), ax=ax, label=names[1])
         for r in bad:
             ax.axvline(float(r[first]), color="C3", lw=0.5, alpha=0.5)
         ax.set_xlabel(first + (" [km/h]" if first == "speed" else ""))

@@ -148,7 +148,7 @@ def format_table(rows: list[dict[str, Any]], V: float, limits: ControlLimits) ->
         if r.get("status") == "infeasible":
             lines.append(f"{r['controller']:<12} infeasible: {r['reason']}")
             continue
-        lines.append(f"{r['controller']:<12} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['Q_min']:9.0f} {r['t_lc']:8.4f} "
+        lines.append(f"{r['controller']:<12} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['Q_min'] if abs(r['Q_min']) >= 0.5 else 0.0:9.0f} {r['t_lc']:8.4f} "
                      f"{r['travel_max']:9.4f} {r['u_max']:10.0f} {r['energy']:9.1f}")  # fmt: skip
         if "nmpc" in r:
             n = r["nmpc"]

@@ -14,6 +14,7 @@ road velocity, so it weighs the filter's tail.)
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -25,6 +26,7 @@ from scipy.special import ndtr
 
 from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.errors import WheelhopWarning
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.iso8608 import ISO8608, ISO8608Profile, check_class
@@ -215,6 +217,36 @@ def monte_carlo(
     )
 
 
+#: Periods of the band's highest frequency a Monte Carlo window must hold. Measured on the rigid
+#: road at 0.5 km/h (band to 0.39 Hz), 4 runs: 30 s (12 periods) gave RMS values 0.66 +- 0.06 of
+#: the band integral, 300 s (118 periods) 0.963 +- 0.007; at 5 km/h 30 s (118 periods) 1.02.
+MIN_PERIODS = 100
+#: Relative difference between the Lyapunov and the band-integral RMS above which it is reported.
+LYAPUNOV_TOLERANCE = 0.05
+
+
+def _check_conditions(lyap: dict[str, float], band: dict[str, float], road: RoadSpectrum, duration: float) -> None:
+    """Warn where the study's methods leave their conditions: a Lyapunov figure apart from the
+    exact band integral, or a Monte Carlo window too short for the band."""
+    present = [k for k in lyap if band[k] > 0.0]  # wC is zero on the rigid road
+    name = max(present, key=lambda k: abs(lyap[k] / band[k] - 1.0))
+    gap = lyap[name] / band[name] - 1.0
+    f_hi = road.band_hz[1]
+    if abs(gap) > LYAPUNOV_TOLERANCE:
+        warnings.warn(
+            f"the Lyapunov RMS of {name} is {100 * gap:+.0f} % off the exact band integral: the band ends at {f_hi:.2f} Hz, "
+            f"where the rational band edge of the Lyapunov solve meets the vehicle's modes; use the band-integral figures",
+            WheelhopWarning, stacklevel=3,
+        )  # fmt: skip
+    periods = f_hi * duration
+    if periods < MIN_PERIODS:
+        warnings.warn(
+            f"the Monte Carlo window holds {periods:.0f} periods of the band's highest frequency ({f_hi:.2f} Hz), fewer than "
+            f"{MIN_PERIODS}: its RMS values come out low; use a duration of at least {math.ceil(MIN_PERIODS / f_hi)} s",
+            WheelhopWarning, stacklevel=3,
+        )  # fmt: skip
+
+
 def random_road_study(
     params: Parameters,
     road: RoadSpectrum,
@@ -231,6 +263,7 @@ def random_road_study(
     lyap = rms_lyapunov(sys, road)
     band = rms_band_integral(sys, road)
     p_loss = loss_of_contact_probability(params.static_load, lyap["Q_dyn"])
+    _check_conditions(lyap, band, road, duration)
     mc = monte_carlo(params, road, structure, runs, duration, seed=seed, dt=dt, solver=solver, show_progress=show_progress)
     return {
         "class": road.road_class,

@@ -8,6 +8,11 @@ from wheelhop.model.physics.statics import StaticState
 from wheelhop.model.solvers.result import SimulationResult
 
 
+#: The figures of a run as printed: name, unit, decimals (forces to 0.1 N, times to 0.1 ms).
+FIGURES = (("acc_rms", "m/s^2", 4), ("Q_rms", "N", 1), ("t_lc", "s", 4), ("acc_peak", "m/s^2", 4), ("Q_peak", "N", 1),
+           ("Q_min", "N", 1), ("travel_max", "m", 4), ("lift_offs", "", 0))  # fmt: skip
+
+
 def format_run(result: SimulationResult) -> str:
     """The summary figures and the switches of a run."""
     s = result.summary()
@@ -15,8 +20,11 @@ def format_run(result: SimulationResult) -> str:
         f"{result.road['road']} at {to_kmh(result.scenario.V):.1f} km/h, N = {result.structure.N}, "
         f"{result.contact} contact, {result.method}"
     ]
-    for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "Q_min", "travel_max", "lift_offs"):
-        lines.append(f"  {key:>10} = {s[key]:.6g}")
+    for key, unit, digits in FIGURES:
+        value = s[key]
+        text = f"{value:d}" if isinstance(value, int) else f"{value:.{digits}f}"
+        text = text.lstrip("-") if float(text) == 0.0 else text  # no "-0.0" from a root finder's last bit
+        lines.append(f"  {key:>10} = {text} {unit}".rstrip())
     for e in s["events"]:
         lines.append(f"  {e['kind']:>10} at t = {e['t']:.6f} s")
     return "\n".join(lines)

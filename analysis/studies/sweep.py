@@ -41,8 +41,10 @@ class Axis:
     values: tuple[Any, ...]
 
 
-def _metadata(name: str) -> dict[str, Any]:
-    return Config.metadata(ALIASES.get(name, name))
+def field_metadata(name: str) -> dict[str, Any]:
+    """The metadata (kind, unit, doc, rule) of a field that can be varied (``speed`` included)."""
+    meta = Config.metadata(ALIASES.get(name, name))
+    return {**meta, "unit": "km/h"} if name == "speed" else meta
 
 
 def parse_axis(text: str, random: bool) -> Axis:
@@ -53,7 +55,7 @@ def parse_axis(text: str, random: bool) -> Axis:
     name = name.strip()
     if not sep or not name or not spec:
         raise ParameterError("vary", text, "must have the form NAME=START:STOP:STEP, NAME=a,b,c or NAME=LOW:HIGH")
-    meta = _metadata(name)
+    meta = field_metadata(name)
     if meta["kind"] == "choice":
         if random or ":" in spec:
             raise ParameterError("vary", text, f"{name} takes a list of names, e.g. {name}={','.join(meta['choices'][:2])}")
@@ -90,7 +92,7 @@ def check_axis(axis: Axis) -> None:
     """Check every value of an axis against its field's own rule. Rules that tie several fields
     together (the static tyre deflection below r0) are checked run by run: a run that breaks one
     is recorded as failed."""
-    meta = _metadata(axis.name)
+    meta = field_metadata(axis.name)
     for value in axis.values:
         check_value(axis.name, value, meta)
 
@@ -249,11 +251,12 @@ def sweep(plan: SweepPlan, retry_failed: bool = False, show_progress: bool = Tru
             client.close()
 
 
-def format_summary(rows: list[dict[str, Any]], out: str) -> str:
-    """How many runs were written and failed, with the first failures."""
+def format_summary(rows: list[dict[str, Any]], out: str, failed_in_file: int = 0, total: int = 0) -> str:
+    """How many runs were written and failed, with the first failures, and how many failed runs
+    the file holds (from this and earlier invocations)."""
     failed = [r for r in rows if r["status"] != "ok"]
     lines = [f"{len(rows)} new runs written to {out} ({len(failed)} failed)"]
     lines += [f"  run {r['id']} failed: {r['error']}" for r in failed[:5]]
-    if failed:
-        lines.append("  rerun with --retry-failed to run the failed ones again")
+    if failed_in_file:
+        lines.append(f"  {out} holds {failed_in_file} failed runs of {total}: rerun with --retry-failed to run them again")
     return "\n".join(lines)

@@ -22,6 +22,7 @@ import hashlib
 import math
 import os
 import re
+import warnings
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,7 +30,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.errors import ParameterError, ProfileError
+from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import FINITE, NONNEGATIVE, Checked, quantity
 
 
@@ -283,6 +284,8 @@ def read_profile_csv(path: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarr
     header = [c.strip().lower() for c in rows[0]]
     if header[:2] != ["distance_m", "height_m"]:
         raise ProfileError(f"profile {path}: the header must be 'distance_m,height_m', got '{','.join(rows[0])}'")
+    if len(header) > 2:
+        warnings.warn(f"profile {path}: columns after distance_m,height_m are ignored: {','.join(rows[0][2:])}", WheelhopWarning, stacklevel=2)
     values = []
     for number, row in enumerate(rows[1:], start=2):
         try:

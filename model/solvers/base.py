@@ -18,6 +18,7 @@ from __future__ import annotations
 import dataclasses
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 import numpy as np
@@ -31,6 +32,10 @@ from wheelhop.model.scenario import Scenario
 if TYPE_CHECKING:
     from wheelhop.model.solvers.problem import DrivenProblem
     from wheelhop.model.solvers.result import SimulationResult
+
+
+#: A progress callback: called with the simulated time reached [s].
+Progress = Callable[[float], None]
 
 
 class Actuator(Protocol):
@@ -62,9 +67,10 @@ class Solver(Checked, ABC):
     @abstractmethod
     def solve(
         self, problem: DrivenProblem, params: Parameters, scenario: Scenario, actuator: Actuator | None = None,
-        cache: Cache | None = None,
+        cache: Cache | None = None, progress: Progress | None = None,
     ) -> SimulationResult:  # fmt: skip
-        """Integrate ``problem`` from the static state over [0, scenario.tmax]."""
+        """Integrate ``problem`` from the static state over [0, scenario.tmax]; ``progress(t)``
+        is called as the run reaches each time t [s] (at least at every chunk and stop)."""
 
     def describe(self) -> dict[str, Any]:
         """The solver's name, capabilities and settings, for reports."""
@@ -162,9 +168,9 @@ class HybridSolver(Solver):
 
     def solve(
         self, problem: DrivenProblem, params: Parameters, scenario: Scenario, actuator: Actuator | None = None,
-        cache: Cache | None = None,
+        cache: Cache | None = None, progress: Progress | None = None,
     ) -> SimulationResult:  # fmt: skip
         from wheelhop.model.solvers.loop import HybridRun
 
         stepper = self.stepper(problem, params, scenario.dt, cache)
-        return HybridRun(stepper, problem, self, params, scenario, actuator).run()
+        return HybridRun(stepper, problem, self, params, scenario, actuator, progress).run()

@@ -77,7 +77,8 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
         if compiler is None:
             raise CompilerError("the compiled path needs a C compiler (gcc or $CC); none was found")
         folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as tmp:
+        remove_stale_builds(folder)
+        with tempfile.TemporaryDirectory(dir=folder, prefix=f".build-{os.getpid()}-") as tmp:
             source = f"{label}_{key[:24]}.c"
             gen = ca.CodeGenerator(source, {"with_header": False})
             for fn in functions:
@@ -94,6 +95,26 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
             run_compiler([compiler, level, *CC_FLAGS, str(Path(tmp) / source), "-o", str(partial), "-lm"], source)
             os.replace(partial, lib)
     return {fn.name(): ca.external(fn.name(), str(lib)) for fn in functions}
+
+
+def remove_stale_builds(folder: Path) -> None:
+    """Remove the build folders of compiles whose process is gone (killed with SIGKILL, which
+    leaves no chance to clean up); a folder of a live process, or one not named by this module,
+    is left alone."""
+    for build in folder.glob(".build-*-*"):
+        pid = build.name.split("-")[1]
+        if pid.isdigit() and not _alive(int(pid)):
+            shutil.rmtree(build, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
 
 
 def run_compiler(command: list[str], source: str) -> None:

@@ -27,7 +27,7 @@ from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import static_state
 from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, HybridSolver, Stepper
+from wheelhop.model.solvers.base import Actuator, HybridSolver, Progress, Stepper
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import INTEGRANDS, ROAD_INSET, DrivenProblem
 from wheelhop.model.solvers.result import SimulationResult, assemble_result
@@ -44,8 +44,10 @@ class HybridRun:
         params: Parameters,
         scenario: Scenario,
         actuator: Actuator | None,
+        progress: Progress | None = None,
     ) -> None:
         self.stepper = stepper
+        self.progress = progress
         self.problem = problem
         self.solver = solver
         self.params = params
@@ -98,8 +100,7 @@ class HybridRun:
                     return fn(**kwargs)
             return fn(**kwargs)
         except RuntimeError as exc:
-            message = str(exc).strip().splitlines()[-1]
-            raise SolverError(f"{self.solver.name} failed: {message}", self.t, self.state.label) from None
+            raise self.failure(exc) from None
 
     def guard(self, t: float, x: np.ndarray, P: np.ndarray) -> float:
         return float(self.stepper.guard(t, x, P))
@@ -110,16 +111,26 @@ class HybridRun:
         try:
             return self.stepper.step(x, self.P(t0, t1), h)
         except RuntimeError as exc:
-            message = str(exc).strip().splitlines()[-1]
-            raise SolverError(f"{self.solver.name} failed: {message}", self.t, self.state.label) from None
+            raise self.failure(exc) from None
 
-    def switch(self, t: float, x: np.ndarray, q: np.ndarray) -> None:
-        """Flip the contact state at t; x and q are the state and integrals there."""
+    def failure(self, exc: RuntimeError) -> BaseException:
+        """The exception a native failure stands for: an interrupt (CasADi reports a signal that
+        arrived during a native call as a failure naming KeyboardInterrupt), or a SolverError."""
+        if "KeyboardInterrupt" in str(exc):
+            return KeyboardInterrupt()
+        message = str(exc).strip().splitlines()[-1]
+        return SolverError(f"{self.solver.name} failed: {message}", self.t, self.state.label)
+
+    def switch(self, t: float, x: np.ndarray, q: np.ndarray, at_stop: bool = False) -> None:
+        """Flip the contact state at t; x and q are the state and integrals there. ``at_stop``: the
+        switch is at a discontinuity, whose two limits the run records itself."""
         name = self.state.ending
         self.t, self.x, self.qacc = t, x, q
-        self.record(t, x, q)
+        if not at_stop:
+            self.record(t, x, q)
         self.state = self.state.flipped
-        self.record(t, x, q)
+        if not at_stop:
+            self.record(t, x, q)
         self.events.append(Event(t, EventKind.SWITCH, name))
         self.switch_times.append(t)
         solver = self.solver
@@ -174,6 +185,8 @@ class HybridRun:
     def advance(self, stop: float) -> None:
         """Integrate from self.t to ``stop`` (a discontinuity or the end)."""
         while stop - self.t > 1e-12:
+            if self.progress is not None:
+                self.progress(self.t)
             if self.on_grid(self.t):
                 n = min(self.solver.chunk, int(math.floor((stop - self.t) / self.dt + 1e-9)))
                 if n >= 1:
@@ -278,6 +291,10 @@ class HybridRun:
             self.snap_last(stop, stop - ROAD_INSET)
             if name == "road kink":
                 self.events.append(Event(stop, EventKind.DISCONTINUITY, name))
+            if self.switching and self.guard(stop, self.x, self.P(stop, self.tmax)) < 0.0:
+                # The guard jumps through zero at the discontinuity itself (a pothole's edge under
+                # the tyre damper): the switch is at the stop, and its right limit is in the new mode.
+                self.switch(stop, self.x, self.qacc, at_stop=True)
             if self.actuator is not None:
                 self.u = float(self.actuator.force(stop, self.x, self.state))
             self.record(stop, self.x, self.qacc, t_eval=stop + ROAD_INSET)

@@ -28,7 +28,7 @@ from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import static_state
 from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, Solver
+from wheelhop.model.solvers.base import Actuator, Progress, Solver
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import DrivenProblem
 from wheelhop.model.solvers.result import SimulationResult, assemble_result
@@ -81,9 +81,10 @@ class PaperRK4(Solver):
 
     def solve(
         self, problem: DrivenProblem, params: Parameters, scenario: Scenario, actuator: Actuator | None = None,
-        cache: Cache | None = None,
+        cache: Cache | None = None, progress: Progress | None = None,
     ) -> SimulationResult:  # fmt: skip
-        """Run the procedure with step ``dt`` over [0, scenario.tmax].
+        """Run the procedure with step ``dt`` over [0, scenario.tmax] (in one call: ``progress``
+        is not called).
 
         Raises
         ------

@@ -17,8 +17,8 @@ from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.files import write_text_atomic, write_with_atomic
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.equations import Structure, beam_deflection
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
+from wheelhop.model.physics.parameters import Parameters, to_kmh
+from wheelhop.model.scenario import Bump, Scenario
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import INTEGRANDS, SIGNALS, DrivenProblem
 
@@ -189,7 +189,10 @@ class SimulationResult:
 
     @property
     def Q_min(self) -> float:
-        """Smallest tyre force [N] (negative only for the bonded law)."""
+        """Smallest tyre force [N] at the output points (negative only for the bonded law, and for
+        ``PaperRK4``, which holds s over a step and so applies the overshoot of the step in which
+        the wheel lifts off; switches located by IDAS and CompiledRK4 are at Q = 0, and those
+        forced by a road kink at the kink itself)."""
         return float(np.min(self.Q))
 
     @property
@@ -234,7 +237,7 @@ class SimulationResult:
             "road": self.road,
             "parameters": self.params.as_dict(),
             "structure": dataclasses.asdict(self.structure),
-            "scenario": self.scenario.as_dict(),
+            "scenario": self.scenario_description(),
             "stats": self.stats,
         }
 
@@ -284,11 +287,20 @@ class SimulationResult:
             raise ParameterError("path", str(path), "must end in .npz or .csv")
         return path
 
+    def scenario_description(self) -> dict[str, Any]:
+        """The scenario as run: speed (also in km/h), window and output step; the paper's bump
+        fields only where the road is that bump (otherwise ``road`` describes it)."""
+        described = self.scenario.as_dict()
+        if self.scenario.road is not None:
+            for f in dataclasses.fields(Bump):
+                described.pop(f.name, None)
+        return {"speed_kmh": to_kmh(self.scenario.V), **described}
+
     def run_description(self) -> dict[str, Any]:
         """What ran: structure, scenario (the road described), contact law and solver."""
         return {
             "structure": dataclasses.asdict(self.structure),
-            "scenario": self.scenario.as_dict(),
+            "scenario": self.scenario_description(),
             "road": self.road,
             "contact": self.contact,
             "solver": self.solver,

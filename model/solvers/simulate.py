@@ -8,7 +8,7 @@ from wheelhop.model.physics.contact import ContactLaw
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, Solver
+from wheelhop.model.solvers.base import Actuator, Progress, Solver
 from wheelhop.model.solvers.idas import IDAS
 from wheelhop.model.solvers.problem import problem_for
 from wheelhop.model.solvers.result import SimulationResult
@@ -23,6 +23,7 @@ def simulate(
     solver: Solver | None = None,
     actuator: Actuator | None = None,
     cache: Cache | None = None,
+    progress: Progress | None = None,
 ) -> SimulationResult:
     """Simulate the car crossing a road, with loss of contact, from the static state.
 
@@ -45,6 +46,8 @@ def simulate(
         Active suspension force; default none.
     cache : Cache, optional
         Where built models and solvers are kept; default :data:`wheelhop.model.cache.default_cache`.
+    progress : callable, optional
+        ``progress(t)`` with the simulated time reached [s], as the run goes (for a progress bar).
 
     Returns
     -------
@@ -79,4 +82,4 @@ def simulate(
         raise ParameterError("actuator", type(actuator).__name__, "must have force(t, x, state) and sample_times(tmax)")
     scenario.check_road()
     problem = problem_for(structure, contact, cache).driven(scenario.profile, cache)
-    return solver.solve(problem, params, scenario, actuator, cache)
+    return solver.solve(problem, params, scenario, actuator, cache, progress)

@@ -7,6 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from wheelhop.analysis.cli import main
@@ -238,3 +239,13 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert rows["ocp"]["acc_rms"] < 0.5 * rows["passive"]["acc_rms"]
     assert (tmp_path / "p.png").stat().st_size > 0
     one_line_error(capsys, ["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'")
+
+
+def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    x = np.arange(0.0, 100.0, 0.25)
+    rows = "".join(f"{a},{0.004 * np.sin(a / 2.0)},7\n" for a in x)
+    (tmp_path / "p.csv").write_text(f"distance_m,height_m,lane\n{rows}")
+    code, out, err = run(capsys, "iri", str(tmp_path / "p.csv"), "--json")
+    assert code == 0
+    assert err.strip().splitlines() == [f"wheelhop iri: warning: profile {tmp_path / 'p.csv'}: columns after distance_m,height_m are ignored: lane"]
+    assert json.loads(out)["warnings"] == [err.strip().split("warning: ", 1)[1]]

@@ -4,13 +4,14 @@ driving the golden car."""
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 import pytest
 
-from wheelhop.analysis.studies.iri import GoldenCar, golden_car_matrices, iri, smooth
+from wheelhop.analysis.studies.iri import GoldenCar, golden_car_matrices, iri, iri_of_file, smooth
 from wheelhop.model import Bonded, Parameters, Scenario, Structure, simulate
-from wheelhop.model.errors import ParameterError, ProfileError
+from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.physics.roads import TabularProfile
 
 
@@ -101,3 +102,29 @@ def test_bad_segment() -> None:
     x = np.arange(0.0, 50.0, 0.25)
     with pytest.raises(ParameterError, match="^segment = -5.0: must be a length > 0"):
         iri(x, np.zeros_like(x), segment=-5.0)
+
+
+@pytest.mark.parametrize(
+    ("spacing", "scale", "extra", "message"),
+    [
+        (0.25, 1e3, "", "are the heights in millimetres"),
+        (10.0, 1.0, "", "samples 10 m apart"),
+        (0.25, 1.0, ",lane", "columns after distance_m,height_m are ignored: lane"),
+    ],
+)
+def test_profiles_outside_the_standards_conditions_warn(tmp_path, spacing: float, scale: float, extra: str, message: str) -> None:
+    """Heights in mm (IRI in the thousands), a 10 m sample spacing (IRI 1.04 for 8.66) and extra
+    columns: the IRI is computed, and the condition it breaks is said."""
+    x = np.arange(0.0, 300.0, spacing)
+    z = scale * (0.004 * np.sin(2 * math.pi * x / 7.3) + 0.002 * np.sin(2 * math.pi * x / 2.9 + 1.0))
+    rows = "".join(f"{a},{b}{',1' if extra else ''}\n" for a, b in zip(x, z))
+    (tmp_path / "p.csv").write_text(f"distance_m,height_m{extra}\n{rows}")
+    with pytest.warns(WheelhopWarning, match=message):
+        iri_of_file(str(tmp_path / "p.csv"))
+
+
+def test_a_profile_within_the_conditions_does_not_warn() -> None:
+    x = np.arange(0.0, 300.0, 0.25)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", WheelhopWarning)
+        iri(x, 0.004 * np.sin(2 * math.pi * x / 7.3))

@@ -4,20 +4,23 @@ from __future__ import annotations
 
 import math
 import shutil
+import warnings
 
 import numpy as np
 import pytest
 
 from wheelhop.analysis.studies.random_road import (
     RoadSpectrum,
+    _check_conditions,
     loss_of_contact_probability,
     monte_carlo,
+    random_road_study,
     response_psd,
     rms_band_integral,
     rms_lyapunov,
 )
 from wheelhop.model import CompiledRK4, Parameters, Structure, from_kmh
-from wheelhop.model.errors import ParameterError
+from wheelhop.model.errors import ParameterError, WheelhopWarning
 from wheelhop.model.linearise import linearise
 from wheelhop.model.physics.iso8608 import ISO8608
 
@@ -92,3 +95,21 @@ def test_bad_class() -> None:
     with pytest.raises(ParameterError, match="class = 'J'"):
         RoadSpectrum("J", V60)
     assert ISO8608().classes() == tuple("ABCDEFGH")
+
+
+def test_studies_outside_their_methods_conditions_warn(paper: Parameters) -> None:
+    """At 2 km/h the band ends at 1.57 Hz, on the body mode: the Lyapunov solve's rational band
+    edge is 28 % off the exact band integral; and 5 s hold 8 periods of the band's top. Both are
+    said, the study still returns; at 60 km/h with 30 s neither is."""
+    rigid = Structure(N=0)
+    with pytest.warns(WheelhopWarning) as caught:
+        study = random_road_study(paper, RoadSpectrum("C", from_kmh(2)), rigid, runs=1, duration=5.0, show_progress=False)
+    messages = [str(w.message) for w in caught]
+    assert any("Lyapunov RMS of body_acc is +28 %" in m for m in messages)
+    assert any("holds 8 periods" in m and "at least 64 s" in m for m in messages)
+    assert study["monte_carlo"]["runs"] == 1
+    sys = linearise(paper, rigid)
+    road = RoadSpectrum("C", V60)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", WheelhopWarning)
+        _check_conditions(rms_lyapunov(sys, road), rms_band_integral(sys, road), road, 30.0)

@@ -14,7 +14,7 @@ from reference_solve_ivp import simulate_baseline
 
 from wheelhop.model import IDAS, PaperRK4, Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.model.errors import ChatteringError, ParameterError, ProfileError, SolverError
-from wheelhop.model.physics.roads import Sine, TabularProfile
+from wheelhop.model.physics.roads import Pothole, Sine, TabularProfile
 from wheelhop.model.solvers.events import EventKind
 
 OPTIONS = IDAS()
@@ -251,3 +251,18 @@ def test_bad_inputs(paper: Parameters) -> None:
 def test_sine_road_starts_smoothly_from_rest(paper: Parameters) -> None:
     r = simulate(paper, Scenario(tmax=2.0, road=Sine(0.005, 4.0, 1.0)), contact="bonded")
     assert r.rms("acc", 0.0, 0.2) < 1e-6 and r.rms("acc", 1.0, 2.0) > 0.01
+
+
+def test_a_switch_forced_by_a_kink_is_at_the_kink(paper: Parameters) -> None:
+    """A pothole's edge under the wheel: the road's rate jumps, and with it the tyre damper's force
+    by c2 x 12.5 m/s, from +20 kN to about -755 kN (the bonded law shows the jump). With unilateral
+    contact the wheel lifts off at the edge itself, so no output point holds the contact-mode
+    force past the edge: the smallest tyre force of the run is zero (to the root finder's last
+    bits), not -755 kN."""
+    scenario = Scenario(road=Pothole(0.15, 0.8, 0.05, start=Scenario().V * 0.5), tmax=1.0)
+    bonded = simulate(paper, scenario, contact="bonded")
+    unilateral = simulate(paper, scenario, contact="unilateral")
+    assert bonded.Q_min < -5e5
+    assert unilateral.Q_min >= -1e-3
+    assert unilateral.switches[0].t == pytest.approx(0.5, abs=1e-12)  # the edge
+    assert unilateral.switches[0].name == "lift-off"
