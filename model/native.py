@@ -9,6 +9,7 @@ it should reach a user's terminal or a ``--json`` pipe.
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import io
 import os
 import sys
@@ -21,10 +22,13 @@ def native_stderr_silenced(stdout: bool = False) -> Iterator[None]:
     logs), to the null device for the duration of the block; with ``stdout``, file descriptor 1 too
     (qpOASES prints its banner there)."""
     fds = (1, 2) if stdout else (2,)
-    sys.stdout.flush()
-    sys.stderr.flush()
-    saved = {fd: os.dup(fd) for fd in fds}
-    devnull = os.open(os.devnull, os.O_WRONLY)
+    for stream in (sys.stdout, sys.stderr):
+        if stream is not None:  # None where the process was started with it closed
+            stream.flush()
+    saved = {fd: _dup(fd) for fd in fds}
+    opened = os.open(os.devnull, os.O_WRONLY)
+    devnull = _dup(opened)
+    os.close(opened)
     try:
         for fd in fds:
             os.dup2(devnull, fd)
@@ -32,6 +36,18 @@ def native_stderr_silenced(stdout: bool = False) -> Iterator[None]:
             yield
     finally:
         for fd, copy in saved.items():
-            os.dup2(copy, fd)
-            os.close(copy)
+            if copy is None:  # it was closed before: close it again
+                os.close(fd)
+            else:
+                os.dup2(copy, fd)
+                os.close(copy)
         os.close(devnull)
+
+
+def _dup(fd: int) -> int | None:
+    """A copy of ``fd`` numbered above the standard streams (a plain ``dup`` would take a closed
+    stream's number), or None if ``fd`` is not open."""
+    try:
+        return fcntl.fcntl(fd, fcntl.F_DUPFD_CLOEXEC, 10)
+    except OSError:
+        return None

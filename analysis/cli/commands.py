@@ -8,6 +8,7 @@ formatted by the studies themselves.
 from __future__ import annotations
 
 import argparse
+import math
 from collections.abc import Callable
 
 from wheelhop.analysis.cli.options import (
@@ -204,8 +205,9 @@ def run_random_road(args: argparse.Namespace, out: Output) -> int:
     if args.runs < 1:
         raise ParameterError("--runs", args.runs, "must be >= 1")
     check_size(args, "--runs", args.runs)
-    if not args.duration > 0:
+    if not (math.isfinite(args.duration) and args.duration > 0):
         raise ParameterError("--duration", args.duration, "must be > 0 s")
+    check_size(args, "output points", round(args.duration / config.scenario.dt), "--duration / dt")
     if args.seed < 0:
         raise ParameterError("--seed", args.seed, "must be an integer >= 0")
     check_plot(args)
@@ -326,6 +328,9 @@ def run_sweep(args: argparse.Namespace, out: Output) -> int:
 
     config = config_from(args)
     axes = [parse_axis(text, random=args.samples is not None) for text in args.vary]
+    for axis in axes:
+        if axis.name == "speed":
+            check_size(args, "speed", max(axis.values), "--vary speed")
     check_not_set(args, [a.name for a in axes], "--vary")
     setup = RunSetup(config, road_from(args), args.contact, solver_from(args))
     check_plot(args)
@@ -371,11 +376,12 @@ def run_liftoff_map(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.model.errors import ParameterError
 
     config = config_from(args)
-    speeds = parse_axis(f"speed={args.speeds}", random=False).values
+    speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
+    check_size(args, "speed", max(speeds), "--speeds")
     default = "0.01:0.20:0.01" if args.param == "hE" else None
     if args.values is None and default is None:
         raise ParameterError("--range", None, f"is required with --param {args.param}")
-    values = parse_axis(f"{args.param}={args.values or default}", random=False).values
+    values = parse_axis(f"{args.param}={args.values or default}", random=False, option="--range").values
     check_not_set(args, ["speed", args.param], "the map's axis")
     args.method, args.events = "idas", None
     setup = RunSetup(config, RoadSpec(), args.contact, solver_from(args))

@@ -59,11 +59,14 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser(argv)
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
     except SystemExit as exc:  # --help, --version (0) or a usage error (2, already printed)
         return int(exc.code or 0)
     if args.command is None:
         parser.print_usage(sys.stderr)
+        return EXIT_BAD_INPUT
+    if extra:  # named by the command they were given to, not by the top-level parser
+        _error(args.command, f"unrecognized arguments: {' '.join(extra)}")
         return EXIT_BAD_INPUT
     from wheelhop.model.errors import WheelhopWarning
 
@@ -111,6 +114,9 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     except (KeyboardInterrupt, Terminated):
         _error(args.command, "interrupted", prefix=False)
         return EXIT_INTERRUPTED
+    except MemoryError:
+        _error(args.command, "out of memory: choose a smaller size (fewer modes, points or runs)")
+        return EXIT_FAILED
 
 
 def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -> Callable[..., None]:

@@ -71,9 +71,10 @@ def add_common(parser: argparse.ArgumentParser) -> None:
 #: Sizes above which a command takes minutes or gigabytes, and why; ``--no-limits`` lets them through.
 LIMITS = {
     "N": (60, "more than 60 beam modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2"),
-    "output points": (2_000_000, "tmax / dt output points above 2e6 take gigabytes; choose a larger --dt"),
+    "output points": (2_000_000, "more than 2e6 output points take gigabytes; choose a larger --dt"),
     "--max-modes": (60, "each N up to it is a run, and more than 60 modes take minutes each"),
     "--runs": (200, "Monte Carlo runs above 200 take hours"),
+    "speed": (500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)"),
 }
 
 
@@ -136,6 +137,7 @@ def config_from(args: argparse.Namespace) -> Any:
     if speed is not None:
         if not (math.isfinite(speed) and speed > 0):
             raise ParameterError("--speed", speed, "must be > 0 km/h")
+        check_size(args, "speed", speed, "--speed")
         values["V"] = from_kmh(speed)
     for option, name in (("modes", "N"), ("law", "pressure_law"), ("tmax", "tmax"), ("dt", "dt")):
         if getattr(args, option, None) is not None:

@@ -95,7 +95,7 @@ def liftoff_map(
         raise ParameterError("speeds", speeds, "must all be > 0 km/h")
     check_axis(Axis(name, tuple(vals)))  # each value against its field's rule, before any run
     setup.validate()
-    integer = field_metadata(name)["kind"] == "integer"
+    integer = field_metadata(name)["kind"] == "int"
     tol = 1 if integer else tol
     tasks: list[Any] = [RunTask(f"{i}:{j}", setup, (("speed", s), (name, v))) for i, v in enumerate(vals) for j, s in enumerate(speeds)]
     tasks += [OnsetTask(f"onset:{j}", setup, s, name, min(vals), max(vals), tol, integer) for j, s in enumerate(speeds)]

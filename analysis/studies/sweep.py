@@ -47,39 +47,40 @@ def field_metadata(name: str) -> dict[str, Any]:
     return {**meta, "unit": "km/h"} if name == "speed" else meta
 
 
-def parse_axis(text: str, random: bool) -> Axis:
+def parse_axis(text: str, random: bool, option: str = "vary") -> Axis:
     """``NAME=START:STOP:STEP`` (grid, STOP included), ``NAME=a,b,c`` (list) or, for a random
     design, ``NAME=LOW:HIGH``. Integer fields (N) take integers, choices (pressure_law) take names
-    in a list; every value is checked against its field's rule."""
+    in a list; every value is checked against its field's rule. Errors name ``option``, the
+    option the text came from."""
     name, sep, spec = text.partition("=")
     name = name.strip()
     if not sep or not name or not spec:
-        raise ParameterError("vary", text, "must have the form NAME=START:STOP:STEP, NAME=a,b,c or NAME=LOW:HIGH")
+        raise ParameterError(option, text, "must have the form NAME=START:STOP:STEP, NAME=a,b,c or NAME=LOW:HIGH")
     meta = field_metadata(name)
     if meta["kind"] == "choice":
         if random or ":" in spec:
-            raise ParameterError("vary", text, f"{name} takes a list of names, e.g. {name}={','.join(meta['choices'][:2])}")
+            raise ParameterError(option, text, f"{name} takes a list of names, e.g. {name}={','.join(meta['choices'][:2])}")
         values = tuple(v.strip() for v in spec.split(","))
     else:
         parts = spec.split(",") if "," in spec else spec.split(":")
         kind = dict(meta, kind="float") if (meta["kind"] == "int" and random) else meta
         numbers = [parse_text(name, v, kind) for v in parts]
         if not all(math.isfinite(v) for v in numbers):
-            raise ParameterError("vary", text, "values must be finite")
+            raise ParameterError(option, text, "values must be finite")
         if random:
             if meta["kind"] == "int":
-                raise ParameterError("vary", text, f"{name} is an integer: give it a list or a grid, not a random range")
+                raise ParameterError(option, text, f"{name} is an integer: give it a list or a grid, not a random range")
             if len(numbers) != 2 or not numbers[0] < numbers[1]:
-                raise ParameterError("vary", text, "a random design needs NAME=LOW:HIGH with LOW < HIGH")
+                raise ParameterError(option, text, "a random design needs NAME=LOW:HIGH with LOW < HIGH")
             values = (numbers[0], numbers[1])
         elif "," in spec:
             values = tuple(numbers)
         else:
             if len(numbers) != 3:
-                raise ParameterError("vary", text, "a grid needs NAME=START:STOP:STEP")
+                raise ParameterError(option, text, "a grid needs NAME=START:STOP:STEP")
             start, stop, step = numbers
             if not step > 0 or stop < start:
-                raise ParameterError("vary", text, "needs STEP > 0 and STOP >= START")
+                raise ParameterError(option, text, "needs STEP > 0 and STOP >= START")
             count = int(math.floor((stop - start) / step + 1e-9)) + 1
             grid = start + step * np.arange(count)
             values = tuple(int(round(v)) for v in grid) if meta["kind"] == "int" else tuple(float(v) for v in np.round(grid, 12))

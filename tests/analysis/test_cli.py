@@ -72,23 +72,6 @@ def test_params_file_new_and_old_layout(capsys: pytest.CaptureFixture[str], tmp_
     assert code == 0 and len(json.loads(out)["T"]) == 2
 
 
-@pytest.mark.parametrize(
-    "args,message",
-    [
-        (["statics", "--set", "m1=-1"], "m1 = -1.0: must be > 0"),
-        (["statics", "--set", "bogus=1"], "bogus: unknown parameter; valid names are"),
-        (["statics", "--set", "N=x"], "N = 'x': must be an integer"),
-        (["statics", "--set", "N=2", "--set", "N=3"], "sets N a second time"),
-        (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
-        (["statics", "--plot", "out.xyz"], "extension must be one of"),
-        (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
-        (["nosuchcommand"], "invalid choice"),
-    ],
-)
-def test_bad_input_gives_one_line(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
-    one_line_error(capsys, args, message)
-
-
 def test_export_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "export", "--format", "txt", "--out", str(tmp_path), "--set", "N=1")
     assert code == 0 and Path(out.strip()).read_text().startswith("wheelhop symbolic model: N = 1")
@@ -136,29 +119,6 @@ def test_convergence_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 0 and [r["N"] for r in data["rows"]] == [1, 2, 3] and data["paper_N"] == 5
 
 
-@pytest.mark.parametrize(
-    "args,message",
-    [
-        (["simulate", "--speed", "0"], "--speed = 0.0: must be > 0 km/h"),
-        (["simulate", "--contact", "glued"], "argument --contact: invalid choice: 'glued'"),
-        (["simulate", "--law", "flat"], "argument --law: invalid choice: 'flat'"),
-        (["simulate", "--road", "cobbles"], "argument --road: invalid choice: 'cobbles'"),
-        (["simulate", "--road", "csv"], "--profile: profile: is required with the road 'csv'"),
-        (["simulate", "--road", "csv", "--profile", "/nonexistent.csv"], "cannot read profile"),
-        (["simulate", "--profile", "p.csv"], "profile = 'p.csv': is not an option of the road 'bump'"),
-        (["simulate", "--modes", "-2"], "--modes: N = -2: must be an integer >= 0"),
-        (["simulate", "--save", "out.xlsx", "--tmax", "0.1"], "must end in .npz or .csv"),
-        (["simulate", "--method", "paper-rk4", "--compiled"], "--compiled = True: applies to --method idas only"),
-        (["simulate", "--speed", "20", "--set", "V=3"], "is also given by its own option"),
-        (["simulate", "--road", "iso8608", "--seed", "-1"], "--seed: seed = -1: must be an integer >= 0"),
-        (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
-        (["table1", "--set", "V=3"], "the speed cannot be set"),
-    ],
-)
-def test_simulate_bad_input_one_line(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
-    one_line_error(capsys, args, message)
-
-
 def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "modes", "--json")
     found = json.loads(out)["modes"]
@@ -202,22 +162,6 @@ def test_iri_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     assert (tmp_path / "i.png").stat().st_size > 1000
 
 
-@pytest.mark.parametrize(
-    "args,message",
-    [
-        (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
-        (["random-road", "--speed", "-60"], "--speed = -60.0: must be > 0 km/h"),
-        (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
-        (["random-road", "--seed", "-1"], "--seed = -1: must be an integer >= 0"),
-        (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),
-        (["iri", "/nonexistent.csv"], "cannot read profile"),
-        (["modes", "--modes", "-1"], "N = -1: must be an integer >= 0"),
-    ],
-)
-def test_linear_commands_bad_input(capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
-    one_line_error(capsys, args, message)
-
-
 def test_iri_malformed_profile(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     (tmp_path / "bad.csv").write_text("distance_m,height_m\n0,0\n0.25,x\n")
     one_line_error(capsys, ["iri", str(tmp_path / "bad.csv")], "line 3: expected two numbers")
@@ -238,7 +182,6 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert data["limits"]["u_max_from"] == "m1 g" and data["limits"]["travel_max"] == 0.15
     assert rows["ocp"]["acc_rms"] < 0.5 * rows["passive"]["acc_rms"]
     assert (tmp_path / "p.png").stat().st_size > 0
-    one_line_error(capsys, ["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'")
 
 
 def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -48,3 +48,26 @@ def test_bad_ranges_are_refused_before_any_run() -> None:
         liftoff_map(FAST, [10.0], "hE", [-0.01, 0.1], show_progress=False)
     with pytest.raises(ParameterError, match="^contact_law = 'xyz'"):
         RunSetup(Config(), contact="xyz")
+
+
+def test_an_integer_field_is_bisected_over_the_integers(monkeypatch: pytest.MonkeyPatch) -> None:
+    """N is bisected over the integers: on a stand-in run where lift-off starts at N = 7, the onset
+    is 7 exactly, found in about log2(range) runs, every one at an integer."""
+    import wheelhop.analysis.studies.liftoff_map as module
+
+    asked: list[object] = []
+
+    def stand_in(task):
+        value = dict(task.values)["N"]
+        asked.append(value)
+        return {"status": "ok", "lift_offs": int(value >= 7)}
+
+    monkeypatch.setattr(module, "run_task", stand_in)
+    found = onset(FAST, 10.0, "N", 0, 40, tol=1e-3, integer=True)
+    assert found["onset"] == 7 and all(isinstance(v, int) for v in asked) and found["evaluations"] <= 2 + 6
+
+
+def test_a_map_over_N_uses_integer_values_and_tolerance() -> None:
+    found = liftoff_map(FAST, [30.0], "N", [0, 1, 2], workers=1, show_progress=False)
+    assert found["values"] == [0, 1, 2] and found["tolerance"] == 1 and not found["failures"]
+    assert found["onset"][0]["note"] == "lift-off across the whole range" and all(row[0] >= 1 for row in found["lift_offs"])
