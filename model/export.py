@@ -125,6 +125,7 @@ def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str], 
     if out.exists() and not out.is_dir():
         raise ParameterError("out", str(out), "must be a directory")
     model = build_model(structure)
+    model.structure.refuse_static_correction("export")
     out.mkdir(parents=True, exist_ok=True)
     if fmt == "casadi":
         paths = []

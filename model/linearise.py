@@ -68,6 +68,7 @@ def linearise(
     if not isinstance(state, ContactState):
         raise ParameterError("state", state, "must be ContactState.CONTACT or ContactState.FLIGHT")
     problem = problem_for(structure, "bonded", cache)
+    problem.structure.refuse_static_correction("linearise")
     model = problem.model
     st = static_state(params, model)
     A, Br, Brd, Bu, C, Dr, Drd, Du = (

@@ -103,6 +103,7 @@ def setup_convergence(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-modes", type=int, default=20, metavar="N", help="largest N (default 20)")
     p.add_argument("--speed", type=float, metavar="KMH", help="vehicle speed [km/h] (default 15)")
     add_contact(p, ("unilateral", "paper"))
+    p.add_argument("--static-correction", action="store_true", help="also run each N with the modes above it kept quasi-statically")
 
 
 def run_convergence(args: argparse.Namespace, out: Output) -> int:
@@ -115,7 +116,8 @@ def run_convergence(args: argparse.Namespace, out: Output) -> int:
     check_size(args, "--max-modes", args.max_modes)
     check_plot(args)
     paper_N = 5
-    rows = convergence(config.params, config.structure, config.scenario, range(1, args.max_modes + 1), contact=args.contact)
+    rows = convergence(config.params, config.structure, config.scenario, range(1, args.max_modes + 1), contact=args.contact,
+                       static_correction=args.static_correction)  # fmt: skip
     if args.plot:
         from wheelhop.analysis.studies.plots import convergence_figure, save_figure
 

@@ -238,11 +238,16 @@ def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure
     axes = fig.subplots(1, 3)
     N = [r["N"] for r in rows]
     ref = next(r for r in rows if r["N"] == reference)
+    corrected = "t_lc_sc" in rows[0]
     axes[0].plot(N, [r["t_lc"] for r in rows], "o-", label="with loss of contact")
+    if corrected:
+        axes[0].plot(N, [r["t_lc_sc"] for r in rows], "^--", label="with the static correction")
     axes[0].set_ylabel("T_LC [s]")
+    series = (("", "o-", "with loss of contact"), ("_no", "s-", "bonded")) + ((("_sc", "^--", "static correction"),) if corrected else ())
     for ax, key, label in ((axes[1], "acc_rms", "acc RMS"), (axes[2], "Q_rms", "Q RMS")):
-        for suffix, marker, name in (("", "o-", "with loss of contact"), ("_no", "s-", "bonded")):
-            change = [100.0 * (r[f"{key}{suffix}"] / ref[f"{key}{suffix}"] - 1.0) for r in rows]
+        for suffix, marker, name in series:
+            base = key if suffix == "_sc" else f"{key}{suffix}"  # the correction against the uncorrected reference
+            change = [100.0 * (r[f"{key}{suffix}"] / ref[base] - 1.0) for r in rows]
             ax.plot(N, change, marker, label=f"{name} (N = {reference}: {ref[f'{key}{suffix}']:.4g})")
         ax.axhline(0.0, color="0.6", lw=0.8)
         ax.set_ylabel(f"{label}: change from N = {reference} [%]")

@@ -23,6 +23,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.pressure import LAWS, load_ratio, patch_length_squared, pressure_law
@@ -36,6 +37,7 @@ MODEL_PARAMETERS: tuple[str, ...] = (
 
 #: Width that divides the contact load in the beam equation: the paper's b_L, or the beam width b.
 LOAD_WIDTH_FORMS = ("paper", "consistent")
+TRUNCATIONS = ("dropped", "static")
 
 
 @dataclass(frozen=True)
@@ -50,11 +52,34 @@ class Structure(Checked):
         Pressure distribution over the contact patch (section 2.2).
     load_width : {"paper", "consistent"}
         Width dividing the beam load: the paper's b_L, or the beam width b.
+    truncation : {"dropped", "static"}
+        The symmetric modes above N: dropped (the paper's Galerkin truncation), or kept by their
+        quasi-static response at the contact point (the mode-acceleration method): the residual
+        flexibility rho_N acts in series with the tyre, one extra state (see
+        :attr:`QuarterCarModel.residual_flexibility`).
     """
 
     N: int = integer(5, "number of beam modes (0: rigid road)", minimum=0)
     pressure_law: str = choice("uniform", "pressure law over the contact patch", tuple(LAWS))
     load_width: str = choice("paper", "width dividing the beam load: paper (bL) or consistent (b)", LOAD_WIDTH_FORMS)
+    truncation: str = choice("dropped", "modes above N: dropped, or static (their quasi-static response, in series with the tyre)",
+                             TRUNCATIONS)  # fmt: skip
+
+    @property
+    def static_correction(self) -> bool:
+        """Whether the modes above N are kept by their quasi-static response."""
+        return self.truncation == "static"
+
+    def refuse_static_correction(self, user: str) -> None:
+        """Raise ParameterError if the static correction is on: ``user`` does not support it."""
+        if self.static_correction:
+            raise ParameterError("truncation", self.truncation, f"is not supported by {user}: use truncation = 'dropped' (or IDAS)")
+
+
+#: Terms of the residual-flexibility series beyond N. Measured against 2e5 terms over patch lengths
+#: 0.05-0.45 m and the four laws: rho_N within 2e-4 for N <= 5, 4e-3 for N = 20, 3e-2 for N = 50
+#: (where rho_N itself moves the results by less than 1e-5).
+RESIDUAL_TERMS = 100
 
 
 def mode_signs(N: int) -> np.ndarray:
@@ -77,7 +102,8 @@ class QuarterCarModel:
     q, qd : casadi.SX
         Generalised coordinates [u1, u2, T_1..T_N] [m] and their rates [m/s].
     x : casadi.SX
-        First-order state [q; qd].
+        First-order state [q; qd], and the residual deflection w_r [m] with ``truncation =
+        "static"``.
     s : casadi.SX
         Contact state parameter: 1 in contact, 0 in flight (Eq. 3).
     rC, rCd : casadi.SX
@@ -102,7 +128,13 @@ class QuarterCarModel:
         self.par = par
         self.q = ca.SX.sym("q", self.n)
         self.qd = ca.SX.sym("qd", self.n)
-        self.x = ca.vertcat(self.q, self.qd)
+        self.static_correction = self.structure.static_correction
+        #: The quasi-static deflection of the modes above N under the patch centre [m] (a state
+        #: with ``truncation = "static"``, else 0).
+        self.w_r = ca.SX.sym("w_r") if self.static_correction else ca.SX(0)
+        self.x = ca.vertcat(self.q, self.qd, self.w_r) if self.static_correction else ca.vertcat(self.q, self.qd)
+        #: Size of the first-order state: 2 n, plus w_r with the static correction.
+        self.nx = self.x.numel()
         self.s = ca.SX.sym("s")
         self.rC = ca.SX.sym("rC")
         self.rCd = ca.SX.sym("rCd")
@@ -113,17 +145,30 @@ class QuarterCarModel:
         sign = ca.DM(mode_signs(N))
         T, Td = self.q[2:], self.qd[2:]
 
-        # Eqs. (24)-(25): beam deflection and its rate under the patch centre.
-        self.wC = ca.dot(sign, T) if N else ca.SX(0)
-        self.wCd = ca.dot(sign, Td) if N else ca.SX(0)
+        width = par["bL"] if self.structure.load_width == "paper" else par["b"]
+        # Eqs. (24)-(25): beam deflection of the N modes and its rate under the patch centre.
+        wC_modes = ca.dot(sign, T) if N else ca.SX(0)
+        wCd_modes = ca.dot(sign, Td) if N else ca.SX(0)
         # Eq. (9): tyre deflection, and the tyre's spring-damper force if it is in contact.
-        self.dz = self.q[1] - self.wC - self.rC
-        self.dzd = self.qd[1] - self.wCd - self.rCd
+        self.dz = self.q[1] - wC_modes - self.w_r - self.rC
+        dzd_modes = self.qd[1] - wCd_modes - self.rCd
+        self.dC2 = patch_length_squared(self.dz, par["r0"])
+        if self.static_correction:
+            # The modes above N at rest under the load: w_r = g_r + rho_N(dC) Q, with the tyre law
+            # Q = k2 dz + c2 (dz_N' - w_r') this gives w_r' exactly (no derivative of rho_N):
+            # c2 w_r' = k2 dz + c2 dz_N' - (w_r - g_r) / rho_N. In flight Q = 0, so w_r = g_r.
+            self.residual_flexibility, self.residual_gravity = self._residual(width)
+            w_r_rate = dzd_modes + (k2 * self.dz - (self.w_r - self.residual_gravity) / self.residual_flexibility) / c2
+            self.w_r_dot = self.s * w_r_rate
+        else:
+            self.residual_flexibility, self.residual_gravity, self.w_r_dot = ca.SX(0), ca.SX(0), ca.SX(0)
+        self.wC = wC_modes + self.w_r
+        self.wCd = wCd_modes + self.w_r_dot
+        self.dzd = dzd_modes - self.w_r_dot
+        # In contact with the static correction this is (w_r - g_r) / rho_N: the series spring's force.
         self.Q_if_contact = k2 * self.dz + c2 * self.dzd
         self.Q = self.s * self.Q_if_contact  # Eq. (3)
-        self.dC2 = patch_length_squared(self.dz, par["r0"])
 
-        width = par["bL"] if self.structure.load_width == "paper" else par["b"]
         k = np.arange(1, N + 1)
         self.H = par["kS"] + par["E"] * (par["b"] * h**3 / 12.0) * ((2 * k - 1) * math.pi) ** 4 / (par["b"] * L**4)
         # mu_k is built on a free symbol for d_C^2 and then tied to the state; the untied form
@@ -144,10 +189,25 @@ class QuarterCarModel:
         acc_wheel = (m2 * g + suspension - self.Q) / m2
         acc_beam = (self.gravity_modal - self.H * T - cS * Td + mu_frozen * self.Q_if_contact) / (rho * h)
         qdd_frozen = ca.vertcat(acc_body, acc_wheel, acc_beam) if N else ca.vertcat(acc_body, acc_wheel)
-        self.xdot_frozen_patch = ca.vertcat(self.qd, qdd_frozen)
+        self.xdot_frozen_patch = ca.vertcat(self.qd, qdd_frozen, self.w_r_dot) if self.static_correction else ca.vertcat(self.qd, qdd_frozen)
         self.xdot = ca.substitute(self.xdot_frozen_patch, self.dC2_frozen, self.dC2)
-        self.qdd = self.xdot[self.n :]
+        self.qdd = self.xdot[self.n : 2 * self.n]
         self.body_acc = acc_body
+
+    def _residual(self, width: ca.SX) -> tuple[ca.SX, ca.SX]:
+        """rho_N(dC) = sum over l > N of phi_l(x_C) mu_l / H_l [m/N], the flexibility at the patch
+        centre of the symmetric modes above N under the patch's pressure, and g_r [m], their
+        deflection there under the beam's own weight (the static response of each mode, Eq. (29)
+        without inertia and damping), summed over :data:`RESIDUAL_TERMS` modes."""
+        par = self.par
+        L, h = par["L"], par["h"]
+        l = np.arange(self.N + 1, self.N + RESIDUAL_TERMS + 1)
+        c = (2 * l - 1) * math.pi
+        H = par["kS"] + par["E"] * h**3 / 12.0 * ca.DM(c**4) / L**4
+        ratio = self.pressure.shape_ratio(ca.DM((c / 2.0) ** 2) * self.dC2 / (L * L))  # (-1)^(l+1) I_l / I_0
+        flexibility = ca.sum1(2.0 * ratio / (width * L * H))
+        gravity = ca.sum1(ca.DM(np.where(l % 2 == 1, 4.0, -4.0) / c) * par["rho"] * par["g"] * h / H)
+        return flexibility, gravity
 
     # -- Eqs. (31)-(34) -----------------------------------------------------------------------------
 
@@ -213,17 +273,15 @@ class QuarterCarModel:
         """
         qi = [self.q, self.s, self.rC]
         qn = ["q", "s", "rC"]
+        # With the static correction, the patch length (through dz) also depends on w_r: these are
+        # the matrices of the N modes at w_r = 0.
+        M, C, K, F = ca.substitute([self.M, self.C, self.K, self.F + self.B_u * self.u], [self.w_r], [ca.SX(0)]) if self.static_correction else (
+            self.M, self.C, self.K, self.F + self.B_u * self.u)  # fmt: skip
         return {
-            "M": ca.Function("M", [self.p], [self.M], ["p"], ["M"]),
-            "C": ca.Function("C", [*qi, self.p], [self.C], [*qn, "p"], ["C"]),
-            "K": ca.Function("K", [*qi, self.p], [self.K], [*qn, "p"], ["K"]),
-            "F": ca.Function(
-                "F",
-                [*qi, self.rCd, self.u, self.p],
-                [self.F + self.B_u * self.u],
-                [*qn, "rCd", "u", "p"],
-                ["F"],
-            ),
+            "M": ca.Function("M", [self.p], [M], ["p"], ["M"]),
+            "C": ca.Function("C", [*qi, self.p], [C], [*qn, "p"], ["C"]),
+            "K": ca.Function("K", [*qi, self.p], [K], [*qn, "p"], ["K"]),
+            "F": ca.Function("F", [*qi, self.rCd, self.u, self.p], [F], [*qn, "rCd", "u", "p"], ["F"]),
         }
 
     @functools.cached_property
@@ -261,9 +319,10 @@ class QuarterCarModel:
         return np.array([float(params.get(name)) for name in MODEL_PARAMETERS])
 
     def state_names(self) -> list[str]:
-        """Names of the entries of ``x``: u1, u2, T1..TN, then their rates."""
+        """Names of the entries of ``x``: u1, u2, T1..TN, their rates, and w_r with the static
+        correction."""
         q = ["u1", "u2"] + [f"T{l}" for l in range(1, self.N + 1)]
-        return q + [f"d{name}" for name in q]
+        return q + [f"d{name}" for name in q] + (["w_r"] if self.static_correction else [])
 
     def display_matrices(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX, ca.SX, ca.SX]:
         """M, C, K, F written with symbols mu_k and H_k, as printed in Eqs. (31)-(34).

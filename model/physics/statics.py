@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+import casadi as ca
 import numpy as np
 
 from wheelhop.model.errors import ParameterError
@@ -33,7 +34,8 @@ class StaticState:
     Ik : ndarray, shape (N,)
         I_k at d_C^0 [m] (Eq. 22).
     wC0 : float
-        Static beam deflection under the patch centre.
+        Static beam deflection under the patch centre (with the static correction, the modes
+        above N included).
     Q0 : float
         Static tyre force, (m1 + m2) g.
     K0 : ndarray, shape (N+2, N+2)
@@ -42,6 +44,9 @@ class StaticState:
         Load vector at the static state (r_C = 0).
     L : float
         Beam length, for :meth:`w0`.
+    w_r0 : float or None
+        With ``truncation = "static"``: the static deflection of the modes above N under the patch
+        centre, g_r + rho_N(d_C^0) Q0 [m] (u1 and u2 are lower by it); None otherwise.
     """
 
     q0: np.ndarray
@@ -54,11 +59,13 @@ class StaticState:
     K0: np.ndarray
     F0: np.ndarray
     L: float
+    w_r0: float | None = None
 
     @property
     def x0(self) -> np.ndarray:
-        """First-order initial state [q0; 0]."""
-        return np.concatenate([self.q0, np.zeros_like(self.q0)])
+        """First-order initial state [q0; 0], and w_r0 with the static correction."""
+        rest = [] if self.w_r0 is None else [self.w_r0]
+        return np.concatenate([self.q0, np.zeros_like(self.q0), rest])
 
     @property
     def T0(self) -> np.ndarray:
@@ -116,7 +123,13 @@ def static_state(params: Parameters, structure: Structure | QuarterCarModel | No
     law = model.pressure
     I0 = float(law.I0(dC0))
     Ik = np.array([float(law.Ik(k, dC0, params.road.L)) for k in range(1, model.N + 1)])
-    wC0 = float(mode_signs(model.N) @ q0[2:])
+    w_r0 = None
+    if model.static_correction:  # the modes above N deflect too; the tyre's deflection is the same
+        load = (v.m1 + v.m2) * params.g
+        residual = ca.Function("residual", [model.q, model.w_r, model.rC, model.p], [model.residual_gravity + model.residual_flexibility * load])
+        w_r0 = float(residual(probe, 0.0, 0.0, p))  # at the static patch length (dz = dz0 at the probe)
+        q0[:2] += w_r0
+    wC0 = float(mode_signs(model.N) @ q0[2:]) + (w_r0 or 0.0)
     return StaticState(
         q0=q0,
         dz0=dz0,
@@ -128,4 +141,5 @@ def static_state(params: Parameters, structure: Structure | QuarterCarModel | No
         K0=K0,
         F0=F0,
         L=params.road.L,
+        w_r0=w_r0,
     )

@@ -149,7 +149,7 @@ class DrivenProblem:
         self.n_theta = road.theta.size
         self.n_base = len(MODEL_PARAMETERS) + self.n_theta + 1
         self.t = ca.SX.sym("t")
-        self.x = ca.SX.sym("x", 2 * self.model.n)
+        self.x = ca.SX.sym("x", self.model.nx)
         self.s = ca.SX.sym("s")
         self.u = ca.SX.sym("u")
         self.base = ca.SX.sym("base", self.n_base)
@@ -172,6 +172,8 @@ class DrivenProblem:
     def base_vector(self, params: Parameters, scenario: Scenario) -> np.ndarray:
         """Numeric ``base = [p, theta, V]`` of a run."""
         road = scenario.profile
+        if self.model.static_correction and not params.vehicle.c2 > 0.0:
+            raise ParameterError("c2", params.vehicle.c2, "must be > 0 with truncation = 'static' (the residual flexibility is in series with the tyre damper)")
         if road.key != self.road_key or road.theta.size != self.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.road_key})")
         return np.concatenate([self.model.parameter_vector(params), road.theta, [scenario.V]])

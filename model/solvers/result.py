@@ -116,7 +116,7 @@ class SimulationResult:
     @property
     def qd(self) -> np.ndarray:
         """Their rates [m/s], shape (nt, n)."""
-        return self.x[:, self.n :]
+        return self.x[:, self.n : 2 * self.n]
 
     @property
     def switches(self) -> list[Event]:
@@ -253,6 +253,8 @@ class SimulationResult:
             cols[f"d{name}"] = self.qd[:, i]
         for i, name in enumerate(names):
             cols[f"dd{name}"] = self.qdd[:, i]
+        if self.x.shape[1] > 2 * self.n:  # the static correction's residual deflection
+            cols["w_r"] = self.x[:, 2 * self.n]
         cols.update(body_acc=self.body_acc, Q=self.Q, Q_if_contact=self.Q_if_contact, dz=self.dz, dC=self.dC, wC=self.wC, rC=self.rC, rCd=self.rCd, u=self.u)
         cols["energy"] = self.energy
         for i, name in enumerate(INTEGRANDS):

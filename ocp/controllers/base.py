@@ -36,6 +36,7 @@ class SampledController:
         self.params = params
         self.scenario = scenario or Scenario()
         self.structure = structure or Structure()
+        self.structure.refuse_static_correction("the controllers")
         self.limits = (limits or ControlLimits()).resolved(params, self.scenario)
         self.Ts = Ts
         self.model: RelativeModel = relative_model(params, self.structure)

@@ -79,6 +79,7 @@ class Plant:
         self.params = params
         self.scenario = scenario or Scenario()
         self.structure = structure or Structure()
+        self.structure.refuse_static_correction("the OCP plant")
         self.contact_law = law
         problem = problem_for(self.structure, law, cache)
         driven = problem.driven(self.scenario.profile, cache)

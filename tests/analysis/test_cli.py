@@ -119,6 +119,16 @@ def test_convergence_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 0 and [r["N"] for r in data["rows"]] == [1, 2, 3] and data["paper_N"] == 5
 
 
+def test_convergence_with_the_static_correction(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "convergence", "--json", "--max-modes", "2", "--static-correction")
+    rows = json.loads(out)["rows"]
+    assert code == 0 and all({"acc_rms_sc", "Q_rms_sc", "t_lc_sc"} <= set(r) for r in rows)
+    # each change is against the uncorrected reference (N = 2 without the correction)
+    assert rows[1]["change_vs_reference"]["acc_rms_sc"] == pytest.approx(rows[1]["acc_rms_sc"] / rows[1]["acc_rms"] - 1.0)
+    code, out, _ = run(capsys, "convergence", "--max-modes", "2", "--static-correction")
+    assert code == 0 and "static correction" in out.splitlines()[1]
+
+
 def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "modes", "--json")
     found = json.loads(out)["modes"]
