@@ -140,6 +140,16 @@ def test_modes_json(capsys: pytest.CaptureFixture[str]) -> None:
     assert [m["label"] for m in found].count("wheel hop") == 2
 
 
+def test_bode_peaks_have_units_and_none_at_the_end_of_the_range(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "bode", "--points", "200", "--fmax", "30")
+    assert code == 0
+    assert "(m/s^2)/m at 1.8" in out and "tyre_deflection peak" in out and "m/m at 1.8" in out  # the body's resonance
+    # Q_dyn of the rigid road rises to the end of the range: the peak is the interior one, the end is named as such
+    rigid = next(line for line in out.splitlines() if line.strip().startswith("rigid road"))
+    peak = rigid.split("Q_dyn peak ")[1]
+    assert float(peak.split(" N/m at ")[1].split(" Hz")[0]) < 5.0 and "rises beyond it, to" in peak and "N/m at 30 Hz)" in peak
+
+
 def test_bode_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "bode", "--json", "--points", "50", "--load-width", "--plot", str(tmp_path / "b.png"))
     data = json.loads(out)
