@@ -19,6 +19,8 @@ except _NotInstalled:  # pragma: no cover - a source tree that was not installed
 
 _LAZY = {
     "Bonded": "wheelhop.model.physics.contact",
+    "Compiled": "wheelhop.model.solvers.choose",
+    "GeneralisedAlpha": "wheelhop.model.solvers.alpha",
     "Bump": "wheelhop.model.scenario",
     "CONTACT_LAWS": "wheelhop.model.physics.contact",
     "Cache": "wheelhop.model.cache",
@@ -90,6 +92,8 @@ __all__ = [
     "Cache",
     "ChatteringError",
     "CompiledRK4",
+    "Compiled",
+    "GeneralisedAlpha",
     "CompilerError",
     "ContactLaw",
     "ContactState",

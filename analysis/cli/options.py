@@ -98,7 +98,7 @@ def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
     if solver:
         parser.add_argument("--method", choices=METHODS, default="idas", help="idas (default) or the paper's fixed-step paper-rk4")
         parser.add_argument("--events", choices=EVENT_MODES, help="switch detection of idas: auto (default), casadi or chunked")
-        parser.add_argument("--compiled", action="store_true", help="the compiled fast path (fixed-step RK4 in C, cached)")
+        parser.add_argument("--compiled", action="store_true", help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")
 
 
 def add_contact(parser: argparse.ArgumentParser, laws: tuple[str, ...] = CONTACT_LAWS) -> None:
@@ -174,11 +174,12 @@ def road_from(args: argparse.Namespace) -> Any:
 
 
 def solver_from(args: argparse.Namespace) -> Any:
-    """The solver the options name: IDAS, the compiled RK4 or the paper's procedure."""
+    """The solver the options name: IDAS, the compiled path (RK4 or the implicit step, by the
+    fastest eigenvalue) or the paper's procedure."""
     from wheelhop.model.errors import ParameterError
     from wheelhop.model.solvers.idas import IDAS
     from wheelhop.model.solvers.paper import PaperRK4
-    from wheelhop.model.solvers.rk4 import CompiledRK4
+    from wheelhop.model.solvers.choose import Compiled
 
     events = getattr(args, "events", None)
     if args.method == "paper-rk4":
@@ -190,7 +191,7 @@ def solver_from(args: argparse.Namespace) -> Any:
     if args.compiled:
         if events == "casadi":
             raise ParameterError("--events", events, "the compiled path locates switches itself: use auto or chunked")
-        return CompiledRK4()
+        return Compiled()
     return IDAS(events=events or "auto")
 
 

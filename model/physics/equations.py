@@ -365,4 +365,4 @@ def build_model(structure: Structure | None = None, cache: Cache | None = None) 
         from wheelhop.model.errors import ParameterError
 
         raise ParameterError("structure", type(structure).__name__, "must be a Structure")
-    return (cache or default_cache).get(("model", structure), lambda: QuarterCarModel(structure))
+    return (default_cache if cache is None else cache).get(("model", structure), lambda: QuarterCarModel(structure))

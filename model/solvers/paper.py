@@ -97,7 +97,7 @@ class PaperRK4(Solver):
         started = time.perf_counter()
         dt = self.dt or scenario.dt
         key = ("paper-step", problem.problem.structure, problem.contact_law, problem.road_key, problem.n_theta)
-        step = (cache or default_cache).get(key, lambda: _step_function(problem))
+        step = (default_cache if cache is None else cache).get(key, lambda: _step_function(problem))
         base = problem.base_vector(params, scenario)
         nx = problem.x.numel()
         n_full = int(math.floor(scenario.tmax / dt * (1.0 + 1e-12)))

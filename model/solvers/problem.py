@@ -117,7 +117,7 @@ class Problem:
     def driven(self, road: RoadProfile, cache: Cache | None = None) -> DrivenProblem:
         """This problem on the shape of ``road`` (built once per shape, kept in ``cache``)."""
         key = ("driven", self.structure, self.contact_law, road.key, road.theta.size)
-        return (cache or default_cache).get(key, lambda: DrivenProblem(self, road))
+        return (default_cache if cache is None else cache).get(key, lambda: DrivenProblem(self, road))
 
 
 def problem_for(structure: Structure | None, law: str | ContactLaw = "unilateral", cache: Cache | None = None) -> Problem:
@@ -126,7 +126,7 @@ def problem_for(structure: Structure | None, law: str | ContactLaw = "unilateral
     if not isinstance(structure, Structure):
         raise ParameterError("structure", type(structure).__name__, "must be a Structure")
     law = contact_law(law)
-    return (cache or default_cache).get(("problem", structure, law), lambda: Problem(structure, law, cache))
+    return (default_cache if cache is None else cache).get(("problem", structure, law), lambda: Problem(structure, law, cache))
 
 
 class DrivenProblem:

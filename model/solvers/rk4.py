@@ -15,17 +15,15 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import casadi as ca
-import numpy as np
 
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.solvers.base import HybridSolver, Stepper
-from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
-from wheelhop.model.solvers.compiler import compile_functions
+from wheelhop.model.solvers.compiled import CompiledStepper
 from wheelhop.model.solvers.problem import DrivenProblem
 
 Rate = Callable[[ca.SX, ca.SX], tuple[ca.SX, ca.SX]]
@@ -108,17 +106,17 @@ class CompiledRK4(HybridSolver):
         problem.problem.structure.refuse_static_correction("CompiledRK4 (the residual state is too stiff for explicit steps)")
         substeps = self.substeps or substeps_for(problem, params, dt)
         key = ("rk4", problem.problem.structure, problem.contact_law, problem.road_key, problem.n_theta, dt, substeps, self.chunk)
-        return (cache or default_cache).get(key, lambda: CompiledRK4Stepper(problem, dt, substeps, self.chunk))
+        return (default_cache if cache is None else cache).get(key, lambda: CompiledRK4Stepper(problem, dt, substeps, self.chunk))
 
 
-class CompiledRK4Stepper(Stepper):
+class CompiledRK4Stepper(CompiledStepper):
     """The stepper calls (``grid(n)``, ``step``, ``guard``, ``signals``) as compiled RK4."""
 
     def __init__(self, problem: DrivenProblem, dt: float, substeps: int, chunk: int) -> None:
         super().__init__(problem, dt)
         self.substeps = substeps
         nx = self.nx
-        P, xdot, guard, quad = self.interval
+        P, xdot, _, quad = self.interval
         x, t, t0 = problem.x, problem.t, self.t0
         nq = quad.numel()
         f = ca.Function("rate", [x, t, P], [xdot, quad])
@@ -131,56 +129,9 @@ class CompiledRK4Stepper(Stepper):
         x0 = ca.MX.sym("x0", nx)
         Pm = ca.MX.sym("p", P.numel())
         start = ca.vertcat(x0, ca.MX.zeros(nq), Pm[P.numel() - 2])
-        functions = []
-        # Chunks of the full size and of every power of two below it: any shorter stretch is
-        # then a few calls (its binary digits).
-        self.sizes = sorted({chunk} | {1 << k for k in range(chunk.bit_length()) if 1 << k < chunk}, reverse=True)
-        for n in self.sizes:
-            out = advance.mapaccum(f"acc{n}", n)(start, Pm)
-            functions.append(ca.Function(f"grid_{n}", [x0, Pm], [out[:nx, :], out[nx : nx + nq, :]], ["x0", "p"], ["xf", "qf"]))
         # A single step of variable length h (root finding, steps to stops).
         h = ca.SX.sym("h")
         xs = ca.SX.sym("xs", nx)
         states_h, dq_h = rk4(rate, xs, t0, h, substeps)
-        functions.append(ca.Function("step_h", [xs, ca.vertcat(P, h)], [states_h[-1], dq_h], ["x0", "p"], ["xf", "qf"]))
-        guard_one = ca.Function("guard_one", [t, x, P], [guard])
-        functions.append(guard_one)
-        functions.append(guard_one.map("guard_block", "serial", chunk, [2], []))
-        signals = problem.signal_function
-        signals_sx = ca.Function("signals_one", signals.sx_in(), signals.call(signals.sx_in()), signals.name_in(), signals.name_out())
-        functions.append(signals_sx)
-        compiled = compile_functions(functions, f"wheelhop_N{problem.model.N}_{substeps}")
-        # Calls go through CasADi's buffer interface: numpy arrays in and out, no DM conversion
-        # (converting a 14 x 100 DM to numpy costs as much as integrating it).
-        self._grids = {n: Buffered(compiled[f"grid_{n}"]) for n in self.sizes}
-        self._step = Buffered(compiled["step_h"])
-        self._guard = Blocks(Buffered(compiled["guard_block"]), Buffered(compiled["guard_one"]), chunk, shared=(2,))
-        self._signals = signal_blocks(compiled["signals_one"])
-        self.chunk = chunk
-
-    def grid(self, n: int) -> Any:
-        """A callable for n output steps: one compiled chunk, or a few in sequence."""
-        if n in self._grids:
-            return self._grids[n]
-        parts = [k for k in self.sizes if k < self.chunk and n & k]
-        return _Sequence([self._grids[k] for k in parts], self.dt, n)
-
-
-class _Sequence:
-    """Compiled chunks called one after the other, like one integrator (x0, p) -> {xf, qf}."""
-
-    def __init__(self, parts: list[Buffered], dt: float, n: int) -> None:
-        self.parts, self.dt, self.n = parts, dt, n
-
-    def __call__(self, x0: np.ndarray, p: np.ndarray) -> dict[str, np.ndarray]:
-        xs, qs = [], []
-        x, q = np.asarray(x0, dtype=float), 0.0
-        P = np.array(p, dtype=float)
-        for part in self.parts:
-            r = part(x, P)
-            X, Q = r[0], q + r[1]
-            xs.append(X)
-            qs.append(Q)
-            x, q = X[:, -1], Q[:, -1:]
-            P[-2] += self.dt * X.shape[1]  # the next part starts where this one ended
-        return {"xf": np.column_stack(xs), "qf": np.column_stack(qs)}
+        step_h = ca.Function("step_h", [xs, ca.vertcat(P, h)], [states_h[-1], dq_h], ["x0", "p"], ["xf", "qf"])
+        self.build(advance, step_h, start, x0, Pm, 0, chunk, f"wheelhop_N{problem.model.N}_{substeps}")

@@ -266,3 +266,14 @@ def test_a_switch_forced_by_a_kink_is_at_the_kink(paper: Parameters) -> None:
     assert unilateral.Q_min >= -1e-3
     assert unilateral.switches[0].t == pytest.approx(0.5, abs=1e-12)  # the edge
     assert unilateral.switches[0].name == "lift-off"
+
+
+def test_an_empty_cache_passed_in_is_the_one_used(paper: Parameters) -> None:
+    """A fresh Cache() is empty, hence falsy: it must still be used, not the default one (it was
+    not, and a test's fresh cache silently reused steppers built by other tests)."""
+    from wheelhop.model import Cache, default_cache
+
+    mine = Cache()
+    before = len(default_cache)
+    simulate(paper, Scenario(tmax=0.2), structure=Structure(N=1, pressure_law="cosine2"), cache=mine)
+    assert len(mine) >= 3 and len(default_cache) == before  # model, problem, driven problem, stepper

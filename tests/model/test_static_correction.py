@@ -12,7 +12,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from wheelhop.model import IDAS, CompiledRK4, ISO8608Profile, PaperRK4, ParameterError, Parameters, Scenario, Structure, from_kmh, simulate
+from wheelhop.model import IDAS, CompiledRK4, GeneralisedAlpha, ISO8608Profile, PaperRK4, ParameterError, Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.model.linearise import linearise
 from wheelhop.model.physics.statics import static_state
 
@@ -75,6 +75,7 @@ def test_solvers_and_analyses_without_the_correction_refuse_it(paper: Parameters
     for run in (
         lambda: simulate(paper, structure=structure, solver=PaperRK4()),
         lambda: simulate(paper, structure=structure, solver=CompiledRK4()),
+        lambda: simulate(paper, structure=structure, solver=GeneralisedAlpha(compile=False)),
         lambda: linearise(paper, structure),
     ):
         with pytest.raises(ParameterError, match="^truncation = 'static': is not supported by"):

@@ -1,0 +1,64 @@
+"""Many beam modes (issue: stiff beams): run and compile times of the default IDAS path, the
+compiled RK4 and the compiled generalised-alpha step, for N = 5, 10, 20, 50 on the paper's case
+(unilateral), with each fast path's distance from IDAS.
+
+Each compiled path is built in a fresh cache folder, in a child process with a time limit, so the
+compile time is measured and a compile that would run away is reported as such.
+
+Run: ``python bench/bench_modes.py``
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+from common import machine
+
+PROBE = """
+import json, sys, time, tracemalloc
+from wheelhop.model import IDAS, CompiledRK4, GeneralisedAlpha, Structure, simulate
+N, path = int(sys.argv[1]), sys.argv[2]
+solver = {"idas": IDAS(), "rk4": CompiledRK4(), "alpha": GeneralisedAlpha()}[path]
+t = time.perf_counter(); first = simulate(structure=Structure(N=N), solver=solver); build = time.perf_counter() - t
+runs = []
+for _ in range(3 if N <= 20 else 1):
+    t = time.perf_counter(); r = simulate(structure=Structure(N=N), solver=solver); runs.append(time.perf_counter() - t)
+print(json.dumps({"first": build, "run": sorted(runs)[len(runs) // 2], "acc": r.acc_rms, "Q": r.Q_rms, "t_lc": r.t_lc,
+                  "lift_offs": r.lift_offs}))
+"""
+
+
+def probe(N: int, path: str, timeout: float) -> dict:
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, WHEELHOP_CACHE=cache)
+        try:
+            out = subprocess.run([sys.executable, "-c", PROBE, str(N), path], capture_output=True, text=True, env=env, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            return {"error": f"more than {timeout:g} s"}
+    if out.returncode:
+        return {"error": out.stderr.strip().splitlines()[-1][:120]}
+    return json.loads(out.stdout)
+
+
+def main() -> None:
+    print(machine())
+    print(f"{'N':>3} {'path':>6} {'run s':>8} {'compile s':>10} {'acc rel':>9} {'Q rel':>9} {'T_LC ms':>8} lift-offs")
+    for N in (5, 10, 20, 50):
+        ref = probe(N, "idas", 600)
+        print(f"{N:3d} {'idas':>6} {ref['run']:8.3f} {'-':>10} {'-':>9} {'-':>9} {'-':>8} {ref['lift_offs']}", flush=True)
+        for path in ("rk4", "alpha"):
+            got = probe(N, path, 300)
+            if "error" in got:
+                print(f"{N:3d} {path:>6}  {got['error']}", flush=True)
+                continue
+            compile_s = got["first"] - got["run"]
+            print(f"{N:3d} {path:>6} {got['run']:8.3f} {compile_s:10.1f} {got['acc'] / ref['acc'] - 1:+9.1e} {got['Q'] / ref['Q'] - 1:+9.1e} "
+                  f"{1e3 * (got['t_lc'] - ref['t_lc']):+8.2f} {got['lift_offs']}", flush=True)  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
