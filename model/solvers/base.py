@@ -75,6 +75,7 @@ class Solver(Checked, ABC):
     def describe(self) -> dict[str, Any]:
         """The solver's name, capabilities and settings, for reports."""
         settings = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        settings = {k: v.describe() if isinstance(v, Solver) else v for k, v in settings.items()}  # a solver inside (Compiled's)
         return {"name": self.name, "compiled": self.compiled, "locates_switches": self.locates_switches, **settings}
 
 

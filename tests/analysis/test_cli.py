@@ -90,6 +90,13 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
 
 
+def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "simulate", "--json", "--compiled", "--modes", "2", "--tmax", "0.5")
+    data = json.loads(out)
+    assert code == 0 and data["method"] == "compiled" and data["stats"]["scheme"].startswith("compiled RK4 (|lambda|max = ")
+    assert data["solver"]["alpha"]["name"] == "generalised-alpha"  # the implicit step's settings, as JSON
+
+
 @pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])
 def test_simulate_roads(road: list[str], capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", *road)
