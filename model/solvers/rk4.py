@@ -31,6 +31,10 @@ Rate = Callable[[ca.SX, ca.SX], tuple[ca.SX, ca.SX]]
 #: Largest h |lambda|_max of the compiled RK4 steps (RK4 is stable to 2.78 on the real axis and
 #: 2.83 on the imaginary one; 0.25 keeps the error of the fastest mode small).
 STEP_FACTOR = 0.25
+#: RK4 steps written out as one expression before they are repeated by ``mapaccum``: at most
+#: UNROLLED, and at most UNROLLED_INSTRUCTIONS instructions of the right-hand side.
+UNROLLED = 8
+UNROLLED_INSTRUCTIONS = 20_000
 
 
 def rk4(rate: Rate, x: ca.SX, t: ca.SX, h: ca.SX, count: int = 1, inset: float = 0.0) -> tuple[list[ca.SX], ca.SX]:
@@ -117,21 +121,28 @@ class CompiledRK4Stepper(CompiledStepper):
         self.substeps = substeps
         nx = self.nx
         P, xdot, _, quad = self.interval
-        x, t, t0 = problem.x, problem.t, self.t0
+        x, t = problem.x, problem.t
         nq = quad.numel()
         f = ca.Function("rate", [x, t, P], [xdot, quad])
-        rate = lambda xk, tk: f(xk, tk, P)  # noqa: E731
-
-        # One output step, as an accumulator over (x, q, t).
+        # Up to UNROLLED steps written out as one expression, repeated by mapaccum beyond: the
+        # generated code does not grow with the step count (128 steps at N = 50 had made 87 MB of C).
+        most = max(1, min(UNROLLED, UNROLLED_INSTRUCTIONS // (4 * f.n_instructions())))  # gcc's time and memory grow fast
+        inner = next(d for d in range(min(substeps, most), 0, -1) if substeps % d == 0)
         xq = ca.SX.sym("xq", nx + nq + 1)
-        states, dq = rk4(rate, xq[:nx], xq[nx + nq], ca.SX(dt), substeps)
-        advance = ca.Function("advance", [xq, P], [ca.vertcat(states[-1], xq[nx : nx + nq] + dq, xq[nx + nq] + dt)])
+        Ph = ca.SX.sym("ph", P.numel() + 1)
+        h = Ph[P.numel()]  # one step's length
+        rate_h = lambda xk, tk: f(xk, tk, Ph[: P.numel()])  # noqa: E731
+        states, dq = rk4(rate_h, xq[:nx], xq[nx + nq], inner * h, inner)
+        block = ca.Function("rk4_block", [xq, Ph], [ca.vertcat(states[-1], xq[nx : nx + nq] + dq, xq[nx + nq] + inner * h)])
+        blocks = block.mapaccum("rk4_blocks", substeps // inner) if substeps > inner else block
         x0 = ca.MX.sym("x0", nx)
         Pm = ca.MX.sym("p", P.numel())
         start = ca.vertcat(x0, ca.MX.zeros(nq), Pm[P.numel() - 2])
-        # A single step of variable length h (root finding, steps to stops).
-        h = ca.SX.sym("h")
-        xs = ca.SX.sym("xs", nx)
-        states_h, dq_h = rk4(rate, xs, t0, h, substeps)
-        step_h = ca.Function("step_h", [xs, ca.vertcat(P, h)], [states_h[-1], dq_h], ["x0", "p"], ["xf", "qf"])
+        # One output step on the accumulator [x; integrals; t], and a step of any length H (root
+        # finding, steps to stops) as the same steps of H / substeps.
+        xm = ca.MX.sym("xq", nx + nq + 1)
+        advance = ca.Function("advance", [xm, Pm], [blocks(xm, ca.vertcat(Pm, dt / substeps))[:, -1]])
+        PH = ca.MX.sym("pH", P.numel() + 1)
+        end = blocks(ca.vertcat(x0, ca.MX.zeros(nq), PH[P.numel() - 2]), ca.vertcat(PH[: P.numel()], PH[P.numel()] / substeps))[:, -1]
+        step_h = ca.Function("step_h", [x0, PH], [end[:nx], end[nx : nx + nq]], ["x0", "p"], ["xf", "qf"])
         self.build(advance, step_h, start, x0, Pm, 0, chunk, f"wheelhop_N{problem.model.N}_{substeps}")

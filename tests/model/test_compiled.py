@@ -69,3 +69,18 @@ def test_compiled_rejects_bad_settings() -> None:
         CompiledRK4(substeps=0)
     with pytest.raises(ParameterError, match="chunk = 0: must be an integer >= 1"):
         CompiledRK4(chunk=0)
+
+
+def test_the_generated_code_does_not_grow_with_the_step_count(paper: Parameters, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Steps beyond the unrolled block are repeated by mapaccum: 64 steps per output step make a
+    library about as large as 8 (unrolled, 64 had been 8x the code), with the same results to
+    the accuracy of the finer steps."""
+    monkeypatch.setenv("WHEELHOP_CACHE", str(tmp_path))
+    structure, scenario = Structure(N=1), Scenario(tmax=1.0)
+    coarse = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=8), cache=Cache())
+    small = {p.name: p.stat().st_size for p in tmp_path.glob("*.so")}
+    fine = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=64), cache=Cache())
+    sizes = {p.name: p.stat().st_size for p in tmp_path.glob("*.so")}
+    (large,) = (size for name, size in sizes.items() if name not in small)
+    assert large < 1.5 * max(small.values())
+    assert fine.acc_rms == pytest.approx(coarse.acc_rms, rel=1e-7) and fine.lift_offs == coarse.lift_offs
