@@ -1,11 +1,13 @@
 """The compiled fast path that picks its scheme from the model's spectrum.
 
 Explicit RK4 needs h |lambda|_max <= 0.25 (:data:`~wheelhop.model.solvers.rk4.STEP_FACTOR`): cheap
-while the fastest mode is slow, many steps (and a large generated step) once the beam's higher
-modes reach 1e4 rad/s. The generalised-alpha step is implicit, stable at any step, and damps the
-modes far above 1 / h (:mod:`wheelhop.model.solvers.alpha`). :class:`Compiled` takes RK4 while
-it needs at most ``max_rk4_substeps`` steps per output step, the implicit step beyond, and says
-which and why in the result's ``stats["scheme"]``.
+while the fastest mode is slow, many steps once the beam's higher modes reach 1e4 rad/s, but it
+resolves them (measured at N = 50, 128 steps per output step: within 2e-8 of IDAS). The
+generalised-alpha step is implicit, stable at any step, and damps the modes far above 1 / h
+(:mod:`wheelhop.model.solvers.alpha`): faster there, less accurate (T_LC +0.8 ms at N = 50).
+:class:`Compiled` takes RK4 while it needs at most ``max_rk4_substeps`` steps per output step
+(256: |lambda|_max up to 6.4e4 1/s at 1 ms), the implicit step beyond, and says which and why in
+the result's ``stats["scheme"]``.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ class Compiled(HybridSolver):
     name: ClassVar[str] = "compiled"
     compiled: ClassVar[bool] = True
 
-    max_rk4_substeps: int = integer(8, "most RK4 steps per output step before the implicit step", minimum=1)
+    max_rk4_substeps: int = integer(256, "most RK4 steps per output step before the implicit step", minimum=1)
     alpha: GeneralisedAlpha = field(default_factory=GeneralisedAlpha)
 
     def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:

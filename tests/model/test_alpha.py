@@ -72,15 +72,16 @@ def test_the_compiled_step_is_the_generated_one(paper: Parameters) -> None:
 
 
 def test_the_compiled_path_picks_its_scheme_by_the_fastest_eigenvalue(paper: Parameters) -> None:
-    """RK4 while it needs at most 8 steps per output step (the paper's case: 2), the implicit
-    step beyond (N = 20: RK4 would need 32); the choice and its reason are in the stats."""
+    """RK4 while it needs at most max_rk4_substeps steps per output step (the paper's case: 2; N = 20:
+    32), the implicit step beyond (here N = 20 with the limit at 16); the choice and its reason are
+    in the stats."""
     from wheelhop.model import Compiled, CompiledRK4, Scenario
     from wheelhop.model.solvers.problem import problem_for
 
     road = Scenario().profile
-    for N, kind, steps in ((5, CompiledRK4, "2 steps"), (20, GeneralisedAlpha, "32 steps")):
+    for N, limit, kind, steps in ((5, 256, CompiledRK4, "2 steps"), (20, 256, CompiledRK4, "32 steps"), (20, 16, GeneralisedAlpha, "32 steps")):
         problem = problem_for(Structure(N=N)).driven(road)
-        chosen, why = Compiled().choose(problem, paper, 1e-3)
+        chosen, why = Compiled(max_rk4_substeps=limit).choose(problem, paper, 1e-3)
         assert isinstance(chosen, kind) and f"RK4 needs {steps} per output step" in why, why
         # the fastest eigenvalue is the highest beam mode's: sqrt(H_N / (rho h)), Eq. (29) in flight
         r = paper.road
