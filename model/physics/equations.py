@@ -70,10 +70,12 @@ class Structure(Checked):
         """Whether the modes above N are kept by their quasi-static response."""
         return self.truncation == "static"
 
-    def refuse_static_correction(self, user: str) -> None:
-        """Raise ParameterError if the static correction is on: ``user`` does not support it."""
+    def refuse_static_correction(self, user: str, solver: bool = False) -> None:
+        """Raise ParameterError if the static correction is on: ``user`` (a solver, with
+        ``solver``) does not support it."""
         if self.static_correction:
-            raise ParameterError("truncation", self.truncation, f"is not supported by {user}: use truncation = 'dropped' (or IDAS)")
+            way = "use IDAS, or truncation = 'dropped'" if solver else "use truncation = 'dropped'"
+            raise ParameterError("truncation", self.truncation, f"is not supported by {user}: {way}")
 
 
 #: Terms of the residual-flexibility series beyond N. Measured against 2e5 terms over patch lengths

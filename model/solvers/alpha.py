@@ -71,7 +71,7 @@ class GeneralisedAlpha(HybridSolver):
     compile: bool = True
 
     def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
-        problem.problem.structure.refuse_static_correction("GeneralisedAlpha (a first-order state)")
+        problem.problem.structure.refuse_static_correction("GeneralisedAlpha (a first-order state)", solver=True)
         key = ("alpha", problem.problem.structure, problem.contact_law, problem.road_key, problem.n_theta, dt, self)
         return (default_cache if cache is None else cache).get(key, lambda: AlphaStepper(problem, dt, self))
 

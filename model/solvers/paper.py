@@ -93,7 +93,7 @@ class PaperRK4(Solver):
         """
         if actuator is not None:
             raise ParameterError("actuator", type(actuator).__name__, f"is not supported by {self.name}; use IDAS or CompiledRK4")
-        problem.problem.structure.refuse_static_correction("the paper's procedure (its fixed step is unstable on the residual state)")
+        problem.problem.structure.refuse_static_correction("the paper's procedure (its fixed step is unstable on the residual state)", solver=True)
         started = time.perf_counter()
         dt = self.dt or scenario.dt
         key = ("paper-step", problem.problem.structure, problem.contact_law, problem.road_key, problem.n_theta)

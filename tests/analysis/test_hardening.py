@@ -81,6 +81,9 @@ BAD_INPUT = [
     (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
     (["iri", "/nonexistent.csv"], "cannot read profile"),
     (["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
+    (["simulate", "--compiled", "--set", "truncation=static"], "truncation = 'static': is not supported by CompiledRK4"),
+    (["bode", "--set", "truncation=static"], "truncation = 'static': is not supported by linearise: use truncation = 'dropped'"),
+    (["statics", "--set", "truncation=clamped"], "truncation = 'clamped': must be one of dropped, static"),
 ]
 
 
