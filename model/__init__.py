@@ -18,7 +18,9 @@ except _NotInstalled:  # pragma: no cover - a source tree that was not installed
     __version__ = "unknown"
 
 _LAZY = {
+    "Auto": "wheelhop.model.solvers.choose",
     "Bonded": "wheelhop.model.physics.contact",
+    "CVODES": "wheelhop.model.solvers.idas",
     "Compiled": "wheelhop.model.solvers.choose",
     "GeneralisedAlpha": "wheelhop.model.solvers.alpha",
     "Bump": "wheelhop.model.scenario",
@@ -92,6 +94,8 @@ __all__ = [
     "Cache",
     "ChatteringError",
     "CompiledRK4",
+    "Auto",
+    "CVODES",
     "Compiled",
     "GeneralisedAlpha",
     "CompilerError",

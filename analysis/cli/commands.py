@@ -12,6 +12,7 @@ import math
 from collections.abc import Callable
 
 from wheelhop.analysis.cli.options import (
+    METHODS,
     Output,
     add_contact,
     add_road,
@@ -32,7 +33,7 @@ EXIT_FAILED = 1
 
 
 def setup_table1(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--method", choices=("idas", "paper-rk4"), default="idas", help="idas (default) or paper-rk4")
+    p.add_argument("--method", choices=METHODS, default="auto", help="auto (default), idas, cvodes or paper-rk4")
 
 
 def run_table1(args: argparse.Namespace, out: Output) -> int:
@@ -385,7 +386,7 @@ def run_liftoff_map(args: argparse.Namespace, out: Output) -> int:
         raise ParameterError("--range", None, f"is required with --param {args.param}")
     values = parse_axis(f"{args.param}={args.values or default}", random=False, option="--range").values
     check_not_set(args, ["speed", args.param], "the map's axis")
-    args.method, args.events = "idas", None
+    args.method, args.events = "auto", None
     setup = RunSetup(config, RoadSpec(), args.contact, solver_from(args))
     check_plot(args)
     client = connect(args.scheduler) if args.scheduler else None

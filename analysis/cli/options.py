@@ -16,7 +16,7 @@ from typing import Any
 #: The choices of the options (checked against the library's own tables in the tests).
 CONTACT_LAWS = ("unilateral", "paper", "bonded")
 PRESSURE_LAWS = ("uniform", "parabola", "cosine", "cosine2")
-METHODS = ("idas", "paper-rk4")
+METHODS = ("auto", "idas", "cvodes", "paper-rk4")
 EVENT_MODES = ("auto", "casadi", "chunked")
 ROADS = ("bump", "cosine-bump", "step", "pothole", "sine", "iso8608", "csv")
 ROAD_CLASSES = tuple("ABCDEFGH")
@@ -96,7 +96,8 @@ def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
     parser.add_argument("--tmax", type=float, metavar="S", help="end of the window [s] (default 5)")
     parser.add_argument("--dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4 (default 0.001)")
     if solver:
-        parser.add_argument("--method", choices=METHODS, default="idas", help="idas (default) or the paper's fixed-step paper-rk4")
+        parser.add_argument("--method", choices=METHODS, default="auto",
+                            help="auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, or the paper's paper-rk4")
         parser.add_argument("--events", choices=EVENT_MODES, help="switch detection of idas: auto (default), casadi or chunked")
         parser.add_argument("--compiled", action="store_true", help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")
 
@@ -174,25 +175,28 @@ def road_from(args: argparse.Namespace) -> Any:
 
 
 def solver_from(args: argparse.Namespace) -> Any:
-    """The solver the options name: IDAS, the compiled path (RK4 or the implicit step, by the
-    fastest eigenvalue) or the paper's procedure."""
+    """The solver the options name: auto (CVODES or IDAS by the model's eigenvalues), IDAS,
+    CVODES, the compiled path (RK4 or the implicit step, by the fastest eigenvalue) or the paper's
+    procedure."""
     from wheelhop.model.errors import ParameterError
-    from wheelhop.model.solvers.idas import IDAS
+    from wheelhop.model.solvers.choose import Auto, Compiled
+    from wheelhop.model.solvers.idas import CVODES, IDAS
     from wheelhop.model.solvers.paper import PaperRK4
-    from wheelhop.model.solvers.choose import Compiled
 
     events = getattr(args, "events", None)
     if args.method == "paper-rk4":
         if args.compiled:
-            raise ParameterError("--compiled", True, "applies to --method idas only (paper-rk4 is the paper's own procedure)")
+            raise ParameterError("--compiled", True, "picks its own scheme: give no --method (paper-rk4 is the paper's own procedure)")
         if events is not None:
-            raise ParameterError("--events", events, "applies to --method idas only (paper-rk4 checks the guard after each step)")
+            raise ParameterError("--events", events, "applies to the adaptive methods only (paper-rk4 checks the guard after each step)")
         return PaperRK4()
     if args.compiled:
+        if args.method not in ("auto", "idas"):
+            raise ParameterError("--compiled", True, f"picks its own scheme: give no --method (got {args.method})")
         if events == "casadi":
             raise ParameterError("--events", events, "the compiled path locates switches itself: use auto or chunked")
         return Compiled()
-    return IDAS(events=events or "auto")
+    return {"auto": Auto, "idas": IDAS, "cvodes": CVODES}[args.method](events=events or "auto")
 
 
 def check_plot(args: argparse.Namespace) -> None:

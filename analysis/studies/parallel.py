@@ -32,7 +32,7 @@ from wheelhop.model.physics.contact import contact_law
 from wheelhop.model.physics.parameters import from_kmh
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.base import Solver
-from wheelhop.model.solvers.idas import IDAS
+from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.model.solvers.simulate import simulate
 
@@ -70,7 +70,7 @@ class RunSetup:
     config: Config = field(default_factory=Config)
     road: RoadSpec = field(default_factory=RoadSpec)
     contact: str = "unilateral"
-    solver: Solver = field(default_factory=IDAS)
+    solver: Solver = field(default_factory=Auto)
 
     def __post_init__(self) -> None:
         for name, value, cls in (("config", self.config, Config), ("road", self.road, RoadSpec), ("solver", self.solver, Solver)):

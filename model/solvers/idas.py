@@ -65,6 +65,14 @@ class IDAS(HybridSolver):
     max_num_steps: int = integer(100_000, "IDAS step budget per call", minimum=1)
     screen: float = quantity(0.25, "-", "guard level, as a fraction of the static load, that calls CasADi's events")
 
+    #: CasADi's integrator plugin.
+    plugin: ClassVar[str] = "idas"
+
+    @property
+    def plugin_options(self) -> dict[str, Any]:
+        """Options of the plugin beyond the shared ones."""
+        return {}
+
     @property
     def event_detection(self) -> str:
         return self.events
@@ -72,6 +80,23 @@ class IDAS(HybridSolver):
     def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
         key = ("idas", problem.problem.structure, problem.contact_law, problem.road_key, problem.n_theta, dt, self)
         return (default_cache if cache is None else cache).get(key, lambda: IDASStepper(problem, dt, self))
+
+
+@dataclass(frozen=True)
+class CVODES(IDAS):
+    """SUNDIALS' CVODES in place of IDAS, same switch location; Adams (non-stiff, orders up to 12)
+    or BDF, with Newton or functional iteration (see ``IDAS`` for the shared settings)."""
+
+    name: ClassVar[str] = "cvodes"
+    plugin: ClassVar[str] = "cvodes"
+
+    multistep: str = choice("adams", "linear multistep method", ("adams", "bdf"))
+    iteration: str = choice("newton", "nonlinear iteration", ("newton", "functional"))
+
+    @property
+    def plugin_options(self) -> dict[str, Any]:
+        options: dict[str, Any] = {"linear_multistep_method": self.multistep, "nonlinear_solver_iteration": self.iteration}
+        return options
 
 
 class IDASStepper(Stepper):
@@ -119,7 +144,7 @@ class IDASStepper(Stepper):
         h = ca.SX.sym("h")
         at = t0 + h * sigma
         step_dae = {"x": x, "p": ca.vertcat(P, h), "t": sigma, "ode": h * sub(xdot, at), "quad": h * sub(quad, at)}
-        self._step = Buffered(ca.integrator("step", "idas", step_dae, 0.0, 1.0, self._options(None)))
+        self._step = Buffered(ca.integrator("step", self.solver.plugin, step_dae, 0.0, 1.0, self._options(None)))
         self._grid: dict[int, Buffered] = {}
         self._events: dict[int, Buffered] = {}
         self._signals = signal_blocks(problem.signal_function)
@@ -135,13 +160,14 @@ class IDASStepper(Stepper):
         }
         if max_step is not None:
             opts["max_step_size"] = max_step
+        opts.update(self.solver.plugin_options)
         return opts
 
     def grid(self, n: int) -> Buffered:
         """Integrator over n output steps, without event detection (one per n, kept)."""
         if n not in self._grid:
             times = self.dt * np.arange(1, n + 1)
-            self._grid[n] = Buffered(ca.integrator(f"grid{n}", "idas", self._grid_dae, 0.0, times, self._options(self.dt)))
+            self._grid[n] = Buffered(ca.integrator(f"grid{n}", self.solver.plugin, self._grid_dae, 0.0, times, self._options(self.dt)))
         return self._grid[n]
 
     def events(self, n: int) -> Buffered:
@@ -151,5 +177,5 @@ class IDASStepper(Stepper):
             opts = self._options(self.dt)
             opts.update(transition=self._transition, max_events=1000, event_tol=self.solver.event_tol)
             with native_stderr_silenced():  # "Event support is experimental"
-                self._events[n] = Buffered(ca.integrator(f"events{n}", "idas", self._event_dae, 0.0, times, opts))
+                self._events[n] = Buffered(ca.integrator(f"events{n}", self.solver.plugin, self._event_dae, 0.0, times, opts))
         return self._events[n]

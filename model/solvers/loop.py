@@ -61,9 +61,6 @@ class HybridRun:
         # Guard level [N] below which a chunk is handed to CasADi's event detection ("auto").
         self.screen = getattr(solver, "screen", 0.0) * params.static_load
         self.stats: dict[str, Any] = {"integrator_calls": 0, "fallback_chunks": 0, "event_method": self.events_mode}
-        explain = getattr(solver, "explain", None)  # a solver that picks its scheme says which and why
-        if explain is not None:
-            self.stats["scheme"] = explain(problem, params, scenario.dt)
         self.switch_times: list[float] = []
         self.events: list[Event] = []
         self.t = 0.0

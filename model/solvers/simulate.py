@@ -9,7 +9,7 @@ from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.base import Actuator, Progress, Solver
-from wheelhop.model.solvers.idas import IDAS
+from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.problem import problem_for
 from wheelhop.model.solvers.result import SimulationResult
 
@@ -39,7 +39,12 @@ def simulate(
     contact : {"unilateral", "paper", "bonded"} or ContactLaw
         Contact law (:mod:`wheelhop.model.physics.contact`).
     solver : Solver, optional
-        :class:`~wheelhop.model.solvers.idas.IDAS` (default),
+        :class:`~wheelhop.model.solvers.choose.Auto` (default: CVODES's Adams method for an
+        oscillatory model, IDAS's BDF for a stiff one, chosen from the linear model's eigenvalues
+        and reported in ``stats["scheme"]``), :class:`~wheelhop.model.solvers.idas.IDAS`,
+        :class:`~wheelhop.model.solvers.idas.CVODES`,
+        :class:`~wheelhop.model.solvers.choose.Compiled` (compiled RK4 or
+        :class:`~wheelhop.model.solvers.alpha.GeneralisedAlpha`),
         :class:`~wheelhop.model.solvers.rk4.CompiledRK4` or
         :class:`~wheelhop.model.solvers.paper.PaperRK4`.
     actuator : Actuator, optional
@@ -72,7 +77,7 @@ def simulate(
     """
     params = Parameters() if params is None else params
     scenario = Scenario() if scenario is None else scenario
-    solver = IDAS() if solver is None else solver
+    solver = Auto() if solver is None else solver
     for name, value, cls in (("params", params, Parameters), ("scenario", scenario, Scenario), ("solver", solver, Solver)):
         if not isinstance(value, cls):
             raise ParameterError(name, type(value).__name__, f"must be a {cls.__name__}")

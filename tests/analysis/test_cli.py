@@ -84,7 +84,7 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
     data = json.loads(out)
     for key in ("acc_rms", "Q_rms", "t_lc", "acc_peak", "Q_peak", "lift_offs", "events", "parameters", "structure", "scenario"):
         assert key in data
-    assert data["scenario"]["V"] == pytest.approx(20 / 3.6) and data["method"] == "idas"
+    assert data["scenario"]["V"] == pytest.approx(20 / 3.6) and data["method"] == "cvodes" and data["stats"]["scheme"].startswith("CVODES, Adams")
     assert {e["kind"] for e in data["events"]} == {"lift-off", "touch-down"}
     assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
     assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
@@ -93,8 +93,8 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
 def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "simulate", "--json", "--compiled", "--modes", "2", "--tmax", "0.5")
     data = json.loads(out)
-    assert code == 0 and data["method"] == "compiled" and data["stats"]["scheme"].startswith("compiled RK4 (|lambda|max = ")
-    assert data["solver"]["alpha"]["name"] == "generalised-alpha"  # the implicit step's settings, as JSON
+    assert code == 0 and data["method"] == "compiled-rk4" and data["stats"]["scheme"].startswith("compiled RK4 (|lambda|max = ")
+    assert data["solver"]["name"] == "compiled-rk4" and f"RK4 needs {data['solver']['substeps']} steps" in data["stats"]["scheme"]
 
 
 @pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])

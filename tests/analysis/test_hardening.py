@@ -37,7 +37,7 @@ BAD_INPUT = [
     (["simulate", "--params", "broken.toml"], "broken.toml: is not valid TOML"),
     (["simulate", "--set", "m1=abc"], "--set m1 = 'abc': must be a number"),
     (["simulate", "--set", "V=1", "--set", "V=2"], "sets V a second time"),
-    (["simulate", "--compiled", "--method", "paper-rk4"], "applies to --method idas only"),
+    (["simulate", "--compiled", "--method", "paper-rk4"], "--compiled = True: picks its own scheme: give no --method"),
     (["convergence", "--max-modes", "100"], "--max-modes = 100: is above 60"),
     (["modes", "--modes", "-1"], "N = -1: must be an integer >= 0"),
     (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),

@@ -34,9 +34,13 @@ def test_rows_carry_both_contact_laws_and_the_papers_values(rows) -> None:
     assert "cannot be reproduced" in text
 
 
-def test_table1_unchanged_since_the_redesign(rows) -> None:
-    """Every figure of Table 1 as the code before the redesign computed it (to solver tolerance)."""
+def test_table1_unchanged_since_the_redesign() -> None:
+    """Every figure of Table 1 as the code before the redesign computed it (to solver tolerance),
+    with IDAS, the solver it was recorded with."""
     from regression_values import BEFORE, same, summary
 
+    from wheelhop.model import IDAS
+
+    rows = table1(solver=IDAS())
     now = [{"speed_kmh": r.paper.speed_kmh, "no": summary(r.no), "yes": summary(r.yes), "paper_rule": summary(r.yes_paper_rule)} for r in rows]
     same(now, BEFORE["table1"])

@@ -3,6 +3,7 @@ hybrid problem, and its agreement with IDAS."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -88,5 +89,6 @@ def test_the_compiled_path_picks_its_scheme_by_the_fastest_eigenvalue(paper: Par
         H = r.kS + r.E * r.h**3 / 12.0 * ((2 * N - 1) * math.pi / r.L) ** 4
         stated = float(why.split("|lambda|max = ")[1].split(" 1/s")[0])
         assert stated == pytest.approx(math.sqrt(H / (r.rho * r.h)), rel=0.02)
+    assert json.loads(json.dumps(Compiled().describe()))["alpha"]["name"] == "generalised-alpha"  # settings as JSON
     run = simulate(paper, Scenario(tmax=1.0), structure=Structure(N=2), solver=Compiled())
-    assert run.method == "compiled" and run.stats["scheme"].startswith("compiled RK4")
+    assert run.method == "compiled-rk4" and run.stats["scheme"].startswith("compiled RK4")

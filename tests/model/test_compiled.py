@@ -17,7 +17,7 @@ SCALE = 1e3  # global error allowed, in units of IDAS's rtol
 @pytest.mark.parametrize("kmh,contact,N", [(15, "unilateral", 5), (25, "paper", 1), (20, "bonded", 0)])
 def test_compiled_equals_plain(paper: Parameters, kmh: float, contact: str, N: int) -> None:
     scenario, structure = Scenario(V=from_kmh(kmh)), Structure(N=N)
-    plain = simulate(paper, scenario, structure=structure, contact=contact)
+    plain = simulate(paper, scenario, structure=structure, contact=contact, solver=IDAS())
     fast = simulate(paper, scenario, structure=structure, contact=contact, solver=CompiledRK4())
     rtol = IDAS().rtol
     assert fast.method == "compiled-rk4" and plain.method == "idas"

@@ -19,7 +19,7 @@ from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.iri import iri
 from wheelhop.analysis.studies.modes import modes
 from wheelhop.analysis.studies.random_road import RoadSpectrum, rms_band_integral, rms_lyapunov
-from wheelhop.model import ContactState, PaperRK4, Parameters, Scenario, Structure, from_kmh, simulate, static_state
+from wheelhop.model import IDAS, ContactState, PaperRK4, Parameters, Scenario, Structure, from_kmh, simulate, static_state
 from wheelhop.model.linearise import linearise, mechanical_part
 from wheelhop.model.physics.iso8608 import ISO8608Profile
 from wheelhop.model.physics.roads import CosineBump, Pothole, RampedStep, Sine
@@ -42,7 +42,8 @@ def test_roads_laws_and_solvers(paper: Parameters) -> None:
         **{f"law_{law}_N3_consistent": (Scenario(V=from_kmh(20)), Structure(3, law, "consistent"), "paper", None) for law in ("parabola", "cosine", "cosine2")},
     }
     for name, (scenario, structure, contact, solver) in runs.items():
-        same(summary(simulate(paper, scenario, structure=structure, contact=contact, solver=solver)), BEFORE["runs"][name], where=name)
+        # IDAS, the solver the figures were recorded with (the default is now Auto, see model.solvers.choose)
+        same(summary(simulate(paper, scenario, structure=structure, contact=contact, solver=solver or IDAS())), BEFORE["runs"][name], where=name)
 
 
 def test_linear_studies(paper: Parameters) -> None:
@@ -74,6 +75,6 @@ def test_baseline_controllers(paper: Parameters) -> None:
     same(preview.Kx.tolist(), BEFORE["controllers"]["preview_Kx"], 1e-9)
     same(preview.Kw.tolist(), BEFORE["controllers"]["preview_Kw"], 1e-9)
     for name, actuator in (("skyhook", Skyhook(paper, scenario, rigid, TIGHT_LIMITS)), ("lqr", lqr), ("preview-lqr", preview)):
-        result = simulate(paper, scenario, structure=rigid, actuator=actuator)
+        result = simulate(paper, scenario, structure=rigid, actuator=actuator, solver=IDAS())
         assert result.acc_rms == pytest.approx(BEFORE["controllers"][name]["acc_rms"], rel=REL), name
         assert result.travel_max == pytest.approx(BEFORE["controllers"][name]["travel_max"], rel=REL), name
