@@ -60,7 +60,7 @@ def main() -> None:
     for method, label in (("RK45", "solve_ivp RK45"), ("DOP853", "solve_ivp DOP853"), ("LSODA", "solve_ivp LSODA")):
         base = timeit(lambda: simulate_baseline(paper, Scenario(), 5, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
         report(f"baseline {label}, same tolerances", base)
-        print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x plain IDAS, "
+        print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x default path, "
               f"{base['median'] / fast['median']:.1f}x compiled  (target >= 20x)")  # fmt: skip
 
     probe = subprocess.run([sys.executable, "-c", MEMORY_PROBE], capture_output=True, text=True, check=True)
