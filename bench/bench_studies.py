@@ -26,7 +26,7 @@ def timed_sweep(runs: int, compiled: bool, scheduler: str | None = None) -> floa
     axis = Axis("speed", tuple(15.0 + 1e-6 * k for k in range(runs)))
     with tempfile.TemporaryDirectory() as tmp:
         started = time.perf_counter()
-        setup = RunSetup(solver=CompiledRK4() if compiled else IDAS())
+        setup = RunSetup(solver=CompiledRK4()) if compiled else RunSetup()  # the default path
         plan = plan_sweep(setup, [axis], Path(tmp) / "s.csv", workers=2, scheduler=scheduler)
         rows = list(sweep(plan, show_progress=False))
         elapsed = time.perf_counter() - started
@@ -39,11 +39,14 @@ def main() -> None:
     print(machine())
     paper = Parameters()
     simulate(paper, solver=CompiledRK4())  # compile (or load) once
+    idas = timeit(lambda: simulate(paper, solver=IDAS()), repeat=11)
     plain = timeit(lambda: simulate(paper), repeat=11)
     fast = timeit(lambda: simulate(paper, solver=CompiledRK4()), repeat=11)
-    report("paper case, plain IDAS path", plain)
+    report("paper case, IDAS", idas)
+    report("paper case, default path (Auto)", plain)
     report("paper case, compiled path", fast)
-    print(f"{'':<55} ratio {plain['median'] / fast['median']:.2f}x (target >= 3x)")
+    print(f"{'':<55} ratio against IDAS {idas['median'] / fast['median']:.2f}x, against the default path "
+          f"{plain['median'] / fast['median']:.2f}x (target >= 3x)")
     local_plain = timed_sweep(1000, compiled=False)
     local_fast = timed_sweep(1000, compiled=True)
     print(f"target: 1000 runs <= 60 s: plain {'OK' if local_plain <= 60 else 'MISSED'}, compiled {'OK' if local_fast <= 60 else 'MISSED'}")
