@@ -1,4 +1,4 @@
-"""IDAS (SUNDIALS' variable-order BDF) with switch location, the default solver.
+"""IDAS (SUNDIALS' variable-order BDF) with switch location, and CVODES (Adams or BDF) in its place.
 
 Each chunk of output steps is one call of a CasADi IDAS integrator whose parameters carry
 everything that may vary from run to run (physical parameters, road parameters, speed, actuator
