@@ -196,6 +196,12 @@ class QuarterCarModel:
         self.qdd = self.xdot[self.n : 2 * self.n]
         self.body_acc = acc_body
 
+    @functools.cached_property
+    def residual(self) -> ca.Function:
+        """``(g_r, rho_N) = residual(q, w_r, rC, p)``: the modes above N at the patch centre, their
+        sag under the beam's weight [m] and flexibility [m/N] (the static correction only)."""
+        return ca.Function("residual", [self.q, self.w_r, self.rC, self.p], [self.residual_gravity, self.residual_flexibility])
+
     def _residual(self, width: ca.SX) -> tuple[ca.SX, ca.SX]:
         """rho_N(dC) = sum over l > N of phi_l(x_C) mu_l / H_l [m/N], the flexibility at the patch
         centre of the symmetric modes above N under the patch's pressure, and g_r [m], their
@@ -317,8 +323,20 @@ class QuarterCarModel:
         )  # fmt: skip
 
     def parameter_vector(self, params: Parameters) -> np.ndarray:
-        """Numeric value of ``p`` for a parameter set."""
-        return np.array([float(params.get(name)) for name in MODEL_PARAMETERS])
+        """Numeric value of ``p`` for a parameter set (called on every run: the fields' paths are
+        looked up once per model, not by name each time)."""
+        values = []
+        for path in self._parameter_paths:
+            obj: object = params
+            for part in path:
+                obj = getattr(obj, part)
+            values.append(float(obj))  # type: ignore[arg-type]
+        return np.array(values)
+
+    @functools.cached_property
+    def _parameter_paths(self) -> list[tuple[str, ...]]:
+        index = Parameters.field_index()
+        return [index[name][0] for name in MODEL_PARAMETERS]
 
     def state_names(self) -> list[str]:
         """Names of the entries of ``x``: u1, u2, T1..TN, their rates, and w_r with the static

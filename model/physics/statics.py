@@ -10,7 +10,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
 from wheelhop.model.errors import ParameterError
@@ -125,9 +124,8 @@ def static_state(params: Parameters, structure: Structure | QuarterCarModel | No
     Ik = np.array([float(law.Ik(k, dC0, params.road.L)) for k in range(1, model.N + 1)])
     w_r0 = None
     if model.static_correction:  # the modes above N deflect too; the tyre's deflection is the same
-        load = (v.m1 + v.m2) * params.g
-        residual = ca.Function("residual", [model.q, model.w_r, model.rC, model.p], [model.residual_gravity + model.residual_flexibility * load])
-        w_r0 = float(residual(probe, 0.0, 0.0, p))  # at the static patch length (dz = dz0 at the probe)
+        g_r, rho = model.residual(probe, 0.0, 0.0, p)  # at the static patch length (dz = dz0 at the probe)
+        w_r0 = float(g_r + rho * (v.m1 + v.m2) * params.g)
         q0[:2] += w_r0
     wC0 = float(mode_signs(model.N) @ q0[2:]) + (w_r0 or 0.0)
     return StaticState(

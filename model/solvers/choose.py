@@ -30,7 +30,6 @@ import numpy as np
 from wheelhop.model.cache import Cache
 from wheelhop.model.fields import integer
 from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.physics.statics import static_state
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.alpha import GeneralisedAlpha
 from wheelhop.model.solvers.base import Actuator, HybridSolver, Progress, Stepper
@@ -78,9 +77,7 @@ class Auto(_Choosing, IDAS):
     name: ClassVar[str] = "auto"
 
     def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:
-        x0 = static_state(params, problem.model).x0
-        A = np.array(problem.problem.jacobians(x0, 1.0, 0.0, 0.0, 0.0, problem.model.parameter_vector(params))[0])
-        eig = np.linalg.eigvals(A)
+        eig = problem.problem.eigenvalues(params)
         decay, frequency = float(np.max(-eig.real, initial=0.0)), float(np.max(np.abs(eig.imag), initial=0.0))
         why = f"fastest real part {decay:.4g} 1/s, fastest frequency {frequency:.4g} rad/s, output step {dt:g} s"
         settings = _shared(self, IDAS)
@@ -109,7 +106,7 @@ class Compiled(_Choosing, HybridSolver):
 
     def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:
         radius = problem.problem.spectral_radius(params)
-        substeps = substeps_for(problem, params, dt)
+        substeps = substeps_for(problem, params, dt, radius)
         shared = _shared(self, HybridSolver)
         why = f"|lambda|max = {radius:.4g} 1/s: RK4 needs {substeps} steps per output step"
         if substeps <= self.max_rk4_substeps:

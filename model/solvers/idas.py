@@ -95,8 +95,7 @@ class CVODES(IDAS):
 
     @property
     def plugin_options(self) -> dict[str, Any]:
-        options: dict[str, Any] = {"linear_multistep_method": self.multistep, "nonlinear_solver_iteration": self.iteration}
-        return options
+        return {"linear_multistep_method": self.multistep, "nonlinear_solver_iteration": self.iteration}
 
 
 class IDASStepper(Stepper):

@@ -102,13 +102,17 @@ class Problem:
         blocks = [ca.jacobian(e, v) for e in (self.xdot, y) for v in (m.x, m.rC, m.rCd, m.u)]
         return ca.Function("jacobians", list(self.symbols), blocks, list(self.ARGS), ["A", "B_rC", "B_rCd", "B_u", "C", "D_rC", "D_rCd", "D_u"])
 
-    def spectral_radius(self, params: Parameters) -> float:
-        """Largest |eigenvalue| [1/s] of the state Jacobian at the static state, in contact."""
+    def eigenvalues(self, params: Parameters) -> np.ndarray:
+        """Eigenvalues [1/s] of the state Jacobian at the static state, in contact."""
         from wheelhop.model.physics.statics import static_state
 
         x0 = static_state(params, self.model).x0
         A = np.array(self.jacobians(x0, 1.0, 0.0, 0.0, 0.0, self.model.parameter_vector(params))[0])
-        return float(np.max(np.abs(np.linalg.eigvals(A))))
+        return np.linalg.eigvals(A)
+
+    def spectral_radius(self, params: Parameters) -> float:
+        """Largest |eigenvalue| [1/s] of the state Jacobian at the static state, in contact."""
+        return float(np.max(np.abs(self.eigenvalues(params))))
 
     def smooth_state(self, eps: ca.SX) -> ca.SX:
         """The contact law's smooth switch s_eps(x) of width ``eps`` [N]."""

@@ -77,10 +77,12 @@ def rk4(rate: Rate, x: ca.SX, t: ca.SX, h: ca.SX, count: int = 1, inset: float =
     return states, integral
 
 
-def substeps_for(problem: DrivenProblem, params: Parameters, dt: float) -> int:
+def substeps_for(problem: DrivenProblem, params: Parameters, dt: float, radius: float | None = None) -> int:
     """RK4 steps per output step keeping h |lambda|_max <= :data:`STEP_FACTOR` (a power of two),
-    from the fastest eigenvalue of the linear model at the static state."""
-    need = max(1, math.ceil(dt * problem.problem.spectral_radius(params) / STEP_FACTOR))
+    from the fastest eigenvalue of the linear model at the static state (``radius``, if the caller
+    has it already) [1/s]."""
+    radius = problem.problem.spectral_radius(params) if radius is None else radius
+    need = max(1, math.ceil(dt * radius / STEP_FACTOR))
     return 1 << (need - 1).bit_length()
 
 
