@@ -173,11 +173,15 @@ class DrivenProblem:
         rC, rCd = self._road(t_road, self._V, self._theta)
         return rC, rCd
 
+    def check_parameters(self, params: Parameters) -> None:
+        """The rules this problem adds to the parameters' own (before any work on them)."""
+        if self.model.static_correction and not params.vehicle.c2 > 0.0:
+            raise ParameterError("c2", params.vehicle.c2, "must be > 0 with truncation = 'static' (the residual flexibility is in series with the tyre damper)")
+
     def base_vector(self, params: Parameters, scenario: Scenario) -> np.ndarray:
         """Numeric ``base = [p, theta, V]`` of a run."""
         road = scenario.profile
-        if self.model.static_correction and not params.vehicle.c2 > 0.0:
-            raise ParameterError("c2", params.vehicle.c2, "must be > 0 with truncation = 'static' (the residual flexibility is in series with the tyre damper)")
+        self.check_parameters(params)
         if road.key != self.road_key or road.theta.size != self.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.road_key})")
         return np.concatenate([self.model.parameter_vector(params), road.theta, [scenario.V]])

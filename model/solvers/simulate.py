@@ -87,4 +87,5 @@ def simulate(
         raise ParameterError("actuator", type(actuator).__name__, "must have force(t, x, state) and sample_times(tmax)")
     scenario.check_road()
     problem = problem_for(structure, contact, cache).driven(scenario.profile, cache)
+    problem.check_parameters(params)  # before a solver looks at the model (Auto takes its eigenvalues)
     return solver.solve(problem, params, scenario, actuator, cache, progress)

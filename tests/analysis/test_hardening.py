@@ -84,6 +84,7 @@ BAD_INPUT = [
     (["simulate", "--compiled", "--set", "truncation=static"], "truncation = 'static': is not supported by CompiledRK4"),
     (["bode", "--set", "truncation=static"], "truncation = 'static': is not supported by linearise: use truncation = 'dropped'"),
     (["statics", "--set", "truncation=clamped"], "truncation = 'clamped': must be one of dropped, static"),
+    (["simulate", "--set", "c2=0", "--set", "truncation=static"], "c2 = 0.0: must be > 0 with truncation = 'static'"),
 ]
 
 

@@ -83,5 +83,7 @@ def test_solvers_and_analyses_without_the_correction_refuse_it(paper: Parameters
     no_damper = dataclasses.replace(paper, vehicle=dataclasses.replace(paper.vehicle, c2=0.0))
     with pytest.raises(ParameterError, match="^c2 = 0.0: must be > 0 with truncation = 'static'"):
         simulate(no_damper, structure=structure, solver=IDAS())
+    with pytest.raises(ParameterError, match="^c2 = 0.0: must be > 0 with truncation = 'static'"):
+        simulate(no_damper, structure=structure)  # the default solver too, before it looks at the model
     with pytest.raises(ParameterError, match="truncation = 'clamped': must be one of dropped, static"):
         Structure(truncation="clamped")
