@@ -14,7 +14,11 @@ from wheelhop.model.physics.parameters import Parameters
 def compiled_library_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterator[None]:
     """Compiled libraries go to one folder for the whole session (each is compiled once, shared by
     every test that needs it, and the user's cache is left alone)."""
-    folder = tmp_path_factory.mktemp("wheelhop-cache")
+    root = tmp_path_factory.getbasetemp()
+    if os.environ.get("PYTEST_XDIST_WORKER"):  # one folder for all workers: each library is compiled once
+        root = root.parent
+    folder = root / "wheelhop-cache"
+    folder.mkdir(exist_ok=True)
     previous = os.environ.get("WHEELHOP_CACHE")
     os.environ["WHEELHOP_CACHE"] = str(folder)
     yield
