@@ -16,10 +16,12 @@ section per nested composite for that composite's own scalars.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 import tomllib
-from collections.abc import Iterable, Iterator
+import types
+from collections.abc import Iterable, Iterator, Mapping
 from typing import Any
 
 from wheelhop.model.errors import ParameterError
@@ -134,8 +136,13 @@ class Composite(Checked):
                 yield f.name, f.default_factory(), f  # type: ignore[misc]
 
     @classmethod
-    def field_index(cls) -> dict[str, tuple[tuple[str, ...], dict[str, Any]]]:
-        """Every flat name -> (path of attribute names, field metadata), in file order."""
+    def field_index(cls) -> Mapping[str, tuple[tuple[str, ...], dict[str, Any]]]:
+        """Every flat name -> (path of attribute names, field metadata), in file order (read-only;
+        built once per class: the layout of a class does not change)."""
+        return _field_index(cls)
+
+    @classmethod
+    def _build_field_index(cls) -> dict[str, tuple[tuple[str, ...], dict[str, Any]]]:
         index: dict[str, tuple[tuple[str, ...], dict[str, Any]]] = {}
         for f in checked_fields(cls):
             index[f.name] = ((f.name,), dict(f.metadata))
@@ -235,6 +242,10 @@ class Composite(Checked):
     @classmethod
     def section_names(cls) -> dict[str, list[str]]:
         """{section: its field names} of the TOML form ("" for the top level)."""
+        return {section: list(names) for section, names in _section_names(cls).items()}
+
+    @classmethod
+    def _build_section_names(cls) -> dict[str, list[str]]:
         top, sections = cls().toml_sections()
         out = {"": list(top)}
         for section, obj in sections.items():
@@ -266,6 +277,16 @@ class Composite(Checked):
                     raise ParameterError(f"{source}: {key}", item, f"unknown top-level field; valid ones are {', '.join(layout[''])}")
                 values[key] = item
         return cls().with_values(**{k: _coerce(cls.metadata(k), v) for k, v in values.items()})
+
+
+@functools.cache  # keyed by class: one entry per composite class, never stale (a class's fields are fixed)
+def _field_index(cls: type[Composite]) -> Mapping[str, tuple[tuple[str, ...], dict[str, Any]]]:
+    return types.MappingProxyType(cls._build_field_index())
+
+
+@functools.cache  # as above
+def _section_names(cls: type[Composite]) -> dict[str, tuple[str, ...]]:
+    return {section: tuple(names) for section, names in cls._build_section_names().items()}
 
 
 def parse_assignments(cls: Any, assignments: Iterable[str]) -> dict[str, Any]:
