@@ -34,19 +34,11 @@ class ControlLimits(Checked):
     Q_min: float = quantity(500.0, "N", "smallest tyre force that counts as keeping the wheel on the road", NONNEGATIVE)
 
     def resolved(self, params: Parameters, scenario: Scenario) -> ControlLimits:
-        """These limits with the unset ones derived from the vehicle and the road."""
+        """These limits with the unset ones derived from the vehicle and the road (the road sampled
+        by :func:`road_travel`). :class:`~wheelhop.ocp.case.ControlCase` calls it once per case."""
         u_max = self.u_max if self.u_max is not None else params.vehicle.m1 * params.g
         travel = self.travel_max if self.travel_max is not None else road_travel(scenario)
         return dataclasses.replace(self, u_max=u_max, travel_max=travel)
-
-    def describe(self, params: Parameters, scenario: Scenario) -> dict[str, float | str]:
-        """The limits in force, and whether each was set or derived."""
-        r = self.resolved(params, scenario)
-        return {
-            "u_max": float(r.u_max), "u_max_from": "set" if self.u_max is not None else "m1 g",  # type: ignore[arg-type]
-            "travel_max": float(r.travel_max), "travel_max_from": "set" if self.travel_max is not None else "road height",  # type: ignore[arg-type]
-            "Q_min": r.Q_min,
-        }  # fmt: skip
 
 
 def road_travel(scenario: Scenario) -> float:

@@ -291,10 +291,10 @@ def run_preview(args: argparse.Namespace, out: Output) -> int:
     changes = {k: v for k, v in (("u_max", args.u_max), ("travel_max", args.travel_max), ("Q_min", args.q_min)) if v is not None}
     config = config.with_values(**changes) if changes else config
     check_plot(args)
-    rows, runs = preview_study(
-        config.params, args.controller or DEFAULT_CONTROLLERS, config.scenario, config.structure, config.limits, config.weights,
-        config.controller, compiled=args.compiled,
-    )  # fmt: skip
+    from wheelhop.ocp.case import ControlCase
+
+    case = ControlCase.build(config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled)
+    rows, runs = preview_study(case, args.controller or DEFAULT_CONTROLLERS)
     if args.plot:
         from wheelhop.analysis.studies.plots import preview_figure, save_figure
 
@@ -302,9 +302,9 @@ def run_preview(args: argparse.Namespace, out: Output) -> int:
     if args.json:
         from wheelhop.model.physics.parameters import to_kmh
 
-        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": config.limits.describe(config.params, config.scenario)})
+        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": case.describe_limits()})
     else:
-        out.print(format_table(rows, config.scenario.V, config.limits.resolved(config.params, config.scenario)))
+        out.print(format_table(rows, config.scenario.V, case.limits))
     return 0
 
 

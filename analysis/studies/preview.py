@@ -8,22 +8,27 @@ from typing import Any
 import numpy as np
 
 from wheelhop.analysis.studies.progress import progress
-from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Parameters, to_kmh
-from wheelhop.model.scenario import Scenario
+from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.physics.parameters import to_kmh
 from wheelhop.model.solvers.result import SimulationResult
-from wheelhop.model.solvers.simulate import simulate
-from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook
-from wheelhop.ocp.controllers.mpc import MPC
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.controllers.base import CONTROLLERS, Controller  # the package's import registers the built-in controllers
 from wheelhop.ocp.controllers.nmpc import NMPC
-from wheelhop.ocp.optimal.preview import PreviewInfeasible, PreviewResult, solve_full_preview
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControlLimits, ControlWeights
 
-#: The controllers the study can compare.
-CONTROLLERS = ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "nmpc", "ocp")
-#: Those it compares by default (the NMPC takes about 50 s over 5 s at N = 5: asked for by name).
+#: Those the study compares by default (the NMPC takes about 50 s over 5 s at N = 5: asked for by name).
 DEFAULT_CONTROLLERS = ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "ocp")
+
+
+def _nmpc(case: ControlCase, *, cache: Cache | None = None) -> NMPC:
+    """Shim until the NMPC takes the controllers' constructor shape (issue 19): the lead removes it."""
+    controller = NMPC(case.params, case.scenario, case.structure, case.limits, case.weights, case.settings, compiled=case.compiled)
+    controller.report = lambda: {"nmpc": controller.horizon.stats.summary()}  # type: ignore[method-assign]
+    return controller
+
+
+if "nmpc" not in CONTROLLERS:
+    CONTROLLERS.add("nmpc", _nmpc)
 
 
 def control_cost(result: SimulationResult, weights: ControlWeights) -> float:
@@ -57,82 +62,35 @@ def metrics(name: str, result: SimulationResult, weights: ControlWeights) -> dic
     }
 
 
-def run_controller(
-    name: str,
-    params: Parameters,
-    scenario: Scenario,
-    structure: Structure,
-    limits: ControlLimits,
-    weights: ControlWeights,
-    settings: ControllerSettings,
-    compiled: bool = False,
-) -> tuple[SimulationResult | None, dict[str, Any]]:
-    """Run one controller over the road (unilateral contact); the OCP is solved and replayed.
-    ``limits`` may leave the force and travel limits unset (derived)."""
-    limits = limits.resolved(params, scenario)
-    extra: dict[str, Any] = {}
-    common = (params, scenario, structure, limits)
-    if name == "passive":
-        actuator = None
-    elif name == "skyhook":
-        actuator = Skyhook(*common, settings)
-    elif name == "lqr":
-        actuator = LQR(*common, weights)
-    elif name == "preview-lqr":
-        actuator = PreviewLQR(*common, weights, settings)
-    elif name == "mpc":
-        actuator = MPC(*common, weights, settings)
-    elif name == "nmpc":
-        actuator = NMPC(*common, weights, settings, compiled=compiled)
-    elif name == "ocp":
-        try:
-            preview: PreviewResult = solve_full_preview(params, scenario, structure, limits, weights, settings, compiled=compiled)
-        except PreviewInfeasible as exc:
-            return None, {"controller": "ocp", "status": "infeasible", "reason": str(exc),
-                          "least_violation": [r.as_dict() for r in exc.reports]}  # fmt: skip
-        extra = {
-            "status": "solved",
-            "hybrid": preview.hybrid,
-            "multi_phase": preview.smooth_cost is not None,
-            "ocp_cost": preview.solution.cost,
-            "smooth_cost": preview.smooth_cost,
-            "solves": preview.solves,
-            "replay_check": preview.check.as_dict(),
-        }
-        if preview.keeping_contact is not None:
-            extra["keeping_contact"] = f"infeasible: {preview.keeping_contact.message()}"
-        return preview.replay, {**metrics("ocp", preview.replay, weights), **extra}
-    else:
-        raise ParameterError("controller", name, f"must be one of {', '.join(CONTROLLERS)}")
-    result = simulate(params, scenario, structure=structure, contact="unilateral", actuator=actuator)
-    if isinstance(actuator, MPC):
-        times = np.array(actuator.stats.solve_times)
-        extra = {"mpc_step_median_s": float(np.median(times)), "mpc_max_slack": actuator.stats.max_slack}
-    if isinstance(actuator, NMPC):
-        extra = {"nmpc": actuator.horizon.stats.summary()}
-    return result, {**metrics(name, result, weights), **extra}
+def run_controller(name: str, case: ControlCase, cache: Cache | None = None) -> tuple[SimulationResult | None, dict[str, Any]]:
+    """Run the controller registered as ``name`` (:data:`CONTROLLERS`) over the case's road
+    (unilateral contact); the OCP is solved and replayed. Returns the run (None where the OCP is
+    infeasible) and its row: :func:`metrics`, the controller's own figures and, where it times its
+    steps, ``timings`` and ``method``."""
+    controller: Controller = CONTROLLERS[name](case, cache=cache)
+    result, extra = controller.run()
+    stats = getattr(controller, "stats", None)
+    if isinstance(stats, dict) and "timings" in stats:
+        extra = {**extra, "timings": stats["timings"], "method": stats.get("method")}
+    if result is None:
+        return None, {"controller": name, **extra}
+    return result, {**metrics(name, result, case.weights), **extra}
 
 
 def preview_study(
-    params: Parameters,
+    case: ControlCase,
     controllers: Sequence[str] = DEFAULT_CONTROLLERS,
-    scenario: Scenario | None = None,
-    structure: Structure | None = None,
-    limits: ControlLimits | None = None,
-    weights: ControlWeights | None = None,
-    settings: ControllerSettings | None = None,
-    compiled: bool = False,
+    cache: Cache | None = None,
     show_progress: bool = True,
 ) -> tuple[list[dict[str, Any]], dict[str, SimulationResult]]:
-    """Every requested controller over the road; returns the metrics and the runs by name."""
+    """Every requested controller (names of :data:`CONTROLLERS`) over the case's road; returns the
+    metrics and the runs by name. ``cache`` defaults to :data:`wheelhop.model.cache.default_cache`."""
     for name in controllers:
-        if name not in CONTROLLERS:
-            raise ParameterError("controller", name, f"must be one of {', '.join(CONTROLLERS)}")
-    scenario, structure = scenario or Scenario(), structure or Structure()
-    limits, weights, settings = limits or ControlLimits(), weights or ControlWeights(), settings or ControllerSettings()
+        CONTROLLERS.get(name)  # an unknown name is refused before anything runs
+    cache = default_cache if cache is None else cache
     rows, runs = [], {}
     for name in progress(list(controllers), "controllers", show_progress):
-        result, row = run_controller(name, params, scenario, structure, limits, weights, settings, compiled)
+        result, row = run_controller(name, case, cache)
         rows.append(row)
         if result is not None:
             runs[name] = result
@@ -140,7 +98,8 @@ def preview_study(
 
 
 def format_table(rows: list[dict[str, Any]], V: float, limits: ControlLimits) -> str:
-    """The controllers' figures as text; the OCP with its replay check (``limits`` resolved)."""
+    """The controllers' figures as text; the OCP with its replay check, a controller that times its
+    steps with its step times (``limits`` the case's, resolved)."""
     lines = [f"preview control over the road at {to_kmh(V):.1f} km/h; |u| <= {limits.u_max:g} N, "
              f"|travel| <= {limits.travel_max:g} m, Q >= {limits.Q_min:g} N",
              f"{'controller':<12} {'acc RMS':>8} {'acc peak':>9} {'Q min N':>9} {'T_LC s':>8} {'travel m':>9} {'|u| max N':>10} {'energy J':>9}"]  # fmt: skip
@@ -150,6 +109,11 @@ def format_table(rows: list[dict[str, Any]], V: float, limits: ControlLimits) ->
             continue
         lines.append(f"{r['controller']:<12} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['Q_min'] if abs(r['Q_min']) >= 0.5 else 0.0:9.0f} {r['t_lc']:8.4f} "
                      f"{r['travel_max']:9.4f} {r['u_max']:10.0f} {r['energy']:9.1f}")  # fmt: skip
+        if "timings" in r:
+            tm = r["timings"]
+            parts = [f"{part} median {1e3 * tm[part]['median']:.1f} ms (95 %: {1e3 * tm[part]['p95']:.1f}, worst {1e3 * tm[part]['max']:.1f})"
+                     for part in ("step", "prep", "feedback") if part in tm]  # fmt: skip
+            lines.append(f"{'':<12} {r.get('method') or 'steps'}: " + "; ".join(parts))
         if "nmpc" in r:
             n = r["nmpc"]
             lines.append(f"{'':<12} NMPC step median {1e3 * n['step_median_s']:.1f} ms (95 %: {1e3 * n['step_p95_s']:.1f}, worst "

@@ -1,1 +1,7 @@
-"""Closed-loop controllers of the active suspension, run against the hybrid simulator."""
+"""Closed-loop controllers of the active suspension, run against the hybrid simulator.
+
+The built-in controllers register themselves in :data:`~wheelhop.ocp.controllers.base.CONTROLLERS`
+when their modules are imported; importing this package imports them.
+"""
+
+from wheelhop.ocp.controllers import baselines, mpc, replay  # noqa: F401  (they register the built-in controllers)

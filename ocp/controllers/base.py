@@ -1,6 +1,26 @@
-"""What the closed-loop controllers share: sampling, saturation, the road ahead, the linear model.
+"""What the controllers share: one constructor shape, the registry, sampling, saturation, the road
+ahead, the linear model.
 
-Each controller implements the simulator's :class:`~wheelhop.model.solvers.base.Actuator`
+Every controller is built the same way, ``cls(case, *, cache=None)`` (a class may add keyword-only
+options of its own after ``cache``), from a :class:`~wheelhop.ocp.case.ControlCase` resolved once,
+and is registered by name in :data:`CONTROLLERS`:
+
+.. code-block:: python
+
+    from wheelhop.ocp.controllers.base import CONTROLLERS, SampledController
+
+    @CONTROLLERS.register("bang-bang")
+    class BangBang(SampledController):
+        def force(self, t, x, state):
+            return self.clip(-1e9 * x[self.model.A.shape[0] // 2])
+
+:meth:`Controller.run` drives the case's road on the hybrid simulator (unilateral contact) and
+returns the run with the controller's own figures (:meth:`Controller.report`). A controller that
+times its steps puts ``stats["timings"] = {"prep": {...}, "feedback": {...}, "step": {...}}``
+(each ``{"median", "p95", "max"}`` [s]) and ``stats["method"]`` in its :attr:`Controller.stats`;
+the preview study reports them.
+
+A sampled controller implements the simulator's :class:`~wheelhop.model.solvers.base.Actuator`
 protocol: a force held between samples, computed from the state at each sample and limited to
 +-u_max.
 """
@@ -8,39 +28,100 @@ protocol: a force held between samples, computed from the state at each sample a
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
+from wheelhop.model.physics.contact import ContactState
+from wheelhop.model.registry import Registry
+from wheelhop.model.solvers.result import SimulationResult
+from wheelhop.model.solvers.simulate import simulate
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.linear_model import RelativeModel, relative_model
-from wheelhop.ocp.settings import ControlLimits
+
+#: The controllers, by the names ``wheelhop preview --controller`` takes: classes built as
+#: ``cls(case, *, cache=None)``.
+CONTROLLERS: Registry[Any] = Registry("controller", "controller")
 
 
 def _samples(Ts: float, tmax: float) -> np.ndarray:
     return Ts * np.arange(1, int(math.floor(tmax / Ts * (1 + 1e-12))) + 1)
 
 
-class SampledController:
-    """Common parts: sampling, saturation, the road under the wheel, the linear model."""
+class Controller:
+    """A controller of the active suspension on one case (see the module docstring).
+
+    Parameters
+    ----------
+    case : ControlCase
+        The problem, resolved once.
+    cache : Cache, optional
+        Where built models are kept (default :data:`wheelhop.model.cache.default_cache`).
+    """
 
     name = "controller"
 
-    def __init__(
-        self, params: Parameters, scenario: Scenario | None, structure: Structure | None, limits: ControlLimits | None, Ts: float
-    ) -> None:
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        if not isinstance(case, ControlCase):
+            raise ParameterError("case", type(case).__name__, "must be a ControlCase (ControlCase.build(params, ...))")
+        self.case = case
+        self.cache = cache
+        #: Figures of the run (``"timings"``, ``"method"``: see the module docstring).
+        self.stats: Any = {}
+
+    @property
+    def limits(self):  # type: ignore[no-untyped-def]
+        """The case's limits in force (resolved)."""
+        return self.case.limits
+
+    def actuator(self) -> Any:
+        """What the simulator drives the car with: this controller (None: passive)."""
+        return self
+
+    def run(self) -> tuple[SimulationResult | None, dict[str, Any]]:
+        """The case's road driven on the hybrid simulator (unilateral contact) with this
+        controller; returns the run and :meth:`report`."""
+        case = self.case
+        result = simulate(case.params, case.scenario, structure=case.structure, contact="unilateral", actuator=self.actuator(), cache=self.cache)
+        return result, self.report()
+
+    def report(self) -> dict[str, Any]:
+        """The controller's own figures, after a run (none by default)."""
+        return {}
+
+
+@CONTROLLERS.register("passive")
+class Passive(Controller):
+    """No actuator force: the passive car."""
+
+    name = "passive"
+
+    def actuator(self) -> None:
+        return None
+
+
+class SampledController(Controller):
+    """Common parts: sampling at :meth:`sample_time`, saturation, the road under the wheel, the
+    road-relative linear model (built once per controller)."""
+
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache)
+        Ts = self.sample_time(case)
         if not Ts > 0:
             raise ParameterError("sample_time", Ts, "must be > 0 s")
-        self.params = params
-        self.scenario = scenario or Scenario()
-        self.structure = structure or Structure()
-        self.structure.refuse_static_correction("the controllers")
-        self.limits = (limits or ControlLimits()).resolved(params, self.scenario)
+        self.params = case.params
+        self.scenario = case.scenario
+        self.structure = case.structure
         self.Ts = Ts
-        self.model: RelativeModel = relative_model(params, self.structure)
+        self.model: RelativeModel = relative_model(case.params, case.structure, case.static, cache)
         self.saturated = 0
+
+    def sample_time(self, case: ControlCase) -> float:
+        """The sample time [s]: ``sample_time`` of the settings (the output step for the
+        continuous-time ones)."""
+        return case.settings.sample_time
 
     def sample_times(self, tmax: float) -> np.ndarray:
         return _samples(self.Ts, tmax)
@@ -54,9 +135,13 @@ class SampledController:
         return self.scenario.V * self.scenario.profile.slope_at(xi + 1e-9 * (1.0 + np.abs(xi)))
 
     def clip(self, u: float) -> float:
-        if abs(u) > self.limits.u_max:
+        u_max = self.limits.u_max
+        if abs(u) > u_max:
             self.saturated += 1
-        return float(np.clip(u, -self.limits.u_max, self.limits.u_max))
+        return float(np.clip(u, -u_max, u_max))
 
     def x_rel(self, t: float, x: np.ndarray) -> np.ndarray:
         return self.model.relative_state(x, float(self.road_height(t)))
+
+    def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
+        raise NotImplementedError(f"{type(self).__name__} must define force(t, x, state)")

@@ -6,7 +6,8 @@
 - :class:`PreviewLQR`: discrete LQR with the road preview as a delay chain of future road
   velocities in the state (Tomizuka's preview control).
 
-All share the cost of the OCP, acc^2 + w_u u^2 + w_Q (Q - Q0)^2, on the linear model.
+All share the cost of the OCP, acc^2 + w_u u^2 + w_Q (Q - Q0)^2, on the linear model, and the
+controllers' constructor shape ``cls(case, *, cache=None)`` (:mod:`wheelhop.ocp.controllers.base`).
 """
 
 from __future__ import annotations
@@ -17,27 +18,29 @@ import control
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
-from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
-from wheelhop.ocp.controllers.base import SampledController
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.controllers.base import CONTROLLERS, SampledController
 from wheelhop.ocp.controllers.linear_model import RelativeModel
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControlWeights
 
 
+@CONTROLLERS.register("skyhook")
 class Skyhook(SampledController):
-    """u = c_sky u1' with c_sky = 2 zeta sqrt(k1 m1): the body sees a damper fixed to the sky."""
+    """u = c_sky u1' with c_sky = 2 zeta sqrt(k1 m1): the body sees a damper fixed to the sky;
+    sampled at the output step."""
 
     name = "skyhook"
 
-    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
-                 limits: ControlLimits | None = None, settings: ControllerSettings | None = None) -> None:  # fmt: skip
-        settings = settings or ControllerSettings()
-        super().__init__(params, scenario, structure, limits, (scenario or Scenario()).dt)
-        v = params.vehicle
-        self.c_sky = 2.0 * settings.skyhook_zeta * math.sqrt(v.k1 * v.m1)
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache)
+        v = case.params.vehicle
+        self.c_sky = 2.0 * case.settings.skyhook_zeta * math.sqrt(v.k1 * v.m1)
+
+    def sample_time(self, case: ControlCase) -> float:
+        return case.scenario.dt
 
     def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
         n = self.model.A.shape[0] // 2
@@ -55,21 +58,25 @@ def output_cost(model: RelativeModel, weights: ControlWeights) -> tuple[np.ndarr
     return Cz, Dz, Ez
 
 
+@CONTROLLERS.register("lqr")
 class LQR(SampledController):
-    """Continuous-time LQR (``control.lqr``) on the road-relative linear model; no preview."""
+    """Continuous-time LQR (``control.lqr``) on the road-relative linear model; no preview;
+    sampled at the output step."""
 
     name = "lqr"
 
-    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
-                 limits: ControlLimits | None = None, weights: ControlWeights | None = None) -> None:  # fmt: skip
-        super().__init__(params, scenario, structure, limits, (scenario or Scenario()).dt)
-        weights = weights or ControlWeights()
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache)
+        weights = case.weights
         Cz, Dz, _ = output_cost(self.model, weights)
         Q = Cz.T @ Cz
         R = np.array([[Dz @ Dz + weights.w_u]])
         N = (Cz.T @ Dz)[:, None]
         K, _, self.poles = control.lqr(self.model.A, self.model.B_u[:, None], Q, R, N)
         self.K = np.asarray(K).ravel()
+
+    def sample_time(self, case: ControlCase) -> float:
+        return case.scenario.dt
 
     def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
         return self.clip(-float(self.K @ self.x_rel(t, x)))
@@ -110,18 +117,19 @@ def preview_gains(
     return K[:n], K[n:]
 
 
+@CONTROLLERS.register("preview-lqr")
 class PreviewLQR(SampledController):
-    """Discrete LQR with road preview as a delay-chain state (Tomizuka), sampled at Ts."""
+    """Discrete LQR with road preview as a delay-chain state (Tomizuka), sampled at Ts.
+
+    ``preview`` [s] overrides the settings' ``preview``.
+    """
 
     name = "preview-lqr"
 
-    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
-                 limits: ControlLimits | None = None, weights: ControlWeights | None = None,
-                 settings: ControllerSettings | None = None, preview: float | None = None) -> None:  # fmt: skip
-        settings = settings or ControllerSettings()
-        weights = weights or ControlWeights()
-        super().__init__(params, scenario, structure, limits, settings.sample_time)
-        preview = settings.preview if preview is None else preview
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None, preview: float | None = None) -> None:
+        super().__init__(case, cache=cache)
+        weights = case.weights
+        preview = case.settings.preview if preview is None else preview
         if preview < 0:
             raise ParameterError("preview", preview, "must be >= 0 s")
         self.steps = int(round(preview / self.Ts))

@@ -17,11 +17,12 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import SolverError
 from wheelhop.model.linearise import linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.physics.statics import static_state
+from wheelhop.model.physics.statics import StaticState, static_state
 
 
 @dataclass(frozen=True)
@@ -58,9 +59,12 @@ class RelativeModel:
         return E[:n, :n], E[:n, n], E[:n, n + 1]
 
 
-def relative_model(params: Parameters, structure: Structure | None = None) -> RelativeModel:
-    """The linear model about the static state in road-relative coordinates."""
-    sys = linearise(params, structure)
+def relative_model(
+    params: Parameters, structure: Structure | None = None, static: StaticState | None = None, cache: Cache | None = None
+) -> RelativeModel:
+    """The linear model about the static state in road-relative coordinates (``static``: that
+    state, if already solved, as a :class:`~wheelhop.ocp.case.ControlCase` holds it)."""
+    sys = linearise(params, structure, cache=cache)
     A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
     n = A.shape[0] - 1
     shift = np.zeros(n)
@@ -78,5 +82,5 @@ def relative_model(params: Parameters, structure: Structure | None = None) -> Re
         D_w=D[:, iv],
         outputs=tuple(sys.output_labels),
         shift=shift,
-        x0=static_state(params, structure).x0,
+        x0=(static or static_state(params, structure)).x0,
     )

@@ -11,14 +11,14 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.physics.contact import ContactState
-from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.controllers.base import CONTROLLERS
 from wheelhop.ocp.controllers.baselines import PreviewLQR, output_cost
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControlWeights
 
 
 @dataclass
@@ -31,6 +31,7 @@ class MPCStats:
     failures: int = 0
 
 
+@CONTROLLERS.register("mpc")
 class MPC(PreviewLQR):
     """Receding-horizon linear MPC with road preview (condensed QP, CasADi's qpOASES).
 
@@ -42,12 +43,9 @@ class MPC(PreviewLQR):
     name = "mpc"
     SLACK_PENALTY = 1e3
 
-    def __init__(self, params: Parameters, scenario: Scenario | None = None, structure: Structure | None = None,
-                 limits: ControlLimits | None = None, weights: ControlWeights | None = None,
-                 settings: ControllerSettings | None = None) -> None:  # fmt: skip
-        settings = settings or ControllerSettings()
-        weights = weights or ControlWeights()
-        super().__init__(params, scenario, structure, limits, weights, settings, preview=0.0)
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache, preview=0.0)
+        settings, weights = case.settings, case.weights
         self.horizon = int(round(settings.mpc_horizon / self.Ts))
         if self.horizon < 1:
             raise ParameterError("mpc_horizon", settings.mpc_horizon, f"must be at least one sample ({self.Ts} s)")
@@ -114,6 +112,11 @@ class MPC(PreviewLQR):
         with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
             self._solver = ca.conic("mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
                                     {"printLevel": "none", "error_on_fail": False})  # fmt: skip
+
+    def report(self) -> dict[str, float]:
+        """The median QP time [s] and the largest slack [-] over the run."""
+        times = np.array(self.stats.solve_times) if self.stats.solve_times else np.zeros(1)
+        return {"mpc_step_median_s": float(np.median(times)), "mpc_max_slack": self.stats.max_slack}
 
     def force(self, t: float, x: np.ndarray, state: ContactState) -> float:
         H = self.horizon

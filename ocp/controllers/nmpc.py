@@ -29,12 +29,13 @@ from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import SampledController
 from wheelhop.ocp.controllers.baselines import output_cost
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import OptimalControl
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.optimal.preview import build_problem
+from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
 
 
@@ -175,9 +176,8 @@ class NMPC(SampledController):
     ) -> None:
         settings = settings or ControllerSettings()
         weights = weights or ControlWeights()
-        scenario = scenario or Scenario()
-        limits = (limits or ControlLimits()).resolved(params, scenario)
-        super().__init__(params, scenario, structure, limits, settings.sample_time)
+        super().__init__(ControlCase.build(params, scenario, structure, limits, weights, settings, compiled))
+        limits = self.limits
         steps = int(round(settings.nmpc_horizon / self.Ts))
         if steps < 1:
             raise ParameterError("nmpc_horizon", settings.nmpc_horizon, f"must be at least one sample ({self.Ts} s)")

@@ -17,24 +17,25 @@ per contact or flight interval, each with the exact dynamics of its mode (s = 1 
   Q > 0), is not smooth; an early touch-down would show in the replay check;
 - the objective, limits and terminal term are the hybrid OCP's, warm started from its solution.
 
-It is solved with IPOPT and the exact Hessian on CasADi Opti; its replay must meet the 1 ms /
-1 mm check.
+It is a problem of stages of the OCP layer (:meth:`OptimalControl.stage`), one stage per phase,
+on the problem builder's cost, bounds and constraints (:mod:`wheelhop.ocp.optimal.problem`),
+solved with IPOPT and the exact Hessian; its violation is measured like every other solution's,
+and its replay must meet the 1 ms / 1 mm check.
 """
 
 from __future__ import annotations
 
-import time
+import dataclasses
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.errors import InfeasibleError
-from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
-from wheelhop.ocp.optimal.optimal_control import OCPSolution
+from wheelhop.ocp.optimal.optimal_control import FreeTime, OCPSolution, OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.plant import Plant
+from wheelhop.ocp.optimal.problem import build_problem, stage_terms
 from wheelhop.ocp.settings import ControlLimits, ControlWeights
 
 #: The shortest phase [s].
@@ -80,105 +81,49 @@ def phases_of(sol: OCPSolution, plant: Plant, eps: float, kinks: list[float], dt
     return phases
 
 
+def multiphase_problem(plant: Plant, phases: list[Phase], limits: ControlLimits, weights: ControlWeights) -> OptimalControl:
+    """The multi-phase OCP as a problem of stages (:meth:`OptimalControl.stage`): the problem of
+    :func:`~wheelhop.ocp.optimal.problem.build_problem` (cost, bounds, terminal term), one stage
+    per phase with the exact dynamics of its contact state, Q >= 0 in contact, and the switching
+    condition at each free end."""
+    ocp = build_problem(plant, np.array([phases[0].start]), limits, weights, keep_contact=False, p=plant.q)
+    x, u, t, q = ca.SX.sym("x", plant.nx), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("q", plant.q.size)
+    _, _, Q_raw, _, dz, _ = plant.in_state(ContactState.CONTACT)[1](x, u, t, q)
+    unloaded = PathConstraint("switch: Q = 0", ca.Function("Q_switch", [x, u, t, q], [Q_raw]), 0.0, 0.0, scale=plant.Q0)
+    landed = PathConstraint("switch: dz = 0", ca.Function("dz_switch", [x, u, t, q], [dz]), 0.0, 0.0)
+    for ph in phases:
+        f, outputs = plant.in_state(ph.state)
+        contact = ph.state is ContactState.CONTACT
+        residual, constraints = stage_terms(plant, outputs, limits, 0.0 if contact else None)
+        ends: tuple[PathConstraint, ...] = ()
+        if ph.free_end:
+            ends = (unloaded,) if contact or ph.flight_kind == "Q" else (landed,)
+        ocp.stage(ph.intervals, FreeTime(ph.end) if ph.free_end else ph.end, f, constraints, ends, residual,
+                  MIN_PHASE if ph.free_start or ph.free_end else 0.0)  # fmt: skip
+    return ocp
+
+
 def solve_multiphase(
     plant: Plant, phases: list[Phase], X_guess: np.ndarray, t_guess: np.ndarray, U_guess: np.ndarray,
     limits: ControlLimits, weights: ControlWeights, substeps: int = 3,
 ) -> tuple[OCPSolution, list[tuple[float, str]]]:  # fmt: skip
-    """Solve the multi-phase OCP (see the module docstring); returns the solution on the nodes of
-    all phases (the nodes where phases meet appear once) and its switches (time, name).
+    """Solve the multi-phase OCP (see the module docstring) from the smooth solution (t_guess,
+    X_guess, U_guess); returns the solution on the nodes of all phases (the nodes where phases
+    meet appear once), its violation measured, and its switches (time, name).
 
     Raises
     ------
     InfeasibleError
-        If IPOPT does not succeed.
+        If IPOPT does not succeed, or the solution violates a constraint or a switching
+        condition.
     """
-    opti = ca.Opti()
-    q = plant.q
-    nx = plant.nx
-    dynamics = {s: plant.in_state(s) for s in ContactState}
-    disc = MultipleShooting(substeps)
-    x, u, t, h, qs = ca.SX.sym("x", nx), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("q", q.size)
-    steps = {}
-    for s, (f, outputs) in dynamics.items():
-        interval = disc.interval(f, x, u, ca.SX(0, 1), t, h, qs)
-        points = [(x, t)] + interval.interior
-        values = []
-        for xi, ti in points:
-            acc, Q, Q_raw, travel, dz, _ = outputs(xi, u, ti, qs)
-            values.append(ca.vertcat(travel - plant.static_travel(qs), Q_raw, dz))
-        acc, Q, _, _, _, _ = outputs(x, u, t, qs)
-        r = ca.vertcat(acc, np.sqrt(weights.w_u) * u, np.sqrt(weights.w_Q) * (Q - plant.static_load(qs)))
-        steps[s] = ca.Function(f"step_{s.label}", [x, u, t, h, qs], [interval.x_end, ca.horzcat(*values), ca.sumsqr(r)])
-    guards = dynamics[ContactState.CONTACT][1]
-    times: list[ca.MX] = []
-    for j, ph in enumerate(phases):
-        if j == 0:
-            times.append(ca.MX(ph.start))
-        times.append(opti.variable() if ph.free_end else ca.MX(ph.end))
-        if ph.free_end:
-            opti.set_initial(times[-1], ph.end)
-    x_start = opti.variable(nx)
-    opti.subject_to(x_start == plant.x0)
-    opti.set_initial(x_start, plant.x0)
-    cost = 0
-    node_X, node_U, node_t = [x_start], [], [times[0]]
-    switches: list[tuple[ca.MX, str]] = []
-    x_k = x_start
-    for j, ph in enumerate(phases):
-        T0, T1 = times[j], times[j + 1]
-        if ph.free_start or ph.free_end:
-            opti.subject_to(T1 - T0 >= MIN_PHASE)
-        K = ph.intervals
-        hj = (T1 - T0) / K
-        Xj = opti.variable(nx, K)
-        Vj = opti.variable(1, K)
-        tg = np.linspace(ph.start, ph.end, K + 1)
-        opti.set_initial(Xj, np.array([np.interp(tg[1:], t_guess, X_guess[i]) for i in range(nx)]))
-        opti.set_initial(Vj, np.interp(tg[:-1], t_guess[:-1], U_guess) / limits.u_max)
-        opti.subject_to(opti.bounded(-1.0, Vj, 1.0))
-        tk = T0 + hj * ca.DM(np.arange(K)).T
-        x_prev = ca.horzcat(x_k, Xj[:, :-1])
-        x_end, values, L = steps[ph.state].map(K)(x_prev, limits.u_max * Vj, tk, hj, q)
-        opti.subject_to(x_end == Xj)
-        cost = cost + hj * ca.sum2(L)
-        travel = values[0, :]
-        opti.subject_to(opti.bounded(-limits.travel_max, travel, limits.travel_max))
-        # Within the phase its mode holds (the interior points; the ends are the switch rows).
-        Q_rows = values[1, :]
-        inner = list(range(1, Q_rows.size2())) if j else list(range(Q_rows.size2()))
-        if ph.state is ContactState.CONTACT:
-            opti.subject_to(Q_rows[:, inner] / plant.Q0 >= 0.0)
-        if ph.free_end:
-            _, Q_end, Q_raw_end, _, dz_end, _ = guards(Xj[:, -1], limits.u_max * Vj[:, -1], T1, q)
-            if ph.state is ContactState.CONTACT:
-                opti.subject_to(Q_raw_end / plant.Q0 == 0.0)
-                switches.append((T1, "lift-off"))
-            else:
-                opti.subject_to((dz_end if ph.flight_kind == "dz" else Q_raw_end / plant.Q0) == 0.0)
-                switches.append((T1, "touch-down"))
-        node_X.append(Xj)
-        node_U.append(Vj)
-        node_t.append(tk[:, 1:] if K > 1 else ca.MX(1, 0))
-        node_t.append(T1)
-        x_k = Xj[:, -1]
-    x_last = x_k
-    cost = cost + weights.w_T * (plant.energy(x_last) - plant.E0)
-    opti.minimize(cost)
-    opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": 1e-8, "max_iter": 500, "mu_strategy": "adaptive"})
-    started = time.perf_counter()
-    try:
-        with native_stderr_silenced(stdout=True):
-            sol = opti.solve()
-    except RuntimeError:
-        raise InfeasibleError(f"the multi-phase OCP did not converge: {opti.stats().get('return_status')}") from None
-    stats = sol.stats()
-    X = np.column_stack([np.atleast_2d(sol.value(v)).reshape(nx, -1) for v in node_X])
-    U = np.concatenate([np.atleast_1d(sol.value(v)).ravel() for v in node_U]) * limits.u_max
-    t_nodes = np.concatenate([np.atleast_1d(sol.value(v)).ravel() for v in node_t])
-    events = [(float(sol.value(tt)), name) for tt, name in switches]
-    solution = OCPSolution(
-        t=t_nodes, X=X, U=U[None, :], cost=float(sol.value(cost)), status=str(stats.get("return_status")),
-        iterations=int(stats.get("iter_count", -1)), solve_time=time.perf_counter() - started, max_violation=0.0,
-        discretisation=f"multi-phase {disc.name}",
-    )  # fmt: skip
-    return solution, events
+    ocp = multiphase_problem(plant, phases, limits, weights)
+    guess = []
+    for ph in phases:
+        tg = np.linspace(ph.start, ph.end, ph.intervals + 1)
+        X = np.array([np.interp(tg, t_guess, X_guess[i]) for i in range(plant.nx)])
+        guess.append((tg, X, np.interp(tg[:-1], t_guess[:-1], U_guess)[None, :]))
+    solution = ocp.solve_stages(guess, MultipleShooting(substeps))
+    events = [(float(end), "lift-off" if ph.state is ContactState.CONTACT else "touch-down")
+              for ph, end in zip(phases, solution.stage_ends) if ph.free_end]  # fmt: skip
+    return dataclasses.replace(solution, discretisation=f"multi-phase {solution.discretisation}"), events

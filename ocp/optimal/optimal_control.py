@@ -28,6 +28,15 @@ SQP, Gauss-Newton, PIQP (the default)    3            0.5-0.6    QP 0.19 s, Jaco
 (qrqp took 3.1 s; OSQP did not converge in 50 SQP iterations; FATROP's conic interface failed.)
 An unsuccessful solve, or a solution that violates a constraint, raises
 :class:`~wheelhop.model.errors.InfeasibleError` rather than returning a violated solution.
+
+**Stages** (in the manner of rockit's ``ocp.stage``): a problem whose grid is its start time alone
+is made of stages added by :meth:`OptimalControl.stage`, each with its own dynamics, intervals,
+path constraints and end constraints, and an end time fixed or free (:class:`FreeTime`: a
+switching time the solver chooses; the stage's intervals are its duration / K). The stages share
+the problem's residual, terminal term, control bounds, parameters and scales, so the cost, the
+bounds and the violation check are written once, here. A staged problem is solved with IPOPT and
+the exact Hessian (:meth:`OptimalControl.solve_stages`); its solution's violation is measured
+stage by stage with :meth:`OptimalControl.violations`, like any other.
 """
 
 from __future__ import annotations
@@ -72,6 +81,53 @@ class PathConstraint:
 
 
 @dataclass(frozen=True)
+class FreeTime:
+    """A stage's end time left to the solver, starting from ``guess`` [s]."""
+
+    guess: float
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One stage of a staged problem (see :meth:`OptimalControl.stage`).
+
+    Attributes
+    ----------
+    f : casadi.Function
+        ``xdot = f(x, u, t, p)`` in this stage.
+    intervals : int
+        Its number of intervals K (each its duration / K).
+    end : float or FreeTime
+        Its end time [s], fixed or free.
+    constraints : tuple of PathConstraint
+        Path constraints at its nodes and interior points.
+    end_constraints : tuple of PathConstraint
+        ``lower <= g(x, u, t, p) <= upper`` at its end (state and time at the end, the last
+        control): the switching conditions.
+    residual : casadi.Function or None
+        The stage's residual (default the problem's).
+    min_duration : float
+        Least duration [s] where an end is free.
+    """
+
+    f: ca.Function
+    intervals: int
+    end: float | FreeTime
+    constraints: tuple[PathConstraint, ...] = ()
+    end_constraints: tuple[PathConstraint, ...] = ()
+    residual: ca.Function | None = None
+    min_duration: float = 0.0
+
+    @property
+    def free(self) -> bool:
+        return isinstance(self.end, FreeTime)
+
+    @property
+    def end_guess(self) -> float:
+        return float(self.end.guess if isinstance(self.end, FreeTime) else self.end)
+
+
+@dataclass(frozen=True)
 class OCPSolution:
     """The solution of an :class:`OptimalControl` problem.
 
@@ -106,6 +162,8 @@ class OCPSolution:
         limits must grow by 20 %).
     Z : ndarray or None
         The scheme's added variables per interval (collocation states).
+    stage_ends : ndarray or None
+        For a staged problem, the end time of each stage [s] (the switching times).
     """
 
     t: np.ndarray
@@ -121,6 +179,7 @@ class OCPSolution:
     timing: dict[str, float] = field(default_factory=dict)
     relaxation: float | None = None
     Z: np.ndarray | None = None
+    stage_ends: np.ndarray | None = None
 
     def report(self) -> dict[str, Any]:
         """Status, iterations, time and violation, for printing."""
@@ -143,7 +202,8 @@ class OptimalControl:
     f : casadi.Function
         ``xdot = f(x, u, t, p)``.
     grid : array (K+1,)
-        Node times [s], increasing (relative to the time offset of a solve, default 0).
+        Node times [s], increasing (relative to the time offset of a solve, default 0); for a
+        problem made of stages (:meth:`stage`), its start time alone.
     residual : casadi.Function
         ``r(x, u, t, p)``: the stage cost rate is |W_r r|^2; node k is weighed by its interval.
     x0 : array (nx,)
@@ -180,9 +240,10 @@ class OptimalControl:
         x_scale: np.ndarray | None = None,
     ) -> None:
         self.f = f
-        self.grid = np.asarray(grid, dtype=float)
-        if self.grid.ndim != 1 or self.grid.size < 2 or np.any(np.diff(self.grid) <= 0):
-            raise ParameterError("grid", self.grid.size, "must be at least two increasing times")
+        self.grid = np.atleast_1d(np.asarray(grid, dtype=float))
+        if self.grid.ndim != 1 or self.grid.size < 1 or np.any(np.diff(self.grid) <= 0):
+            raise ParameterError("grid", self.grid.size, "must be increasing times (the start time alone for a problem of stages)")
+        self.stages: list[Stage] = []
         self.residual = residual
         self.terminal = terminal
         self.x0 = np.asarray(x0, dtype=float)
@@ -221,6 +282,8 @@ class OptimalControl:
         """
         if solver not in SOLVERS:
             raise ParameterError("solver", solver, f"must be one of {', '.join(SOLVERS)}")
+        if self.stages or self.grid.size < 2:
+            raise ParameterError("grid", self.grid.size, "a problem of stages is solved by solve_stages; a grid needs two times at least")
         names = {c.name for c in self.constraints} | {CONTROL_BOUNDS}
         unknown = [r for r in relax if r not in names]
         if unknown:
@@ -249,6 +312,151 @@ class OptimalControl:
         """
         nlp = self.transcribe(discretisation, solver, relax, compiled, tol, max_iter)
         return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess)), violation_tol)
+
+    # -- stages --------------------------------------------------------------------------------------
+
+    def stage(
+        self,
+        intervals: int,
+        end: float | FreeTime,
+        f: ca.Function | None = None,
+        constraints: Sequence[PathConstraint] | None = None,
+        end_constraints: Sequence[PathConstraint] = (),
+        residual: ca.Function | None = None,
+        min_duration: float = 0.0,
+    ) -> Stage:
+        """Append a stage after the last one (the first starts at the grid's start time): its
+        dynamics (default the problem's ``f``), path constraints (default the problem's), end
+        conditions, residual (default the problem's) and ``intervals`` intervals up to ``end``,
+        a time [s] or a :class:`FreeTime`."""
+        if self.grid.size != 1:
+            raise ParameterError("grid", self.grid.size, "a problem of stages takes its start time alone as grid")
+        if isinstance(intervals, bool) or not isinstance(intervals, int) or intervals < 1:
+            raise ParameterError("intervals", intervals, "must be an integer >= 1")
+        start = self.stages[-1].end_guess if self.stages else float(self.grid[0])
+        new = Stage(self.f if f is None else f, intervals, end, tuple(self.constraints if constraints is None else constraints),
+                    tuple(end_constraints), residual, float(min_duration))  # fmt: skip
+        if not new.end_guess > start:
+            raise ParameterError("end", new.end_guess, f"must come after the stage's start ({start} s)")
+        self.stages.append(new)
+        return new
+
+    def solve_stages(
+        self, guess: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], discretisation: Discretisation | None = None,
+        tol: float = 1e-8, max_iter: int = 500, violation_tol: float = 1e-5,
+    ) -> OCPSolution:  # fmt: skip
+        """Solve the problem of stages with IPOPT and the exact Hessian (CasADi Opti), from a
+        guess (t (K+1,), X (nx, K+1), U (nu, K)) on each stage's nominal grid; returns the solution
+        on the nodes of all stages (where two meet, once), with each stage's end time, and its
+        measured violation (:meth:`stage_violations`).
+
+        Raises
+        ------
+        InfeasibleError
+            If IPOPT does not succeed, or the solution violates a constraint, a bound, a stage's
+            end condition or the dynamics by more than ``violation_tol`` (relative).
+        """
+        if not self.stages:
+            raise ParameterError("stages", 0, "add stages with OptimalControl.stage first")
+        if len(guess) != len(self.stages):
+            raise ParameterError("guess", len(guess), f"must give one (t, X, U) per stage ({len(self.stages)})")
+        disc = discretisation or MultipleShooting()
+        nx, nu, p = self.nx, self.nu, self.p
+        opti = ca.Opti()
+        times: list[Any] = [ca.MX(float(self.grid[0]))]
+        for st in self.stages:
+            times.append(opti.variable() if st.free else ca.MX(st.end_guess))
+            if st.free:
+                opti.set_initial(times[-1], st.end_guess)
+        x_k = opti.variable(nx)
+        opti.subject_to(x_k == self.x0)
+        opti.set_initial(x_k, self.x0)
+        lo_u, hi_u = ((np.asarray(b, dtype=float).reshape(nu, 1) / self.u_scale[:, None]) for b in self.u_bounds) if self.u_bounds else (None, None)
+        W = ca.DM(self.residual_weights)
+        cost: Any = 0
+        node_X, node_V, node_t = [x_k], [], [times[0]]
+        for j, (st, (tg, Xg, Ug)) in enumerate(zip(self.stages, guess)):
+            T0, T1, K = times[j], times[j + 1], st.intervals
+            phi, nz, points = _stage_function(self, disc, st.f, st.constraints, st.residual)
+            if st.free or (j and self.stages[j - 1].free):
+                opti.subject_to(T1 - T0 >= st.min_duration)
+            hj = (T1 - T0) / K
+            Xj, Vj = opti.variable(nx, K), opti.variable(nu, K)
+            Zj = opti.variable(nz, K) if nz else ca.MX(0, K)
+            opti.set_initial(Xj, np.asarray(Xg, dtype=float)[:, 1:])
+            opti.set_initial(Vj, np.asarray(Ug, dtype=float).reshape(nu, K) / self.u_scale[:, None])
+            if nz:
+                opti.set_initial(Zj, np.column_stack([disc.guess(Xg[:, k], Xg[:, k + 1]) for k in range(K)]))
+            if lo_u is not None:
+                opti.subject_to(opti.bounded(ca.vec(ca.repmat(ca.DM(lo_u), 1, K)), ca.vec(Vj), ca.vec(ca.repmat(ca.DM(hi_u), 1, K))))
+            tk = T0 + hj * ca.DM(np.arange(K)).T
+            x_end, eqs, path, r = phi.map(K)(ca.horzcat(x_k, Xj[:, :-1]), ca.repmat(ca.DM(self.u_scale), 1, K) * Vj, Zj, tk, hj, p)
+            opti.subject_to(ca.vec(x_end) == ca.vec(Xj))
+            if nz:
+                opti.subject_to(ca.vec(eqs) == 0)
+            rows = _rows([c for _ in range(points) for c in st.constraints], [])
+            _subject_to_rows(opti, path / ca.repmat(ca.DM(rows["scale"]), 1, K), rows["lo"], rows["hi"])
+            cost = cost + hj * ca.sumsqr(ca.repmat(W, 1, K) * r)
+            if st.end_constraints:
+                ends = _rows(list(st.end_constraints), [])
+                values = ca.vertcat(*[c.g(Xj[:, -1], self.u_scale * Vj[:, -1], T1, p) for c in st.end_constraints])
+                _subject_to_rows(opti, values / ca.DM(ends["scale"]), ends["lo"], ends["hi"])
+            node_X.append(Xj)
+            node_V.append(Vj)
+            node_t += [tk[:, 1:], T1] if K > 1 else [T1]
+            x_k = Xj[:, -1]
+        objective = cost + (self.terminal(x_k, times[-1], p) if self.terminal is not None else 0)
+        opti.minimize(objective)
+        opti.solver("ipopt", {"print_time": False}, {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter, "mu_strategy": "adaptive"})
+        started = time.perf_counter()
+        try:
+            with native_stderr_silenced(stdout=True):
+                sol = opti.solve()
+        except RuntimeError:
+            raise InfeasibleError(f"ipopt: the problem of stages did not converge: {opti.stats().get('return_status')}") from None
+        stats = sol.stats()
+        elapsed = time.perf_counter() - started
+        X = np.column_stack([np.asarray(sol.value(v)).reshape(nx, -1, order="F") for v in node_X])
+        U = np.column_stack([np.asarray(sol.value(v)).reshape(nu, -1, order="F") for v in node_V]) * self.u_scale[:, None]
+        t = np.concatenate([np.atleast_1d(sol.value(v)).ravel() for v in node_t])
+        ends = np.array([float(sol.value(v)) for v in times[1:]])
+        if lo_u is not None:  # IPOPT relaxes bounds by ~1e-8; the controls handed on are inside them
+            U = np.clip(U, lo_u * self.u_scale[:, None], hi_u * self.u_scale[:, None])
+        violations = self.stage_violations(disc, t, X, U)
+        solution = OCPSolution(
+            t=t, X=X, U=U, cost=float(sol.value(objective)), status=str(stats.get("return_status")), iterations=int(stats.get("iter_count", -1)),
+            solve_time=elapsed, max_violation=max(violations.values(), default=0.0), discretisation=f"{len(self.stages)} stages, {disc.name}",
+            violations=violations, timing={"total": elapsed}, stage_ends=ends,
+        )  # fmt: skip
+        if solution.max_violation > violation_tol:
+            worst = max(violations, key=violations.get)  # type: ignore[arg-type]
+            raise InfeasibleError(f"ipopt: {solution.status}; largest violation {solution.max_violation:.3g} ({worst})")
+        return solution
+
+    def stage_violations(self, disc: Discretisation, t: np.ndarray, X: np.ndarray, U: np.ndarray,
+                         p: np.ndarray | None = None) -> dict[str, float]:  # fmt: skip
+        """Largest relative violation of each constraint group of a problem of stages at a numeric
+        solution (node times t, states X and controls U over all stages): each stage measured by
+        :meth:`violations` on its own nodes, and its end conditions."""
+        p = self.p if p is None else np.asarray(p, dtype=float)
+        out: dict[str, float] = {"initial state": float(np.max(np.abs(X[:, 0] - self.x0)))}
+        start = 0
+        for st in self.stages:
+            K = st.intervals
+            grid = t[start : start + K + 1]
+            Xj, Uj = X[:, start : start + K + 1], U[:, start : start + K]
+            if grid.size != K + 1 or Uj.shape[1] != K or np.any(np.diff(grid) <= 0):
+                raise ParameterError("t", t.size, f"must hold the stages' {sum(s.intervals for s in self.stages) + 1} increasing node times")
+            piece = OptimalControl(st.f, grid, st.residual or self.residual, Xj[:, 0], u_bounds=self.u_bounds, constraints=st.constraints, p=p)
+            for name, value in piece.violations(disc, Xj, Uj, p).items():
+                if name != "initial state":
+                    out[name] = max(out.get(name, 0.0), value)
+            for c in st.end_constraints:
+                value = np.array(c.g(Xj[:, -1], Uj[:, -1], grid[-1], p)).ravel()
+                lo, hi = _column(c.lower, c.rows), _column(c.upper, c.rows)
+                out[c.name] = max(out.get(c.name, 0.0), float(np.max(np.maximum(lo - value, 0.0) + np.maximum(value - hi, 0.0))) / c.scale)
+            start += K
+        return out
 
     # -- checks --------------------------------------------------------------------------------------
 
@@ -288,21 +496,43 @@ class OptimalControl:
         return out
 
 
-def _stage_function(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Function, int, int]:
+def _stage_function(
+    ocp: OptimalControl, disc: Discretisation, f: ca.Function | None = None, constraints: Sequence[PathConstraint] | None = None,
+    residual: ca.Function | None = None,
+) -> tuple[ca.Function, int, int]:  # fmt: skip
     """Phi(x, u, z, t, h, p) -> (x_end, equalities, raw path values at the node, the interior points
     and the interval's end, raw residual at the node): one interval, with no number of a
-    particular solve in it."""
+    particular solve in it; ``f``, ``constraints`` and ``residual`` default to the problem's (a
+    stage gives its own)."""
     nx, nu, npar = ocp.nx, ocp.nu, ocp.p.size
+    f = ocp.f if f is None else f
+    constraints = ocp.constraints if constraints is None else constraints
+    residual = ocp.residual if residual is None else residual
     nz = disc.extra_variables(nx)
     x, u, z = ca.SX.sym("x", nx), ca.SX.sym("u", nu), ca.SX.sym("z", nz)
     t, h, p = ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("p", npar)
-    interval = disc.interval(ocp.f, x, u, z, t, h, p)
+    interval = disc.interval(f, x, u, z, t, h, p)
     # The node, the scheme's interior points and the interval's end just before the next node:
     # at a kink of the road the left limit there differs from the next node's value.
     points = [(x, t)] + interval.interior + [(interval.x_end, t + h - 2e-9)]
-    path = [c.g(xi, u, ti, p) for xi, ti in points for c in ocp.constraints]
-    phi = ca.Function("stage", [x, u, z, t, h, p], [interval.x_end, interval.equalities, ca.vertcat(*path), ocp.residual(x, u, t, p)])
+    path = [c.g(xi, u, ti, p) for xi, ti in points for c in constraints]
+    phi = ca.Function("stage", [x, u, z, t, h, p], [interval.x_end, interval.equalities, ca.vertcat(*path), residual(x, u, t, p)])
     return phi, nz, len(points)
+
+
+def _subject_to_rows(opti: ca.Opti, values: Any, lo: np.ndarray, hi: np.ndarray) -> None:
+    """lo <= values <= hi row by row (values (rows, columns)): equalities where lo = hi, one-sided
+    rows where a bound is infinite."""
+    equal = np.nonzero(lo == hi)[0].tolist()
+    lower = np.nonzero((lo != hi) & np.isfinite(lo))[0].tolist()
+    upper = np.nonzero((lo != hi) & np.isfinite(hi))[0].tolist()
+    columns = values.size2()
+    if equal:
+        opti.subject_to(ca.vec(values[equal, :]) == ca.vec(ca.repmat(ca.DM(lo[equal]), 1, columns)))
+    if lower:
+        opti.subject_to(ca.vec(values[lower, :]) >= ca.vec(ca.repmat(ca.DM(lo[lower]), 1, columns)))
+    if upper:  # (vectors: Opti reads an inequality of matrices as a semidefinite one)
+        opti.subject_to(ca.vec(values[upper, :]) <= ca.vec(ca.repmat(ca.DM(hi[upper]), 1, columns)))
 
 
 def _node_path(ocp: OptimalControl) -> ca.Function:

@@ -31,21 +31,21 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-import casadi as ca
 import numpy as np
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import InfeasibleError, ParameterError
-from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.model.solvers.simulate import simulate
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
-from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, OptimalControl, PathConstraint
+from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, OptimalControl
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.optimal.problem import build_problem
+from wheelhop.ocp.settings import ControlLimits, ControllerSettings
 
 #: Tolerances of the replay check: switch times [s] and displacements [m].
 REPLAY_TIME_TOL = 1e-3
@@ -187,41 +187,6 @@ def replay_check(plant: Plant, sol: OCPSolution, replay: SimulationResult, predi
     return ReplayCheck(predicted, observed, time_error, displacement, passed)
 
 
-def build_problem(
-    plant: Plant,
-    grid: np.ndarray,
-    limits: ControlLimits,
-    weights: ControlWeights,
-    keep_contact: bool,
-    soft: tuple[float, float] | None = None,
-    terminal: ca.Function | None = None,
-    p: np.ndarray | None = None,
-    x_scale: np.ndarray | None = None,
-) -> OptimalControl:
-    """The OCP of the module docstring on a plant and grid, with resolved limits; its parameter
-    vector is the plant's q = [base, eps] (default value: eps = 1 N).
-
-    ``soft`` makes the travel and tyre-force constraints soft with these (L1, quadratic)
-    penalties; ``terminal`` replaces the energy term (the NMPC's cost-to-go).
-    """
-    x, u, t, q = ca.SX.sym("x", plant.nx), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("q", plant.q.size)
-    acc, Q, Q_raw, travel, _, _ = plant.outputs(x, u, t, q)
-    residual = ca.Function("residual", [x, u, t, q], [ca.vertcat(acc, u, Q - plant.static_load(q))])
-    if terminal is None:
-        terminal = ca.Function("terminal", [x, t, q], [weights.w_T * (plant.energy(x) - plant.E0)])
-    constraints = [PathConstraint("travel", ca.Function("travel", [x, u, t, q], [travel - plant.static_travel(q)]),
-                                  -limits.travel_max, limits.travel_max, scale=limits.travel_max, soft=soft)]  # fmt: skip
-    if keep_contact:
-        constraints.append(
-            PathConstraint("tyre force", ca.Function("tyre", [x, u, t, q], [Q_raw]), limits.Q_min, np.inf, scale=plant.Q0, soft=soft)
-        )
-    return OptimalControl(
-        plant.f, grid, residual, plant.x0, terminal=terminal, u_bounds=(np.array([-limits.u_max]), np.array([limits.u_max])),
-        constraints=constraints, p=plant.with_eps(1.0) if p is None else p, u_scale=np.array([limits.u_max]),
-        residual_weights=np.array([1.0, np.sqrt(weights.w_u), np.sqrt(weights.w_Q)]), x_scale=x_scale,
-    )  # fmt: skip
-
-
 #: Relative violation below which the limits count as met.
 FEASIBLE = 1e-6
 #: The constraints a least-violation problem relaxes: the limits a designer can change.
@@ -238,36 +203,23 @@ def least_violation(
 
 
 def solve_full_preview(
-    params: Parameters,
-    scenario: Scenario | None = None,
-    structure: Structure | None = None,
-    limits: ControlLimits | None = None,
-    weights: ControlWeights | None = None,
-    settings: ControllerSettings | None = None,
-    discretisation: Discretisation | None = None,
-    hybrid: str = "auto",
-    compiled: bool = False,
+    case: ControlCase, discretisation: Discretisation | None = None, hybrid: str = "auto", cache: Cache | None = None
 ) -> PreviewResult:
     """Solve the full-preview OCP over the bump and replay it on the hybrid simulator.
 
     Parameters
     ----------
-    params : Parameters
-        Vehicle and road beam.
-    scenario : Scenario, optional
-        Road, speed and horizon; default the paper's case.
-    structure : Structure, optional
-        Beam modes, pressure law, load width.
-    limits, weights, settings : optional
-        Actuator and travel limits (unset ones derived, see :class:`ControlLimits`), objective
-        weights, horizon and grid.
+    case : ControlCase
+        Vehicle, road, speed and horizon, structure, the limits in force, the objective's weights,
+        the horizon and grid (``ControllerSettings``), ``compiled`` (compile the interval Function
+        and its Jacobian, cached on disk).
     discretisation : Discretisation, optional
         ``MultipleShooting`` (default, 3 RK4 steps per interval) or ``Collocation``.
     hybrid : {"auto", "never", "always"}
         ``"auto"``: solve the hybrid OCP where keeping contact is infeasible; ``"never"``: report
         the least violation there; ``"always"``: solve the hybrid OCP directly.
-    compiled : bool
-        Compile the interval Function and its Jacobian (cached on disk).
+    cache : Cache, optional
+        Where built models are kept (default :data:`wheelhop.model.cache.default_cache`).
 
     Raises
     ------
@@ -276,18 +228,16 @@ def solve_full_preview(
     """
     if hybrid not in ("auto", "never", "always"):
         raise ParameterError("hybrid", hybrid, "must be 'auto', 'never' or 'always'")
-    scenario = scenario or Scenario()
-    limits = (limits or ControlLimits()).resolved(params, scenario)
-    weights = weights or ControlWeights()
-    settings = settings or ControllerSettings()
+    params, scenario, structure, limits, weights, settings = case.params, case.scenario, case.structure, case.limits, case.weights, case.settings
+    compiled = case.compiled
     disc = discretisation or MultipleShooting()
     grid = horizon_grid(scenario, settings)
-    passive = simulate(params, scenario, structure=structure, contact="bonded")
+    passive = simulate(params, scenario, structure=structure, contact="bonded", cache=cache)
     X_guess = sample(passive, grid)
     solves: list[dict[str, Any]] = []
     reports: list[LeastViolation] = []
     if hybrid != "always":
-        plant = Plant(params, scenario, structure, "bonded")
+        plant = Plant(params, scenario, structure, "bonded", cache)
         ocp = build_problem(plant, grid, limits, weights, keep_contact=True)
         nlp = ocp.transcribe(disc, compiled=compiled)
         relaxed = least_violation(ocp, disc, X_guess, None, plant.q, compiled)
@@ -295,11 +245,11 @@ def solve_full_preview(
         if relaxed.relaxation <= FEASIBLE:  # type: ignore[operator]
             sol = nlp.solution(nlp.run(nlp.initial(relaxed.X, relaxed.U)))
             solves.append({"contact": "bonded", **sol.report()})
-            return _finish(plant, sol, structure, limits, solves, None, 1.0)
+            return _finish(case, plant, sol, solves, None, 1.0, cache)
         reports.append(LeastViolation("bonded", float(relaxed.relaxation), limits))  # type: ignore[arg-type]
         if hybrid == "never":
             raise PreviewInfeasible(reports)
-    plant = Plant(params, scenario, structure, "unilateral")
+    plant = Plant(params, scenario, structure, "unilateral", cache)
     ocp = build_problem(plant, grid, limits, weights, keep_contact=False)
     # IPOPT with the exact Hessian: the smooth contact switch curves the dynamics, and the
     # Gauss-Newton SQP does not converge on it (measured: 100+ iterations at eps = 2000 N).
@@ -321,10 +271,10 @@ def solve_full_preview(
             continue
         # From eps = 100 N on, the smooth solution gives the mode sequence the multi-phase OCP
         # refines on the exact hybrid dynamics; the homotopy goes on only if that fails.
-        smooth = _finish(plant, sol, structure, limits, solves, keeping_contact, eps)
+        smooth = _finish(case, plant, sol, solves, keeping_contact, eps, cache)
         if smooth.check.passed:
             return smooth
-        refined = _refine(plant, smooth, structure, limits, weights, settings, disc)
+        refined = _refine(case, plant, smooth, disc, cache)
         if refined is not None and refined.check.passed:
             return refined
         candidates = [c for c in (best, smooth, refined) if c is not None]
@@ -332,38 +282,39 @@ def solve_full_preview(
     return best  # type: ignore[return-value]
 
 
-def _refine(
-    plant: Plant, smooth: PreviewResult, structure: Structure | None, limits: ControlLimits, weights: ControlWeights,
-    settings: ControllerSettings, disc: Discretisation,
-) -> PreviewResult | None:  # fmt: skip
-    """The smooth hybrid solution refined by the multi-phase OCP, if it solves and its replay
-    passes where the smooth one's did not."""
+def _replay(case: ControlCase, sol: OCPSolution, cache: Cache | None) -> SimulationResult:
+    """The solution's force, held over each interval, on the hybrid simulator (unilateral law)."""
+    actuator = PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1])
+    return simulate(case.params, case.scenario, structure=case.structure, contact="unilateral", actuator=actuator, cache=cache)
+
+
+def _refine(case: ControlCase, plant: Plant, smooth: PreviewResult, disc: Discretisation, cache: Cache | None) -> PreviewResult | None:
+    """The smooth hybrid solution refined by the multi-phase OCP, if it solves (its violation
+    measured) and its replay passes where the smooth one's did not."""
     sol = smooth.solution
     kinks = plant.scenario.kink_times()
-    eps = smooth.solves[-1].get("eps_N", settings.contact_smoothing)
-    phases = phases_of(sol, plant, eps, kinks, settings.ocp_dt)
+    eps = smooth.solves[-1].get("eps_N", case.settings.contact_smoothing)
+    phases = phases_of(sol, plant, eps, kinks, case.settings.ocp_dt)
     try:
-        refined, events = solve_multiphase(plant, phases, sol.X, sol.t, sol.U[0], limits, weights, getattr(disc, "substeps", 3))
+        refined, events = solve_multiphase(plant, phases, sol.X, sol.t, sol.U[0], case.limits, case.weights, getattr(disc, "substeps", 3))
     except InfeasibleError as exc:
         smooth.solves.append({"contact": "unilateral", "problem": "multi-phase", "status": str(exc)})
         return None
-    actuator = PiecewiseConstantForce(refined.t[:-1], refined.U[0], refined.t[-1])
-    replay = simulate(plant.params, plant.scenario, structure=structure, contact="unilateral", actuator=actuator)
+    replay = _replay(case, refined, cache)
     check = replay_check(plant, refined, replay, events)
     solves = [*smooth.solves, {"contact": "unilateral", "problem": "multi-phase", "phases": len(phases), **refined.report()}]
     if not check.passed and check.displacement_error >= smooth.check.displacement_error:
         smooth.solves.append(solves[-1])
         return None
-    return PreviewResult(refined, "unilateral", replay, check, limits, solves, smooth.keeping_contact, smooth_cost=sol.cost)
+    return PreviewResult(refined, "unilateral", replay, check, case.limits, solves, smooth.keeping_contact, smooth_cost=sol.cost)
 
 
 def _finish(
-    plant: Plant, sol: OCPSolution, structure: Structure | None, limits: ControlLimits, solves: list[dict[str, Any]],
-    keeping_contact: LeastViolation | None, eps: float,
+    case: ControlCase, plant: Plant, sol: OCPSolution, solves: list[dict[str, Any]], keeping_contact: LeastViolation | None, eps: float,
+    cache: Cache | None,
 ) -> PreviewResult:  # fmt: skip
-    actuator = PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1])
-    replay = simulate(plant.params, plant.scenario, structure=structure, contact="unilateral", actuator=actuator)
+    replay = _replay(case, sol, cache)
     bonded = plant.contact_law.name == "bonded"
     predicted = [] if bonded else _predicted_events(plant, sol, eps)
     check = replay_check(plant, sol, replay, predicted)
-    return PreviewResult(sol, plant.contact_law.name, replay, check, limits, solves, keeping_contact)
+    return PreviewResult(sol, plant.contact_law.name, replay, check, case.limits, solves, keeping_contact)

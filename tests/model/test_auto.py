@@ -8,6 +8,7 @@ from __future__ import annotations
 import pytest
 
 from wheelhop.model import IDAS, Auto, Parameters, Scenario, Structure, simulate
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.baselines import Skyhook
 from wheelhop.ocp.settings import TIGHT_LIMITS
 
@@ -33,7 +34,7 @@ def test_as_accurate_as_idas_against_a_tight_reference(paper: Parameters, case: 
     every 10 ms sample), IDAS +3.0e-7 and the Adams method -1.7e-7 in the acceleration RMS."""
     structure = Structure(N=5) if case == "paper" else Structure(N=0)
     scenario = Scenario() if case == "paper" else Scenario(tmax=2.5).with_values(hE=0.03)
-    actuator = None if case == "paper" else Skyhook(paper, scenario, structure, TIGHT_LIMITS)
+    actuator = None if case == "paper" else Skyhook(ControlCase.build(paper, scenario, structure, TIGHT_LIMITS))
     run = lambda solver: simulate(paper, scenario, structure=structure, actuator=actuator, solver=solver)  # noqa: E731
     reference, idas, auto = run(TIGHT), run(IDAS()), run(Auto())
     assert auto.method == "cvodes"

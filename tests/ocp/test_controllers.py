@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from wheelhop.model import Parameters, Scenario, Structure, simulate
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook, output_cost
 from wheelhop.ocp.controllers.linear_model import relative_model
 from wheelhop.ocp.controllers.mpc import MPC
@@ -38,7 +39,7 @@ def test_relative_model_is_stable_and_removes_the_road_integrator(paper: Paramet
 def test_preview_lqr_without_preview_is_dlqr(paper: Parameters) -> None:
     settings = ControllerSettings()
     weights = ControlWeights()
-    c = PreviewLQR(paper, settings=settings, weights=weights, preview=0.0)
+    c = PreviewLQR(ControlCase.build(paper, weights=weights, settings=settings), preview=0.0)
     m = relative_model(paper)
     Ad, Bu, _ = m.sampled(settings.sample_time)
     Cz, Dz, _ = output_cost(m, weights)
@@ -50,16 +51,17 @@ def test_preview_lqr_without_preview_is_dlqr(paper: Parameters) -> None:
 def test_preview_helps(small_bump) -> None:
     params, road = small_bump
     weights = ControlWeights()
-    without = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, preview=0.0))
-    with_preview = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, preview=0.5))
+    case = ControlCase.build(params, road, RIGID)
+    without = simulate(params, road, structure=RIGID, actuator=PreviewLQR(case, preview=0.0))
+    with_preview = simulate(params, road, structure=RIGID, actuator=PreviewLQR(case, preview=0.5))
     assert control_cost(with_preview, weights) < 0.8 * control_cost(without, weights)
-    c = PreviewLQR(params, road, RIGID, preview=0.5)
+    c = PreviewLQR(case, preview=0.5)
     assert abs(c.Kw[-1]) < 0.25 * np.abs(c.Kw).max()  # the far preview matters less
 
 
 def test_lqr_is_continuous_lqr(small_bump) -> None:
     params, road = small_bump
-    c = LQR(params, road, RIGID)
+    c = LQR(ControlCase.build(params, road, RIGID))
     m = relative_model(params, RIGID)
     closed = m.A - np.outer(m.B_u, c.K)
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(closed)), np.sort_complex(np.asarray(c.poles)), rtol=1e-8)
@@ -69,14 +71,14 @@ def test_lqr_is_continuous_lqr(small_bump) -> None:
 def test_skyhook_damps_the_body(small_bump) -> None:
     params, road = small_bump
     passive = simulate(params, road, structure=RIGID)
-    sky = simulate(params, road, structure=RIGID, actuator=Skyhook(params, road, RIGID))
+    sky = simulate(params, road, structure=RIGID, actuator=Skyhook(ControlCase.build(params, road, RIGID)))
     assert sky.rms("acc", 1.0) < 0.5 * passive.rms("acc", 1.0)  # the ringing after the bump
 
 
 def test_mpc_respects_limits_on_a_small_bump(small_bump) -> None:
     params, road = small_bump
     limits = ControlLimits(u_max=3000.0, travel_max=0.03)
-    mpc = MPC(params, road, RIGID, limits=limits)
+    mpc = MPC(ControlCase.build(params, road, RIGID, limits))
     result = simulate(params, road, structure=RIGID, actuator=mpc)
     assert np.abs(result.u).max() <= limits.u_max
     assert result.travel_max <= limits.travel_max + 2e-3  # linear model, nonlinear plant
@@ -91,8 +93,9 @@ def test_unconstrained_mpc_is_the_preview_lqr(small_bump) -> None:
     params, road = small_bump
     wide = ControlLimits(u_max=1e6, travel_max=10.0, Q_min=0.0)
     settings = ControllerSettings(mpc_horizon=0.3, preview=0.3)
-    mpc = simulate(params, road, structure=RIGID, actuator=MPC(params, road, RIGID, limits=wide, settings=settings))
-    lqr = simulate(params, road, structure=RIGID, actuator=PreviewLQR(params, road, RIGID, limits=wide, settings=settings))
+    case = ControlCase.build(params, road, RIGID, wide, settings=settings)
+    mpc = simulate(params, road, structure=RIGID, actuator=MPC(case))
+    lqr = simulate(params, road, structure=RIGID, actuator=PreviewLQR(case))
     assert np.abs(mpc.u).max() > 100.0
     np.testing.assert_allclose(mpc.u, lqr.u, rtol=0, atol=1e-6 * np.abs(lqr.u).max())
 
@@ -105,7 +108,8 @@ def test_mpc_keeps_contact_over_the_paper_bump_and_beats_the_preview_lqr(paper: 
     than the preview LQR, which has no tyre-force row and flies for 49 ms."""
     road = Scenario(tmax=2.0)
     weights = ControlWeights()
-    mpc = simulate(paper, road, structure=RIGID, actuator=MPC(paper, road, RIGID))
-    lqr = simulate(paper, road, structure=RIGID, actuator=PreviewLQR(paper, road, RIGID))
+    case = ControlCase.build(paper, road, RIGID)
+    mpc = simulate(paper, road, structure=RIGID, actuator=MPC(case))
+    lqr = simulate(paper, road, structure=RIGID, actuator=PreviewLQR(case))
     assert mpc.t_lc == 0.0 and lqr.t_lc > 0.02
     assert control_cost(mpc, weights) < 0.6 * control_cost(lqr, weights)

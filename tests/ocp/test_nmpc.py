@@ -12,6 +12,7 @@ import scipy.linalg
 
 from wheelhop.model import Parameters, Scenario, Structure, simulate
 from wheelhop.model.physics.roads import CosineBump
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.baselines import PreviewLQR
 from wheelhop.ocp.controllers.nmpc import NMPC, RecedingHorizon
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
@@ -63,7 +64,7 @@ def test_nmpc_with_no_active_constraint_is_not_worse_than_preview_lqr(paper: Par
     wide = ControlLimits(u_max=1e5, travel_max=1.0, Q_min=0.0)
     nmpc = NMPC(paper, small_bump, RIGID, wide)
     with_nmpc = simulate(paper, small_bump, structure=RIGID, actuator=nmpc)
-    with_lqr = simulate(paper, small_bump, structure=RIGID, actuator=PreviewLQR(paper, small_bump, RIGID, wide))
+    with_lqr = simulate(paper, small_bump, structure=RIGID, actuator=PreviewLQR(ControlCase.build(paper, small_bump, RIGID, wide)))
     assert nmpc.horizon.stats.summary()["soft_violation_samples"] == 0
     assert cost(with_nmpc) <= cost(with_lqr) * (1 + 1e-3)
 
@@ -74,9 +75,9 @@ def test_nmpc_holds_the_limits_where_the_ocp_shows_they_can_be(paper: Parameters
     QP's tolerance), close to the OCP's cost."""
     scenario = Scenario(road=CosineBump(1.0, 0.08, start=2.0), tmax=1.5)
     limits = ControlLimits(u_max=5000.0, travel_max=0.05)
-    ocp = solve_full_preview(paper, scenario, RIGID, limits, hybrid="never")
+    ocp = solve_full_preview(ControlCase.build(paper, scenario, RIGID, limits), hybrid="never")
     assert ocp.replay.t_lc == 0.0
-    unconstrained = simulate(paper, scenario, structure=RIGID, actuator=PreviewLQR(paper, scenario, RIGID, limits))
+    unconstrained = simulate(paper, scenario, structure=RIGID, actuator=PreviewLQR(ControlCase.build(paper, scenario, RIGID, limits)))
     assert unconstrained.travel_max > 1.1 * limits.travel_max  # the limits bind
     nmpc = NMPC(paper, scenario, RIGID, limits)
     result = simulate(paper, scenario, structure=RIGID, actuator=nmpc)

@@ -11,13 +11,14 @@ import pytest
 from wheelhop.model import ContactState, Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.roads import Pothole
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
 from wheelhop.ocp.optimal.plant import Plant
+from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.optimal.preview import (
     REPLAY_DISPLACEMENT_TOL,
     REPLAY_TIME_TOL,
     PreviewInfeasible,
-    build_problem,
     horizon_grid,
     sample,
     solve_full_preview,
@@ -40,12 +41,16 @@ def check_constraints(result, plant: Plant, limits: ControlLimits) -> dict:
 
 
 def test_default_limits_are_derived_from_the_vehicle_and_the_road(paper: Parameters) -> None:
-    limits = ControlLimits().resolved(paper, Scenario())
+    case = ControlCase.build(paper)
+    limits = case.limits
+    assert case.describe_limits() == {"u_max": limits.u_max, "u_max_from": "m1 g", "travel_max": 0.15, "travel_max_from": "road height",
+                                      "Q_min": 500.0}  # fmt: skip
     assert limits.u_max == pytest.approx(paper.vehicle.m1 * paper.g)  # m1 g = 14.7 kN
     assert limits.travel_max == pytest.approx(0.15)  # the bump's height
     pothole = Scenario(road=Pothole(0.08, 0.6, 0.05, start=3.0), tmax=2.0)
-    assert ControlLimits().resolved(paper, pothole).travel_max == pytest.approx(0.08)
-    assert ControlLimits(u_max=5e3).resolved(paper, Scenario()).u_max == 5e3  # a set limit stays
+    assert ControlCase.build(paper, pothole).limits.travel_max == pytest.approx(0.08)
+    assert ControlCase.build(paper, limits=ControlLimits(u_max=5e3)).limits.u_max == 5e3  # a set limit stays
+    assert ControlCase.build(paper, limits=ControlLimits(u_max=5e3)).describe_limits()["u_max_from"] == "set"
     with pytest.raises(ParameterError, match="u_max = -1.0: must be > 0"):
         ControlLimits(u_max=-1.0)
 
@@ -56,7 +61,7 @@ def test_default_limits_keep_the_wheel_on_the_road(paper: Parameters, N: int) ->
     replay keeps contact (T_LC = 0), matches the prediction within 1 mm, and the body acceleration
     RMS over [0, tmax] is cut by more than half against the passive car."""
     structure = Structure(N=N)
-    result = solve_full_preview(paper, structure=structure, hybrid="never")
+    result = solve_full_preview(ControlCase.build(paper, structure=structure), hybrid="never")
     limits = result.limits
     out = check_constraints(result, Plant(paper, structure=structure), limits)
     assert out["Q_if_contact"].min() >= limits.Q_min * (1 - 1e-6)
@@ -73,7 +78,7 @@ def test_gauss_newton_sqp_reaches_ipopts_optimum(paper: Parameters) -> None:
     scenario = Scenario()
     plant = Plant(paper, scenario, RIGID, "bonded")
     grid = horizon_grid(scenario, ControllerSettings())
-    ocp = build_problem(plant, grid, ControlLimits().resolved(paper, scenario), ControlWeights(), keep_contact=True)
+    ocp = build_problem(plant, grid, ControlCase.build(paper, scenario, RIGID).limits, ControlWeights(), keep_contact=True)
     guess = sample(simulate(paper, scenario, structure=RIGID, contact="bonded"), grid)
     fast = ocp.solve(X_guess=guess)
     exact = ocp.solve(X_guess=guess, solver="ipopt")
@@ -86,23 +91,23 @@ def test_tight_limits_report_the_least_violation(paper: Parameters) -> None:
     """5 kN and 0.10 m cannot take the 15 cm bump in contact: the report names the travel and
     force needed, and those are the least: 0.1 % more admits a solution, 5 % less does not."""
     with pytest.raises(PreviewInfeasible) as info:
-        solve_full_preview(paper, structure=RIGID, limits=TIGHT_LIMITS, hybrid="never")
+        solve_full_preview(ControlCase.build(paper, structure=RIGID, limits=TIGHT_LIMITS), hybrid="never")
     (report,) = info.value.reports
     assert report.contact == "bonded" and report.tau > 0.1
     assert report.travel_needed == pytest.approx(0.10 * (1 + report.tau))
     assert "keeping the wheel on the road needs" in str(info.value) and "of travel (limit 0.100 m)" in str(info.value)
     grown = dataclasses.replace(TIGHT_LIMITS, u_max=report.force_needed * 1.001, travel_max=report.travel_needed * 1.001)
-    assert solve_full_preview(paper, structure=RIGID, limits=grown, hybrid="never").check.passed
+    assert solve_full_preview(ControlCase.build(paper, structure=RIGID, limits=grown), hybrid="never").check.passed
     shrunk = dataclasses.replace(TIGHT_LIMITS, u_max=report.force_needed * 0.95, travel_max=report.travel_needed * 0.95)
     with pytest.raises(PreviewInfeasible):
-        solve_full_preview(paper, structure=RIGID, limits=shrunk, hybrid="never")
+        solve_full_preview(ControlCase.build(paper, structure=RIGID, limits=shrunk), hybrid="never")
 
 
 def test_hybrid_ocp_replays_on_the_hybrid_simulator(paper: Parameters) -> None:
     """At 25 km/h the derived limits cannot keep contact; the hybrid OCP lets the wheel fly and
     its replay reproduces its switch times within 1 ms and its displacements within 1 mm."""
     scenario = Scenario(V=from_kmh(25))
-    result = solve_full_preview(paper, scenario, RIGID)
+    result = solve_full_preview(ControlCase.build(paper, scenario, RIGID))
     assert result.hybrid and result.keeping_contact is not None and result.keeping_contact.tau > 0
     check_constraints(result, Plant(paper, scenario, RIGID, "unilateral"), result.limits)
     check = result.check
@@ -116,8 +121,9 @@ def test_multiphase_meets_its_guards_and_replays_exactly(paper: Parameters) -> N
     touch-down (a flight that takes the wheel above the road), and a replay within 0.1 ms and
     0.1 mm, tighter than the smooth OCP it starts from."""
     scenario = Scenario(V=from_kmh(25))
-    limits = ControlLimits().resolved(paper, scenario)
-    smooth = solve_full_preview(paper, scenario, RIGID, limits=limits, hybrid="always")
+    case = ControlCase.build(paper, scenario, RIGID)
+    limits = case.limits
+    smooth = solve_full_preview(case, hybrid="always")
     plant = Plant(paper, scenario, RIGID, "unilateral")
     phases = phases_of(smooth.solution, plant, 100.0, scenario.kink_times(), 0.005)
     assert [p.state for p in phases].count(ContactState.FLIGHT) >= 1
@@ -140,4 +146,4 @@ def test_multiphase_meets_its_guards_and_replays_exactly(paper: Parameters) -> N
 
 def test_bad_hybrid_option(paper: Parameters) -> None:
     with pytest.raises(ParameterError, match="hybrid = 'sometimes'"):
-        solve_full_preview(paper, hybrid="sometimes")
+        solve_full_preview(ControlCase.build(paper), hybrid="sometimes")

@@ -23,6 +23,7 @@ from wheelhop.model import IDAS, ContactState, PaperRK4, Parameters, Scenario, S
 from wheelhop.model.linearise import linearise, mechanical_part
 from wheelhop.model.physics.iso8608 import ISO8608Profile
 from wheelhop.model.physics.roads import CosineBump, Pothole, RampedStep, Sine
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook
 from wheelhop.ocp.settings import TIGHT_LIMITS
 
@@ -69,12 +70,13 @@ def test_baseline_controllers(paper: Parameters) -> None:
     rigid = Structure(N=0)
     scenario = Scenario(tmax=2.5).with_values(hE=0.03)
     # The limits in force when the values were recorded (the defaults then; derived ones now).
-    lqr = LQR(paper, scenario, rigid, TIGHT_LIMITS)
-    preview = PreviewLQR(paper, scenario, rigid, TIGHT_LIMITS)
+    case = ControlCase.build(paper, scenario, rigid, TIGHT_LIMITS)
+    lqr = LQR(case)
+    preview = PreviewLQR(case)
     same(lqr.K.tolist(), BEFORE["controllers"]["lqr_K"], 1e-9)
     same(preview.Kx.tolist(), BEFORE["controllers"]["preview_Kx"], 1e-9)
     same(preview.Kw.tolist(), BEFORE["controllers"]["preview_Kw"], 1e-9)
-    for name, actuator in (("skyhook", Skyhook(paper, scenario, rigid, TIGHT_LIMITS)), ("lqr", lqr), ("preview-lqr", preview)):
+    for name, actuator in (("skyhook", Skyhook(case)), ("lqr", lqr), ("preview-lqr", preview)):
         result = simulate(paper, scenario, structure=rigid, actuator=actuator, solver=IDAS())
         assert result.acc_rms == pytest.approx(BEFORE["controllers"][name]["acc_rms"], rel=REL), name
         assert result.travel_max == pytest.approx(BEFORE["controllers"][name]["travel_max"], rel=REL), name
