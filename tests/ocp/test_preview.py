@@ -12,7 +12,9 @@ from wheelhop.model import ContactState, Parameters, Scenario, Structure, from_k
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.roads import Pothole
 from wheelhop.ocp.case import ControlCase
-from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
+from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
+from wheelhop.ocp.optimal.discretisation import MultipleShooting
+from wheelhop.ocp.optimal.multiphase import multiphase_problem, phases_of, solve_multiphase
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.optimal.preview import (
@@ -20,6 +22,7 @@ from wheelhop.ocp.optimal.preview import (
     REPLAY_TIME_TOL,
     PreviewInfeasible,
     horizon_grid,
+    replay_check,
     sample,
     solve_full_preview,
 )
@@ -103,31 +106,50 @@ def test_tight_limits_report_the_least_violation(paper: Parameters) -> None:
         solve_full_preview(ControlCase.build(paper, structure=RIGID, limits=shrunk), hybrid="never")
 
 
-def test_hybrid_ocp_replays_on_the_hybrid_simulator(paper: Parameters) -> None:
+@pytest.fixture(scope="module")
+def flight(paper: Parameters):
+    """25 km/h on the rigid road, where the derived limits cannot keep contact: the case (its OCP
+    horizon cut to the bump: from 0.1 s before it, 0.6 s long) and its full-preview OCP."""
+    scenario = Scenario(V=from_kmh(25), tmax=1.2)
+    case = ControlCase.build(paper, scenario, RIGID, settings=ControllerSettings(ocp_lead=0.1, ocp_horizon=0.6))
+    return case, solve_full_preview(case)
+
+
+def test_hybrid_ocp_replays_on_the_hybrid_simulator(flight) -> None:
     """At 25 km/h the derived limits cannot keep contact; the hybrid OCP lets the wheel fly and
     its replay reproduces its switch times within 1 ms and its displacements within 1 mm."""
-    scenario = Scenario(V=from_kmh(25))
-    result = solve_full_preview(ControlCase.build(paper, scenario, RIGID))
+    case, result = flight
     assert result.hybrid and result.keeping_contact is not None and result.keeping_contact.tau > 0
-    check_constraints(result, Plant(paper, scenario, RIGID, "unilateral"), result.limits)
+    check_constraints(result, Plant(case.params, case.scenario, RIGID, "unilateral"), result.limits)
     check = result.check
     assert check.predicted_events and [k for _, k in check.predicted_events] == [k for _, k in check.replay_events]
     assert check.event_time_error <= REPLAY_TIME_TOL and check.displacement_error <= REPLAY_DISPLACEMENT_TOL
     assert check.passed
+    assert result.solution.max_violation <= 1e-5
 
 
-def test_multiphase_meets_its_guards_and_replays_exactly(paper: Parameters) -> None:
-    """The multi-phase OCP on the exact hybrid dynamics: Q = 0 at every lift-off, dz = 0 at every
-    touch-down (a flight that takes the wheel above the road), and a replay within 0.1 ms and
+@pytest.fixture(scope="module")
+def refined(flight):
+    """The multi-phase OCP from the smooth hybrid solution of :func:`flight`: the plant, the phases,
+    the problem of stages, its solution and switches."""
+    case, smooth = flight
+    plant = Plant(case.params, case.scenario, RIGID, "unilateral")
+    phases = phases_of(smooth.solution, plant, 100.0, case.scenario.kink_times(), 0.005)
+    sol, events = solve_multiphase(plant, phases, smooth.solution.X, smooth.solution.t, smooth.solution.U[0], case.limits, case.weights)
+    return plant, phases, multiphase_problem(plant, phases, case.limits, case.weights), sol, events
+
+
+def test_multiphase_meets_its_guards_and_replays_exactly(flight, refined) -> None:
+    """The multi-phase OCP on the exact hybrid dynamics, from the smooth hybrid OCP's solution:
+    Q = 0 at every lift-off, dz = 0 at every touch-down (a flight that takes the wheel above the
+    road), its measured violation within the solver's tolerance, and a replay within 0.1 ms and
     0.1 mm, tighter than the smooth OCP it starts from."""
-    scenario = Scenario(V=from_kmh(25))
-    case = ControlCase.build(paper, scenario, RIGID)
-    limits = case.limits
-    smooth = solve_full_preview(case, hybrid="always")
-    plant = Plant(paper, scenario, RIGID, "unilateral")
-    phases = phases_of(smooth.solution, plant, 100.0, scenario.kink_times(), 0.005)
+    case, smooth = flight
+    plant, phases, _, sol, events = refined
+    assert smooth.smooth_cost is None and smooth.solves[-1]["eps_N"] == 100.0  # the smooth solution itself
     assert [p.state for p in phases].count(ContactState.FLIGHT) >= 1
-    sol, events = solve_multiphase(plant, phases, smooth.solution.X, smooth.solution.t, smooth.solution.U[0], limits, ControlWeights())
+    assert sol.max_violation == max(sol.violations.values()) <= 1e-5
+    assert {"dynamics", "travel", "tyre force", "control bounds", "switch: Q = 0"} <= set(sol.violations)
     contact_out = plant.in_state(ContactState.CONTACT)[1]
     for t_switch, name in events:
         k = int(np.argmin(np.abs(sol.t - t_switch)))
@@ -136,12 +158,35 @@ def test_multiphase_meets_its_guards_and_replays_exactly(paper: Parameters) -> N
             assert abs(Q_raw) < 1e-6 * plant.Q0
         else:
             assert abs(dz) < 1e-9 or abs(Q_raw) < 1e-6 * plant.Q0
-    from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
-    from wheelhop.ocp.optimal.preview import replay_check
-
-    replay = simulate(paper, scenario, structure=RIGID, actuator=PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1]))
+    replay = simulate(case.params, case.scenario, structure=RIGID, actuator=PiecewiseConstantForce(sol.t[:-1], sol.U[0], sol.t[-1]))
     check = replay_check(plant, sol, replay, events)
     assert check.event_time_error <= 1e-4 and check.displacement_error <= 1e-4
+    assert check.displacement_error < smooth.check.displacement_error
+
+
+def test_a_violated_multiphase_solution_reports_its_violation(flight, refined) -> None:
+    """The violation check of a problem of stages measures what it is given: the multi-phase
+    solution as solved reports what the solve reported; with one force 50 % beyond u_max, a
+    control-bound violation of 0.25 (of the bounds' span 2 u_max); with the body's displacement
+    moved at one node, a gap in the dynamics; with the wheel's state at the first lift-off moved
+    by 0.1 mm (its velocity held), the switching condition's residual k2 * 0.1 mm / Q0."""
+    case, _ = flight
+    plant, phases, ocp, sol, _ = refined
+    disc = MultipleShooting()
+    assert max(ocp.stage_violations(disc, sol.t, sol.X, sol.U).values()) == pytest.approx(sol.max_violation, abs=1e-12)
+    U = sol.U.copy()
+    U[0, 3] = 1.5 * case.limits.u_max
+    assert ocp.stage_violations(disc, sol.t, sol.X, U)["control bounds"] == pytest.approx(0.25, rel=1e-12)
+    X = sol.X.copy()
+    X[0, 10] += 1e-3
+    assert ocp.stage_violations(disc, sol.t, X, sol.U)["dynamics"] > 1e-4
+    ends = np.cumsum([p.intervals for p in phases])
+    first = next(j for j, p in enumerate(phases) if p.free_end and p.state is ContactState.CONTACT)
+    X = sol.X.copy()
+    X[1, ends[first]] += 1e-4
+    moved = ocp.stage_violations(disc, sol.t, X, sol.U)
+    expected = case.params.vehicle.k2 * 1e-4 / plant.Q0  # Q = k2 dz + c2 dz': dz moved by 0.1 mm
+    assert moved["switch: Q = 0"] == pytest.approx(expected, abs=sol.violations["switch: Q = 0"] + 1e-12)
 
 
 def test_bad_hybrid_option(paper: Parameters) -> None:
