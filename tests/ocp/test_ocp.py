@@ -12,7 +12,7 @@ import scipy.linalg
 
 from wheelhop.model.errors import InfeasibleError, ParameterError
 from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
-from wheelhop.ocp.optimal.optimal_control import OptimalControl, PathConstraint
+from wheelhop.ocp.optimal.optimal_control import FreeTime, OptimalControl, PathConstraint
 
 A = np.array([[0.0, 1.0, 0.0, 0.0], [-40.0, -0.8, 40.0, 0.8], [0.0, 0.0, 0.0, 1.0], [130.0, 2.6, -1700.0, -4.0]])
 B = np.array([0.0, -0.002, 0.0, 0.006])
@@ -118,3 +118,31 @@ def test_bad_grid_and_scheme() -> None:
         MultipleShooting(0)
     with pytest.raises(ParameterError, match="scheme = 'gauss': must be 'radau' or 'legendre'"):
         Collocation(3, "gauss")
+
+
+def test_stages_with_a_free_switching_time_reach_the_closed_form() -> None:
+    """x' = u from x = 0, cost integral u^2: the first stage must end at x = 1 at a free time T1,
+    the second (u^2 still paid, its own dynamics x' = 2u) lasts to t = 2 and at least 0.5 s. The
+    optimum holds u = 1 / T1 over the first stage (cost 1 / T1) and u = 0 after, so T1 takes the
+    latest time, 1.5 s: cost 2/3. RK4 is exact here (piecewise constant u, linear x), so the
+    solver's tolerance is the test's. With the switch fixed at 1 s the cost is 1."""
+    x, u, t, p = ca.SX.sym("x"), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("p")
+    f = ca.Function("f", [x, u, t, p], [u])
+    fast = ca.Function("f2", [x, u, t, p], [2 * u])
+    residual = ca.Function("r", [x, u, t, p], [u])
+    arrive = PathConstraint("arrive", ca.Function("arrive", [x, u, t, p], [x - 1.0]), 0.0, 0.0)
+    results = {}
+    for end in (FreeTime(1.0), 1.0):
+        ocp = OptimalControl(f, [0.0], residual, np.zeros(1), u_bounds=(np.array([-10.0]), np.array([10.0])), p=np.zeros(1))
+        ocp.stage(4, end, end_constraints=[arrive])
+        ocp.stage(2, 2.0, f=fast, min_duration=0.5)
+        guess = [(np.linspace(0, 1, 5), np.zeros((1, 5)), np.zeros((1, 4))), (np.linspace(1, 2, 3), np.zeros((1, 3)), np.zeros((1, 2)))]
+        results[isinstance(end, FreeTime)] = ocp.solve_stages(guess)
+    free, fixed = results[True], results[False]
+    assert free.stage_ends == pytest.approx([1.5, 2.0], abs=1e-6)
+    assert free.cost == pytest.approx(2.0 / 3.0, rel=1e-6) and fixed.cost == pytest.approx(1.0, rel=1e-6)
+    np.testing.assert_allclose(free.U[0, :4], 1.0 / 1.5, rtol=1e-6)
+    np.testing.assert_allclose(free.U[0, 4:], 0.0, atol=1e-6)
+    assert free.t.size == 7 and free.X[0, 4] == pytest.approx(1.0, abs=1e-8) and free.max_violation <= 1e-8
+    with pytest.raises(ParameterError, match="solve_stages"):
+        ocp.transcribe()
