@@ -17,7 +17,7 @@ from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import StaticState, static_state
 from wheelhop.model.scenario import Scenario
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 
 
 @dataclass(frozen=True, eq=False)

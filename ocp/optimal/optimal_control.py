@@ -375,7 +375,7 @@ class OptimalControl:
         W = ca.DM(self.residual_weights)
         cost: Any = 0
         node_X, node_V, node_t = [x_k], [], [times[0]]
-        for j, (st, (tg, Xg, Ug)) in enumerate(zip(self.stages, guess)):
+        for j, (st, (_, Xg, Ug)) in enumerate(zip(self.stages, guess)):
             T0, T1, K = times[j], times[j + 1], st.intervals
             phi, nz, points = _stage_function(self, disc, st.f, st.constraints, st.residual)
             if st.free or (j and self.stages[j - 1].free):

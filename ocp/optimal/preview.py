@@ -45,7 +45,7 @@ from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
 from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, OptimalControl
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.problem import build_problem
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits
 
 #: Tolerances of the replay check: switch times [s] and displacements [m].
 REPLAY_TIME_TOL = 1e-3

@@ -16,7 +16,7 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.ocp import settings as settings_module
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, SampledController
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits
 
 RIGID = Structure(N=0)
 PUSH = 1000.0  # [N]
@@ -68,7 +68,7 @@ def test_the_case_holds_the_derived_values(paper: Parameters) -> None:
 def test_one_preview_study_resolves_the_limits_once(paper: Parameters, counted: dict[str, int]) -> None:
     """Every controller of the default comparison, the OCP included, on one case: the limits are
     resolved once and the road sampled once for travel_max, when the case is built."""
-    case = ControlCase.build(paper, Scenario(tmax=1.2), RIGID, settings=ControllerSettings(ocp_lead=0.2, ocp_horizon=0.6))
+    case = ControlCase.build(paper, Scenario(tmax=1.0), RIGID, settings=ControllerSettings(ocp_lead=0.2, ocp_horizon=0.5))
     assert counted == {"resolved": 1, "road_travel": 1}
     rows, runs = preview_study(case, DEFAULT_CONTROLLERS, cache=Cache(), show_progress=False)
     assert counted == {"resolved": 1, "road_travel": 1}

@@ -11,7 +11,7 @@ from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.baselines import LQR, PreviewLQR, Skyhook, output_cost
 from wheelhop.ocp.controllers.linear_model import relative_model
 from wheelhop.ocp.controllers.mpc import MPC
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 
 RIGID = Structure(N=0)
 

@@ -16,7 +16,6 @@ from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.multiphase import multiphase_problem, phases_of, solve_multiphase
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.optimal.preview import (
     REPLAY_DISPLACEMENT_TOL,
     REPLAY_TIME_TOL,
@@ -26,7 +25,8 @@ from wheelhop.ocp.optimal.preview import (
     sample,
     solve_full_preview,
 )
-from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.optimal.problem import build_problem
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControllerSettings, ControlLimits, ControlWeights
 
 RIGID = Structure(N=0)
 
