@@ -24,7 +24,9 @@ from wheelhop.model import Parameters, Scenario, Structure, from_kmh, simulate
 from wheelhop.ocp.controllers.nmpc import NMPC
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.optimal.preview import horizon_grid, sample
+from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
 
 PAPER = Parameters()
@@ -34,7 +36,7 @@ WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
 def ocp_solvers(structure: Structure) -> None:
     """The same NLP (grid, functions, objective, passive initial guess) with each solver."""
     scenario = Scenario()
-    limits = ControlLimits().resolved(PAPER, scenario)
+    limits = ControlCase.build(PAPER, scenario, structure).limits
     plant = Plant(PAPER, scenario, structure, "bonded")
     grid = horizon_grid(scenario, SETTINGS)
     ocp = build_problem(plant, grid, limits, WEIGHTS, keep_contact=True)
@@ -97,13 +99,12 @@ def nmpc_runs(structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
 
 
 def controllers_at_15(structure: Structure) -> None:
-    scenario = Scenario()
-    limits = ControlLimits()
-    print(f"\n15 km/h, N = {structure.N}, derived limits {limits.describe(PAPER, scenario)}")
+    case = ControlCase.build(PAPER, Scenario(), structure, ControlLimits(), WEIGHTS, SETTINGS)
+    print(f"\n15 km/h, N = {structure.N}, derived limits {case.describe_limits()}")
     rows = {}
     for name in ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "ocp"):
         t = time.perf_counter()
-        _, rows[name] = run_controller(name, PAPER, scenario, structure, limits, WEIGHTS, SETTINGS)
+        _, rows[name] = run_controller(name, case)
         r = rows[name]
         print(f"  {name:<12} acc RMS {r['acc_rms']:.3f}, cost {r['cost']:.3f}, T_LC {1e3 * r['t_lc']:.1f} ms, "
               f"travel {100 * r['travel_max']:.1f} cm, |u| {r['u_max']:.0f} N ({time.perf_counter() - t:.1f} s)"
@@ -114,9 +115,8 @@ def controllers_at_15(structure: Structure) -> None:
 def speeds(structure: Structure, limits: ControlLimits, label: str, kmh_list: tuple[int, ...]) -> None:
     print(f"\n{label}, N = {structure.N}:")
     for kmh in kmh_list:
-        scenario = Scenario(V=from_kmh(kmh))
         t = time.perf_counter()
-        _, r = run_controller("ocp", PAPER, scenario, structure, limits, WEIGHTS, SETTINGS)
+        _, r = run_controller("ocp", ControlCase.build(PAPER, Scenario(V=from_kmh(kmh)), structure, limits, WEIGHTS, SETTINGS))
         wall = time.perf_counter() - t
         if r["status"] == "infeasible":
             print(f"  {kmh:3d} km/h: least violation: {r['reason'][:150]} ({wall:.0f} s)")

@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelhop.model.cache import Cache
+from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.registry import Registry
@@ -67,7 +67,7 @@ class Controller:
         if not isinstance(case, ControlCase):
             raise ParameterError("case", type(case).__name__, "must be a ControlCase (ControlCase.build(params, ...))")
         self.case = case
-        self.cache = cache
+        self.cache = default_cache if cache is None else cache
         #: Figures of the run (``"timings"``, ``"method"``: see the module docstring).
         self.stats: Any = {}
 
@@ -115,7 +115,7 @@ class SampledController(Controller):
         self.scenario = case.scenario
         self.structure = case.structure
         self.Ts = Ts
-        self.model: RelativeModel = relative_model(case.params, case.structure, case.static, cache)
+        self.model: RelativeModel = relative_model(case.params, case.structure, case.static, self.cache)
         self.saturated = 0
 
     def sample_time(self, case: ControlCase) -> float:

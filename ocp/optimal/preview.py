@@ -33,7 +33,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelhop.model.cache import Cache
+from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import InfeasibleError, ParameterError
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.result import SimulationResult
@@ -228,6 +228,7 @@ def solve_full_preview(
     """
     if hybrid not in ("auto", "never", "always"):
         raise ParameterError("hybrid", hybrid, "must be 'auto', 'never' or 'always'")
+    cache = default_cache if cache is None else cache
     params, scenario, structure, limits, weights, settings = case.params, case.scenario, case.structure, case.limits, case.weights, case.settings
     compiled = case.compiled
     disc = discretisation or MultipleShooting()
