@@ -12,8 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.equations import Structure, build_model
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import StaticState, static_state
 from wheelhop.model.scenario import Scenario
@@ -67,11 +68,13 @@ class ControlCase:
         weights: ControlWeights | None = None,
         settings: ControllerSettings | None = None,
         compiled: bool = False,
+        cache: Cache | None = None,
     ) -> ControlCase:
         """The case of a configuration: unset parts take their defaults (the paper's bump, the
         default structure, derived limits), the limits are resolved and the static state solved,
-        once. A structure with the static correction is refused (the controllers' linear model
-        and the OCP's plant do not support it)."""
+        once (its model taken from ``cache``, default :data:`wheelhop.model.cache.default_cache`).
+        A structure with the static correction is refused (the controllers' linear model and the
+        OCP's plant do not support it)."""
         if not isinstance(params, Parameters):
             raise ParameterError("params", type(params).__name__, "must be Parameters")
         scenario = scenario or Scenario()
@@ -79,7 +82,7 @@ class ControlCase:
         structure.refuse_static_correction("the controllers and the OCP")
         configured = limits or ControlLimits()
         return cls(params, scenario, structure, configured.resolved(params, scenario), configured, weights or ControlWeights(),
-                   settings or ControllerSettings(), static_state(params, structure), bool(compiled))  # fmt: skip
+                   settings or ControllerSettings(), static_state(params, build_model(structure, cache)), bool(compiled))  # fmt: skip
 
     @property
     def patch(self) -> float:

@@ -291,10 +291,11 @@ def run_preview(args: argparse.Namespace, out: Output) -> int:
     changes = {k: v for k, v in (("u_max", args.u_max), ("travel_max", args.travel_max), ("Q_min", args.q_min)) if v is not None}
     config = config.with_values(**changes) if changes else config
     check_plot(args)
+    from wheelhop.model.cache import default_cache
     from wheelhop.ocp.case import ControlCase
 
-    case = ControlCase.build(config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled)
-    rows, runs = preview_study(case, args.controller or DEFAULT_CONTROLLERS)
+    case = ControlCase.build(config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache)
+    rows, runs = preview_study(case, args.controller or DEFAULT_CONTROLLERS, default_cache)
     if args.plot:
         from wheelhop.analysis.studies.plots import preview_figure, save_figure
 

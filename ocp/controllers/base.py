@@ -40,6 +40,7 @@ from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.model.solvers.simulate import simulate
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.linear_model import RelativeModel, relative_model
+from wheelhop.ocp.settings import ControlLimits
 
 #: The controllers, by the names ``wheelhop preview --controller`` takes: classes built as
 #: ``cls(case, *, cache=None)``.
@@ -72,7 +73,7 @@ class Controller:
         self.stats: Any = {}
 
     @property
-    def limits(self):  # type: ignore[no-untyped-def]
+    def limits(self) -> ControlLimits:
         """The case's limits in force (resolved)."""
         return self.case.limits
 

@@ -348,7 +348,8 @@ class OptimalControl:
         """Solve the problem of stages with IPOPT and the exact Hessian (CasADi Opti), from a
         guess (t (K+1,), X (nx, K+1), U (nu, K)) on each stage's nominal grid; returns the solution
         on the nodes of all stages (where two meet, once), with each stage's end time, and its
-        measured violation (:meth:`stage_violations`).
+        measured violation (:meth:`stage_violations`). The controls are scaled by ``u_scale``; the
+        states are not (``x_scale`` serves the SQP transcription).
 
         Raises
         ------

@@ -26,7 +26,7 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactLaw, ContactState, contact_law
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, Structure
 from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.physics.statics import static_state
+from wheelhop.model.physics.statics import StaticState, static_state
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.problem import problem_for
 
@@ -43,6 +43,10 @@ class Plant:
         The physical values, what is driven and the model's structure.
     contact : str or ContactLaw
         ``"bonded"`` (s = 1) or ``"unilateral"``, whose smooth switch replaces s.
+    cache : Cache, optional
+        Where built models and problems are kept (default :data:`wheelhop.model.cache.default_cache`).
+    static : StaticState, optional
+        The static state, if already solved (a :class:`~wheelhop.ocp.case.ControlCase` holds it).
 
     Attributes
     ----------
@@ -72,6 +76,7 @@ class Plant:
         structure: Structure | None = None,
         contact: str | ContactLaw = "bonded",
         cache: Cache | None = None,
+        static: StaticState | None = None,
     ) -> None:
         law = contact_law(contact)
         if law.name == "paper":
@@ -102,7 +107,7 @@ class Plant:
         energy = problem.function("energy", ["energy"])(x, 1.0, 0.0, 0.0, 0.0, p)
         self.energy = ca.Function("plant_energy", [x], [energy], ["x"], ["E"])
         self.q = np.append(driven.base_vector(params, self.scenario), 1.0)
-        st = static_state(params, self.model)
+        st = static or static_state(params, self.model)
         self.x0 = st.x0
         self.Q0 = st.Q0
         self.travel0 = float(st.q0[0] - st.q0[1])

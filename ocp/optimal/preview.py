@@ -238,7 +238,7 @@ def solve_full_preview(
     solves: list[dict[str, Any]] = []
     reports: list[LeastViolation] = []
     if hybrid != "always":
-        plant = Plant(params, scenario, structure, "bonded", cache)
+        plant = Plant(params, scenario, structure, "bonded", cache, case.static)
         ocp = build_problem(plant, grid, limits, weights, keep_contact=True)
         nlp = ocp.transcribe(disc, compiled=compiled)
         relaxed = least_violation(ocp, disc, X_guess, None, plant.q, compiled)
@@ -250,7 +250,7 @@ def solve_full_preview(
         reports.append(LeastViolation("bonded", float(relaxed.relaxation), limits))  # type: ignore[arg-type]
         if hybrid == "never":
             raise PreviewInfeasible(reports)
-    plant = Plant(params, scenario, structure, "unilateral", cache)
+    plant = Plant(params, scenario, structure, "unilateral", cache, case.static)
     ocp = build_problem(plant, grid, limits, weights, keep_contact=False)
     # IPOPT with the exact Hessian: the smooth contact switch curves the dynamics, and the
     # Gauss-Newton SQP does not converge on it (measured: 100+ iterations at eps = 2000 N).
