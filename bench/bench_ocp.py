@@ -21,13 +21,13 @@ from common import machine
 
 from wheelhop.analysis.studies.preview import control_cost, run_controller
 from wheelhop.model import Parameters, Scenario, Structure, from_kmh, simulate
+from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.nmpc import NMPC
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.optimal.preview import horizon_grid, sample
 from wheelhop.ocp.optimal.problem import build_problem
-from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControllerSettings, ControlLimits, ControlWeights
 
 PAPER = Parameters()
 WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
