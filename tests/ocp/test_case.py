@@ -16,7 +16,8 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.ocp import settings as settings_module
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, SampledController
-from wheelhop.ocp.settings import ControllerSettings, ControlLimits
+from wheelhop.ocp.controllers.replay import OCPReplay
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControllerSettings, ControlLimits
 
 RIGID = Structure(N=0)
 PUSH = 1000.0  # [N]
@@ -109,3 +110,13 @@ def test_controllers_share_one_constructor_and_unknown_names_are_refused(paper: 
         preview_study(case, ["pid"], show_progress=False)
     with pytest.raises(ParameterError, match="must be a ControlCase"):
         CONTROLLERS["lqr"](paper)
+
+
+def test_an_infeasible_ocp_is_a_row_with_its_least_violation(paper: Parameters) -> None:
+    """The OCP replay with the tight limits and no flight allowed: no run, and a row that says why,
+    with the least violation (the travel needed above the 0.10 m limit)."""
+    case = ControlCase.build(paper, Scenario(tmax=1.5), RIGID, TIGHT_LIMITS, settings=ControllerSettings(ocp_horizon=1.0))
+    result, row = OCPReplay(case, hybrid="never").run()
+    assert result is None and row["status"] == "infeasible" and "keeping the wheel on the road needs" in row["reason"]
+    assert row["least_violation"][0]["travel_needed_m"] > 0.10
+    assert "ocp          infeasible: the limits admit no solution: keeping the wheel" in format_table([{"controller": "ocp", **row}], case.scenario.V, case.limits)
