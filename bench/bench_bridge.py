@@ -16,7 +16,7 @@ from common import machine, report, timeit
 from wheelhop.analysis.studies.bridge import speed_sweep
 from wheelhop.analysis.studies.bridge_case import BridgeCase
 from wheelhop.model import IDAS
-from wheelhop.model.solvers.crossing import ADAMS
+from wheelhop.model.solvers.idas import CVODES
 
 CASE = Path(__file__).resolve().parents[1] / "examples" / "bridge" / "classic-25m-quarter-car.toml"
 
@@ -28,7 +28,7 @@ def main() -> None:
     print(f"crossing: {result.t.size} output points, DAF {result.amplification:.4f}, {len(result.switches())} switches, "
           f"{result.stats['integrator_calls']} integrator calls")  # fmt: skip
     report(f"one crossing, N = 20, quarter car (default: {result.stats['scheme'].split(',')[0]})", timeit(case.run, repeat=5), target=1.0)
-    report("one crossing, N = 20, quarter car (CVODES-Adams)", timeit(lambda: case.run(solver=ADAMS), repeat=3))
+    report("one crossing, N = 20, quarter car (CVODES-Adams)", timeit(lambda: case.run(solver=CVODES(iteration="functional")), repeat=3))
     report("one crossing, N = 20, quarter car (IDAS)", timeit(lambda: case.run(solver=IDAS()), repeat=3))
     speeds = [10.0 + 5.0 * i for i in range(60)]  # 10:305:5 km/h
     started = time.perf_counter()

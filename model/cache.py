@@ -8,7 +8,9 @@ that differ only in their numbers share one set.
 
 There is one default cache, :data:`default_cache`, that the library uses unless it is given
 another; it holds at most ``maxsize`` objects and drops the least recently used. ``clear()``
-empties it; nothing else in wheelhop keeps built objects between calls.
+empties it; nothing else in wheelhop keeps built objects between calls. Every public entry point
+takes ``cache=None`` meaning the default cache, resolves it once (:func:`resolve_cache`) and
+passes the resolved cache explicitly to everything it calls.
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from __future__ import annotations
 from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from typing import Any, TypeVar
+
+from wheelhop.model.errors import ParameterError
 
 T = TypeVar("T")
 
@@ -37,8 +41,6 @@ class Cache:
 
     def __init__(self, maxsize: int = 128) -> None:
         if isinstance(maxsize, bool) or not isinstance(maxsize, int) or maxsize < 1:
-            from wheelhop.model.errors import ParameterError
-
             raise ParameterError("maxsize", maxsize, "must be an integer >= 1")
         self.maxsize = maxsize
         self._entries: OrderedDict[Hashable, Any] = OrderedDict()
@@ -71,3 +73,12 @@ class Cache:
 
 #: The cache the library uses when it is not given one.
 default_cache = Cache(maxsize=128)
+
+
+def resolve_cache(cache: Cache | None) -> Cache:
+    """The cache a public entry point was given, or :data:`default_cache` for None."""
+    if cache is None:
+        return default_cache
+    if not isinstance(cache, Cache):
+        raise ParameterError("cache", type(cache).__name__, "must be a Cache (or None: the default cache)")
+    return cache

@@ -27,6 +27,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.files import write_bytes_atomic, write_text_atomic, write_with_atomic
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
@@ -42,8 +43,11 @@ def model_functions(model: QuarterCarModel) -> dict[str, ca.Function]:
     return {**model.matrices, "rhs": model.rhs, "outputs": model.outputs}
 
 
-def static_matrices(params: Parameters, structure: Structure | QuarterCarModel | None = None) -> dict[str, np.ndarray]:
-    """Numeric M, C, K, F at the static state, with q0, the parameter vector and the input matrix.
+def static_matrices(
+    params: Parameters, structure: Structure | QuarterCarModel | None = None, cache: Cache | None = None
+) -> dict[str, np.ndarray]:
+    """Numeric M, C, K, F at the static state, with q0, the parameter vector and the input matrix
+    (the model built once, kept in ``cache``; None: the default cache).
 
     Returns
     -------
@@ -51,7 +55,7 @@ def static_matrices(params: Parameters, structure: Structure | QuarterCarModel |
         ``M``, ``C``, ``K`` (n x n), ``F``, ``q0``, ``B_u`` (n,), ``p`` (parameter values in the
         order of :data:`~wheelhop.model.equations.MODEL_PARAMETERS`).
     """
-    model = structure if isinstance(structure, QuarterCarModel) else build_model(structure)
+    model = structure if isinstance(structure, QuarterCarModel) else build_model(structure, resolve_cache(cache))
     st = static_state(params, model)
     p = model.parameter_vector(params)
     f = model.matrices
@@ -100,7 +104,9 @@ def render_text(model: QuarterCarModel) -> str:
     return "\n".join(lines) + "\n"
 
 
-def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str], structure: Structure | None = None) -> list[Path]:
+def export_model(
+    params: Parameters, fmt: str, out_dir: str | os.PathLike[str], structure: Structure | None = None, cache: Cache | None = None
+) -> list[Path]:
     """Write the model in format ``fmt`` into ``out_dir``.
 
     Parameters
@@ -113,6 +119,8 @@ def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str], 
         Folder to write into; created if missing.
     structure : Structure, optional
         N, pressure law and load width; default :class:`Structure`.
+    cache : Cache, optional
+        Where the model is kept; None (default): the default cache.
 
     Returns
     -------
@@ -124,7 +132,7 @@ def export_model(params: Parameters, fmt: str, out_dir: str | os.PathLike[str], 
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise ParameterError("out", str(out), "must be a directory")
-    model = build_model(structure)
+    model = build_model(structure, resolve_cache(cache))
     model.structure.refuse_static_correction("export")
     out.mkdir(parents=True, exist_ok=True)
     if fmt == "casadi":

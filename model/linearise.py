@@ -24,7 +24,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from wheelhop.model.cache import Cache
+from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.equations import Structure
@@ -54,7 +54,7 @@ def linearise(
         Linearise the contact equations (s = 1, default) or the flight equations (s = 0, where the
         beam decouples from the car).
     cache : Cache, optional
-        Where the symbolic problem is kept.
+        Where the symbolic problem is kept; None (default): the default cache.
 
     Returns
     -------
@@ -67,7 +67,7 @@ def linearise(
         raise ParameterError("params", type(params).__name__, "must be a Parameters")
     if not isinstance(state, ContactState):
         raise ParameterError("state", state, "must be ContactState.CONTACT or ContactState.FLIGHT")
-    problem = problem_for(structure, "bonded", cache)
+    problem = problem_for(structure, "bonded", resolve_cache(cache))
     problem.structure.refuse_static_correction("linearise")
     model = problem.model
     st = static_state(params, model)

@@ -28,11 +28,10 @@ from typing import ClassVar
 
 import casadi as ca
 
-from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.fields import integer, quantity
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.solvers.base import HybridSolver, Stepper
+from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.compiled import CompiledStepper
+from wheelhop.model.solvers.hybrid import HybridSolver
 from wheelhop.model.solvers.problem import DrivenProblem
 
 
@@ -63,17 +62,18 @@ class GeneralisedAlpha(HybridSolver):
     """
 
     name: ClassVar[str] = "generalised-alpha"
-    compiled: ClassVar[bool] = True
+    capabilities: ClassVar[frozenset[Capability]] = frozenset({Capability.EVENTS, Capability.ACTUATOR, Capability.COMPILED})
+    lacks = {Capability.STATIC_CORRECTION: "a first-order state"}
 
     rho_inf: float = quantity(0.9, "-", "spectral radius at infinite frequency", rule=">= 0", upper=1.0)
     substeps: int = integer(4, "steps per output step", minimum=1)
     iterations: int = integer(3, "Newton iterations per step", minimum=1, maximum=20)
     compile: bool = True
 
-    def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
-        problem.problem.structure.refuse_static_correction("GeneralisedAlpha (a first-order state)", solver=True)
-        key = ("alpha", *problem.key, dt, self)
-        return (default_cache if cache is None else cache).get(key, lambda: AlphaStepper(problem, dt, self))
+    def stepper(self, run: Run) -> Stepper:
+        dt = run.dt
+        key = ("alpha", *run.problem.key, dt, self)
+        return run.cache.get(key, lambda: AlphaStepper(run.problem, dt, self))
 
 
 class AlphaStepper(CompiledStepper):

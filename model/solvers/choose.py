@@ -16,55 +16,26 @@ damps the modes far above 1 / h: faster there, less accurate (T_LC +0.8 ms at N 
 while it needs at most ``max_rk4_substeps`` steps per output step (256: |lambda|_max up to 6.4e4
 1/s at 1 ms), the implicit step beyond.
 
-Both report the solver that ran as the result's ``method`` and the choice, with its reason, in
-``stats["scheme"]``.
+Both hold no integrator of their own: they create the solver they delegate to from their
+settings, run it, and report it as the result's ``method`` and the choice, with its reason, in
+``stats["scheme"]``. :func:`select` is the one selection policy, for the quarter car and for a
+bridge crossing (:func:`~wheelhop.model.solvers.crossing.simulate_crossing` runs ``Auto``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Any, ClassVar
 
-import numpy as np
-
-from wheelhop.model.cache import Cache
 from wheelhop.model.fields import integer
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.alpha import GeneralisedAlpha
-from wheelhop.model.solvers.base import Actuator, HybridSolver, Progress, Stepper
+from wheelhop.model.solvers.base import Capability, LoopSettings, Run, SchemeFacts, Solver, check_supported, shared_settings
 from wheelhop.model.solvers.exponential import Exponential
-from wheelhop.model.solvers.idas import CVODES, IDAS
-from wheelhop.model.solvers.problem import DrivenProblem
-from wheelhop.model.solvers.result import SimulationResult
+from wheelhop.model.solvers.hybrid import HybridSolver
+from wheelhop.model.solvers.idas import CVODES, IDAS, SundialsSettings
 from wheelhop.model.solvers.rk4 import CompiledRK4, substeps_for
-
-
-class _Choosing:
-    """Delegation to the scheme :meth:`choose` picks."""
-
-    def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:
-        raise NotImplementedError
-
-    def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
-        return self.choose(problem, params, dt)[0].stepper(problem, params, dt, cache)
-
-    def solve(
-        self, problem: DrivenProblem, params: Parameters, scenario: Scenario, actuator: Actuator | None = None,
-        cache: Cache | None = None, progress: Progress | None = None,
-    ) -> SimulationResult:  # fmt: skip
-        chosen, why = self.choose(problem, params, scenario.dt)
-        result = chosen.solve(problem, params, scenario, actuator, cache, progress)
-        result.stats["scheme"] = why
-        return result
-
-
-def _shared(solver: HybridSolver, cls: type) -> dict:
-    """The settings of ``solver`` that ``cls`` also has."""
-    names = {f.name for f in dataclasses.fields(cls)}
-    return {f.name: getattr(solver, f.name) for f in dataclasses.fields(solver) if f.name in names}
-
+from wheelhop.model.solvers.threads import blas_threads_for_small_matrices
 
 #: Auto takes the exponential integrator where the fastest mode turns more than this many radians
 #: in an output step (measured: N = 10, 1.1 rad per 1 ms, Adams 0.19 s against 0.25 s; N = 20,
@@ -76,39 +47,79 @@ EXPONENTIAL_ABOVE = 2.0
 EXPONENTIAL_DT = 1e-3
 
 
-@dataclass(frozen=True)
-class Auto(_Choosing, IDAS):
-    """CVODES-Adams for an oscillatory model, the exponential integrator where its modes are fast,
-    IDAS-BDF for a stiff one (see the module docstring).
+def select(facts: SchemeFacts, dt: float, settings: SundialsSettings) -> tuple[HybridSolver, str]:
+    """The selection policy: the solver for a problem with these facts at output step ``dt`` [s],
+    built from ``settings``, and the reason (for ``stats["scheme"]``).
 
-    The model counts as stiff when the fastest real part of the linear model's eigenvalues (at the
-    static state, in contact) decays within one output step and faster than every oscillation:
-    then Adams would be held to steps far below what accuracy needs (measured: the static
-    correction at N = 20, 74 s against 5 s). Its modes are fast when the fastest one turns more
-    than :data:`EXPONENTIAL_ABOVE` radians per output step: Adams then follows every oscillation,
-    while :class:`~wheelhop.model.solvers.exponential.Exponential` integrates the linear model's
-    modes exactly (two steps per output step; its accuracy is fixed by them, not by rtol), at
-    output steps up to :data:`EXPONENTIAL_DT` and never with the static correction. The settings
-    are IDAS's, passed to IDAS and CVODES.
+    - IDAS's BDF where the model is stiff: its fastest real part decays within one output step
+      and faster than every oscillation (Adams would be held to steps far below what accuracy
+      needs; measured: the static correction at N = 20, 74 s against 5 s);
+    - the exponential integrator where the fastest mode turns more than
+      :data:`EXPONENTIAL_ABOVE` radians per output step, at output steps up to
+      :data:`EXPONENTIAL_DT`, and where its split serves the problem (``facts.split`` is None:
+      not with the static correction, not with a moving mass on a crossing);
+    - CVODES's Adams method with functional iteration otherwise (oscillatory, not stiff).
+    """
+    shared = shared_settings(settings, SundialsSettings)
+    if facts.decay * dt > 1.0 and facts.decay > facts.frequency:
+        return IDAS(**shared), f"IDAS, BDF (stiff: {facts.described})"
+    fast = facts.frequency * dt > EXPONENTIAL_ABOVE
+    if fast and dt <= EXPONENTIAL_DT and facts.split is None:
+        exponential = Exponential(**shared_settings(settings, LoopSettings))
+        return exponential, f"exponential, ETDRK4, {exponential.substeps} steps per output step (fast modes: {facts.described})"
+    adams = CVODES(**shared, multistep="adams", iteration="functional")
+    if fast and facts.split is not None:
+        return adams, f"CVODES, Adams ({facts.split}; functional iteration)"
+    if fast:
+        return adams, f"CVODES, Adams (output step {dt:g} s above {EXPONENTIAL_DT:g} s, too coarse for the exponential's switch search; functional iteration)"
+    return adams, f"CVODES, Adams with functional iteration (oscillatory: {facts.described})"
+
+
+class _Delegating:
+    """Delegation to the solver :meth:`choose` creates (no integrator of its own)."""
+
+    #: Needs left to the chosen solver to refuse (its refusal names it, and why).
+    left_to_chosen: ClassVar[frozenset[Capability]] = frozenset({Capability.STATIC_CORRECTION})
+
+    def choose(self, problem: Any, params: Any, dt: float) -> tuple[Solver, str]:
+        raise NotImplementedError
+
+    def solve(self, run: Run) -> Any:
+        """Choose, then run the chosen solver (which checks the run's needs against its own
+        capabilities, so that a refusal names it)."""
+        check_supported(self, run, leave=self.left_to_chosen)  # type: ignore[arg-type]
+        with blas_threads_for_small_matrices():  # the eigenvalues of the choice
+            chosen, why = self.choose(run.problem, run.params, run.dt)
+        result = chosen.solve(run)
+        result.stats["scheme"] = why
+        return result
+
+    def integrate(self, run: Run) -> Any:
+        return self.solve(run)
+
+
+@dataclass(frozen=True)
+class Auto(_Delegating, SundialsSettings):
+    """CVODES-Adams for an oscillatory model, the exponential integrator where its modes are fast,
+    IDAS-BDF for a stiff one: :func:`select` on the problem's facts (the quarter car's: the linear
+    model's eigenvalues at the static state, in contact; a crossing's: its modes count as fast).
+
+    Its settings (:class:`~wheelhop.model.solvers.idas.SundialsSettings`) are passed to IDAS and
+    CVODES, the driver loop's to the exponential integrator, whose accuracy is fixed by its two
+    steps per output step, not by rtol.
     """
 
     name: ClassVar[str] = "auto"
+    capabilities: ClassVar[frozenset[Capability]] = frozenset(
+        {Capability.EVENTS, Capability.STATIC_CORRECTION, Capability.ACTUATOR, Capability.CROSSINGS}
+    )
 
-    def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:
-        eig = problem.problem.eigenvalues(params)
-        decay, frequency = float(np.max(-eig.real, initial=0.0)), float(np.max(np.abs(eig.imag), initial=0.0))
-        why = f"fastest real part {decay:.4g} 1/s, fastest frequency {frequency:.4g} rad/s, output step {dt:g} s"
-        settings = _shared(self, IDAS)
-        if decay * dt > 1.0 and decay > frequency:
-            return IDAS(**settings), f"IDAS, BDF (stiff: {why})"
-        if frequency * dt > EXPONENTIAL_ABOVE and dt <= EXPONENTIAL_DT and not problem.model.static_correction:
-            exponential = Exponential(**_shared(self, HybridSolver))
-            return exponential, f"exponential, ETDRK4, {exponential.substeps} steps per output step (fast modes: {why})"
-        return CVODES(**settings, iteration="functional"), f"CVODES, Adams with functional iteration (oscillatory: {why})"
+    def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
+        return select(problem.scheme_facts(params, dt), dt, self)
 
 
 @dataclass(frozen=True)
-class Compiled(_Choosing, HybridSolver):
+class Compiled(_Delegating, LoopSettings):
     """Compiled RK4 or the compiled generalised-alpha step, by the fastest eigenvalue.
 
     Parameters
@@ -120,15 +131,15 @@ class Compiled(_Choosing, HybridSolver):
     """
 
     name: ClassVar[str] = "compiled"
-    compiled: ClassVar[bool] = True
+    capabilities: ClassVar[frozenset[Capability]] = frozenset({Capability.EVENTS, Capability.ACTUATOR, Capability.COMPILED})
 
     max_rk4_substeps: int = integer(256, "most RK4 steps per output step before the implicit step", minimum=1)
     alpha: GeneralisedAlpha = field(default_factory=GeneralisedAlpha)
 
-    def choose(self, problem: DrivenProblem, params: Parameters, dt: float) -> tuple[HybridSolver, str]:
+    def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
         radius = problem.problem.spectral_radius(params)
         substeps = substeps_for(problem, params, dt, radius)
-        shared = _shared(self, HybridSolver)
+        shared = shared_settings(self, LoopSettings)
         why = f"|lambda|max = {radius:.4g} 1/s: RK4 needs {substeps} steps per output step"
         if substeps <= self.max_rk4_substeps:
             return CompiledRK4(substeps=substeps, **shared), f"compiled RK4 ({why})"

@@ -18,7 +18,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
@@ -28,9 +28,8 @@ from wheelhop.model.physics.crossing import (
 from wheelhop.model.physics.pressure import patch_length_squared
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicles import Passage, weight
-from wheelhop.model.solvers.base import HybridSolver, Progress
-from wheelhop.model.solvers.exponential import Exponential
-from wheelhop.model.solvers.idas import CVODES, IDAS
+from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
+from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
 
@@ -53,6 +52,8 @@ class CrossingProblem:
         self.initial_contact = (ContactState.CONTACT,) * self.nv
         self.n_integrands = len(CROSSING_INTEGRANDS)
         self.key = ("crossing", model.structure, model.road_key, model.n_theta)
+        #: What it asks of a solver (only those with Capability.CROSSINGS run it).
+        self.needs = (Need(Capability.CROSSINGS, "solver"),)
         switching = [i for i, on in enumerate(model.structure.switching) if on]
         self.guard = ca.mmin(model.guards[switching]) if switching else ca.SX(1.0)
         self._u = ca.SX.sym("u")
@@ -108,6 +109,14 @@ class CrossingProblem:
     def _jacobian(self) -> ca.Function:
         m = self.model
         return ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)])
+
+    def scheme_facts(self, params: tuple[Span, float], dt: float) -> SchemeFacts:
+        """For the solver choice: the span's modes and each vehicle's own dynamics are exact in
+        the exponential integrator whatever their frequency (they count as fast), their coupling
+        a remainder - but for a moving mass in contact, which changes the modes' inertia (measured
+        with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late)."""
+        split = "a moving mass couples the modes' inertia" if "mass" in self.structure.kinds else None
+        return SchemeFacts(0.0, math.inf, "the span's modes exact", split)
 
     # -- numbers of a run ------------------------------------------------------------------------------
 
@@ -292,25 +301,7 @@ def crossing_problem(structure: CrossingStructure, road: Any, cache: Cache | Non
     """The crossing problem of a structure on a road shape, built once per pair (kept in ``cache``)."""
     model = build_crossing_model(structure, road, cache)
     key = ("crossing-problem", structure, road.key, road.theta.size)
-    return (default_cache if cache is None else cache).get(key, lambda: CrossingProblem(model))
-
-
-#: CVODES's Adams method with functional iteration: the span's modes are oscillatory, not stiff.
-ADAMS = CVODES(multistep="adams", iteration="functional")
-
-
-def default_solver(structure: CrossingStructure, traffic: Traffic) -> tuple[HybridSolver, str]:
-    """The exponential integrator (the span's modes and each vehicle's own dynamics exact, their
-    coupling in the remainder), or Adams where that coupling is not a small remainder: a moving
-    mass in contact changes the modes' inertia (measured with a mass of half the span's: DAF
-    +1.2 % off, a lift-off 1.7 ms late) - and at output steps above 1 ms, where its switch search
-    on the output grid is too coarse. With the reason, for ``stats["scheme"]``."""
-    if "mass" in structure.kinds:
-        return ADAMS, "CVODES, Adams (a moving mass couples the modes' inertia)"
-    if traffic.dt > 1e-3:
-        return ADAMS, "CVODES, Adams (output step above 1 ms)"
-    solver = Exponential()
-    return solver, f"exponential, ETDRK4, {solver.substeps} steps per output step (the span's modes exact)"
+    return resolve_cache(cache).get(key, lambda: CrossingProblem(model))
 
 
 def simulate_crossing(
@@ -319,7 +310,7 @@ def simulate_crossing(
     *,
     structure: CrossingStructure | None = None,
     g: float = 9.81,
-    solver: HybridSolver | None = None,
+    solver: Solver | None = None,
     cache: Cache | None = None,
     progress: Progress | None = None,
 ) -> Any:
@@ -336,10 +327,13 @@ def simulate_crossing(
         traffic's (default: taken from it).
     g : float
         Gravitational acceleration [m/s^2].
-    solver : HybridSolver, optional
+    solver : Solver, optional
+        One with :attr:`~wheelhop.model.solvers.base.Capability.CROSSINGS`:
         :class:`~wheelhop.model.solvers.idas.IDAS`, :class:`~wheelhop.model.solvers.idas.CVODES`
         or :class:`~wheelhop.model.solvers.exponential.Exponential`; default
-        :func:`default_solver`'s choice, named in ``result.stats["scheme"]``.
+        :class:`~wheelhop.model.solvers.choose.Auto` (the exponential integrator, or Adams with a
+        moving mass or above 1 ms: :func:`~wheelhop.model.solvers.choose.select`), named in
+        ``result.stats["scheme"]``.
     cache, progress
         As for :func:`~wheelhop.model.solvers.simulate.simulate`.
 
@@ -347,14 +341,10 @@ def simulate_crossing(
     -------
     CrossingResult
     """
-    from wheelhop.model.solvers.loop import HybridRun
-
     span = Span() if span is None else span
     traffic = Traffic() if traffic is None else traffic
-    chosen = solver is None
-    if not chosen and not isinstance(solver, (IDAS, Exponential)):
-        raise ParameterError("solver", getattr(solver, "name", type(solver).__name__), "must be IDAS, CVODES or Exponential for a crossing")
-    for name, value, cls in (("span", span, Span), ("traffic", traffic, Traffic)):
+    solver = Auto() if solver is None else solver
+    for name, value, cls in (("span", span, Span), ("traffic", traffic, Traffic), ("solver", solver, Solver)):
         if not isinstance(value, cls):
             raise ParameterError(name, type(value).__name__, f"must be a {cls.__name__}")
     if not (isinstance(g, (int, float)) and math.isfinite(g) and g > 0.0):
@@ -363,10 +353,8 @@ def simulate_crossing(
     structure = CrossingStructure(kinds=kinds) if structure is None else structure
     if not isinstance(structure, CrossingStructure):
         raise ParameterError("structure", type(structure).__name__, "must be a CrossingStructure")
+    cache = resolve_cache(cache)
     problem = crossing_problem(structure, traffic.profile, cache)
-    params = (span, float(g))
-    solver, why = default_solver(structure, traffic) if chosen else (solver, f"{solver.name}, as given")
-    stepper = solver.stepper(problem, params, traffic.dt, cache)  # type: ignore[arg-type]
-    result = HybridRun(stepper, problem, solver, params, traffic, None, progress).run()  # type: ignore[arg-type]
-    result.stats["scheme"] = why
+    result = solver.solve(Run(problem, (span, float(g)), traffic, cache, progress=progress))
+    result.stats.setdefault("scheme", f"{solver.name}, as given")
     return result

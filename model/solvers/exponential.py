@@ -41,11 +41,10 @@ import scipy.linalg
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
-from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.fields import integer
-from wheelhop.model.solvers.base import HybridSolver, Stepper
+from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
-from wheelhop.model.solvers.problem import DrivenProblem
+from wheelhop.model.solvers.hybrid import HybridSolver
 
 #: An eigenvector basis with a condition number above this is not used (the augmented exponential is).
 CONDITION_LIMIT = 1e7
@@ -70,14 +69,17 @@ class Exponential(HybridSolver):
     """
 
     name: ClassVar[str] = "exponential"
+    capabilities: ClassVar[frozenset[Capability]] = frozenset(
+        {Capability.EVENTS, Capability.LINEAR_PART, Capability.ACTUATOR, Capability.CROSSINGS}
+    )
+    lacks = {Capability.STATIC_CORRECTION: "its residual state has no linear model of its own"}
 
     substeps: int = integer(2, "exponential steps per output step", minimum=1, maximum=1024)
 
-    def stepper(self, problem: Any, params: Any, dt: float, cache: Cache | None) -> Stepper:
-        if isinstance(problem, DrivenProblem):
-            problem.problem.structure.refuse_static_correction("Exponential (its residual state has no linear model of its own)", solver=True)
-        key = ("exponential", *problem.key, dt, self.substeps)
-        return (default_cache if cache is None else cache).get(key, lambda: ExponentialStepper(problem, dt, self.substeps, self.chunk))
+    def stepper(self, run: Run) -> Stepper:
+        dt = run.dt
+        key = ("exponential", *run.problem.key, dt, self.substeps)
+        return run.cache.get(key, lambda: ExponentialStepper(run.problem, dt, self.substeps, self.chunk))
 
 
 class Propagator:

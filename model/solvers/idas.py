@@ -28,20 +28,20 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.fields import choice, integer, quantity
 from wheelhop.model.native import native_stderr_silenced
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.solvers.base import HybridSolver, Stepper
+from wheelhop.model.solvers.base import Capability, LoopSettings, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
-from wheelhop.model.solvers.problem import DrivenProblem
+from wheelhop.model.solvers.hybrid import HybridSolver
+from wheelhop.model.solvers.problem import HybridProblem
 
 EVENT_MODES = ("auto", "casadi", "chunked")
 
 
 @dataclass(frozen=True)
-class IDAS(HybridSolver):
-    """IDAS with switch location (see the module docstring).
+class SundialsSettings(LoopSettings):
+    """The settings of SUNDIALS' integrators (IDAS, CVODES), shared by what chooses among them
+    (:class:`~wheelhop.model.solvers.choose.Auto`).
 
     Parameters
     ----------
@@ -57,14 +57,25 @@ class IDAS(HybridSolver):
         output-grid check suffices.
     """
 
-    name: ClassVar[str] = "idas"
-
     rtol: float = quantity(1e-8, "-", "relative tolerance", upper=1e-2)
     atol: float = quantity(1e-10, "m", "absolute tolerance")
     events: str = choice("auto", "how switches are detected", EVENT_MODES)
     max_num_steps: int = integer(100_000, "IDAS step budget per call", minimum=1)
     screen: float = quantity(0.25, "-", "guard level, as a fraction of the static load, that calls CasADi's events")
 
+    @property
+    def event_detection(self) -> str:
+        return self.events
+
+
+@dataclass(frozen=True)
+class IDAS(HybridSolver, SundialsSettings):
+    """IDAS with switch location (see the module docstring; settings: :class:`SundialsSettings`)."""
+
+    name: ClassVar[str] = "idas"
+    capabilities: ClassVar[frozenset[Capability]] = frozenset(
+        {Capability.EVENTS, Capability.STATIC_CORRECTION, Capability.ACTUATOR, Capability.CROSSINGS}
+    )
     #: CasADi's integrator plugin.
     plugin: ClassVar[str] = "idas"
 
@@ -73,13 +84,10 @@ class IDAS(HybridSolver):
         """Options of the plugin beyond the shared ones."""
         return {}
 
-    @property
-    def event_detection(self) -> str:
-        return self.events
-
-    def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
-        key = ("idas", *problem.key, dt, self)
-        return (default_cache if cache is None else cache).get(key, lambda: IDASStepper(problem, dt, self))
+    def stepper(self, run: Run) -> Stepper:
+        dt = run.dt
+        key = ("idas", *run.problem.key, dt, self)
+        return run.cache.get(key, lambda: IDASStepper(run.problem, dt, self))
 
 
 @dataclass(frozen=True)
@@ -103,7 +111,7 @@ class IDASStepper(Stepper):
 
     has_event_detection = True
 
-    def __init__(self, problem: DrivenProblem, dt: float, solver: IDAS) -> None:
+    def __init__(self, problem: HybridProblem, dt: float, solver: IDAS) -> None:
         super().__init__(problem, dt)
         self.solver = solver
         nx = self.nx

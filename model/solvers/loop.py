@@ -24,9 +24,7 @@ import numpy as np
 from wheelhop.model.errors import ChatteringError, SolverError
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.physics.contact import ContactState
-from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, HybridSolver, Progress, Stepper
+from wheelhop.model.solvers.base import LoopSettings, Run, Stepper
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import ROAD_INSET, HybridProblem
 
@@ -34,23 +32,15 @@ from wheelhop.model.solvers.problem import ROAD_INSET, HybridProblem
 class HybridRun:
     """State and output buffers of one simulation with an event-locating solver."""
 
-    def __init__(
-        self,
-        stepper: Stepper,
-        problem: HybridProblem,
-        solver: HybridSolver,
-        params: Parameters,
-        scenario: Scenario,
-        actuator: Actuator | None,
-        progress: Progress | None = None,
-    ) -> None:
+    def __init__(self, stepper: Stepper, run: Run, solver: LoopSettings) -> None:
         self.stepper = stepper
-        self.progress = progress
+        self.progress = run.progress
+        problem: HybridProblem = run.problem
         self.problem = problem
         self.solver = solver
-        self.params = params
-        self.scenario = scenario
-        self.actuator = actuator
+        self.params = params = run.params
+        self.scenario = scenario = run.scenario
+        self.actuator = run.actuator
         self.switching = problem.switching
         self.dt, self.tmax = problem.window(params, scenario)
         self.base = problem.base_vector(params, scenario)

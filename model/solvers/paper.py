@@ -22,13 +22,10 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.physics.contact import ContactState
-from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import static_state
-from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, Progress, Solver
+from wheelhop.model.solvers.base import Capability, Run, Solver
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import DrivenProblem
 from wheelhop.model.solvers.result import SimulationResult, assemble_result
@@ -69,8 +66,12 @@ class PaperRK4(Solver):
     """
 
     name: ClassVar[str] = "paper-rk4"
-    locates_switches: ClassVar[bool] = False
-    supports_actuator: ClassVar[bool] = False
+    capabilities: ClassVar[frozenset[Capability]] = frozenset()
+    lacks = {
+        Capability.STATIC_CORRECTION: "its fixed step is unstable on the residual state",
+        Capability.ACTUATOR: "the paper's procedure has no actuator",
+        Capability.CROSSINGS: "the quarter car's own procedure",
+    }
 
     dt: float | None = None
 
@@ -79,25 +80,21 @@ class PaperRK4(Solver):
         if self.dt is not None and (isinstance(self.dt, bool) or not isinstance(self.dt, (int, float)) or not self.dt > 0):
             raise ParameterError("dt", self.dt, "must be a number > 0 [s]")
 
-    def solve(
-        self, problem: DrivenProblem, params: Parameters, scenario: Scenario, actuator: Actuator | None = None,
-        cache: Cache | None = None, progress: Progress | None = None,
-    ) -> SimulationResult:  # fmt: skip
-        """Run the procedure with step ``dt`` over [0, scenario.tmax] (in one call: ``progress``
-        is not called).
+    def integrate(self, run: Run) -> SimulationResult:
+        """Run the procedure with step ``dt`` over [0, scenario.tmax] (in one call:
+        ``run.progress`` is not called).
 
         Raises
         ------
         SolverError
             If the explicit scheme diverges (dt too large for the beam's highest mode).
         """
-        if actuator is not None:
-            raise ParameterError("actuator", type(actuator).__name__, f"is not supported by {self.name}; use IDAS or CompiledRK4")
-        problem.problem.structure.refuse_static_correction("the paper's procedure (its fixed step is unstable on the residual state)", solver=True)
+        problem: DrivenProblem = run.problem
+        params, scenario = run.params, run.scenario
         started = time.perf_counter()
         dt = self.dt or scenario.dt
         key = ("paper-step", *problem.key)
-        step = (default_cache if cache is None else cache).get(key, lambda: _step_function(problem))
+        step = run.cache.get(key, lambda: _step_function(problem))
         base = problem.base_vector(params, scenario)
         nx = problem.x.numel()
         n_full = int(math.floor(scenario.tmax / dt * (1.0 + 1e-12)))

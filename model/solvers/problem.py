@@ -22,31 +22,21 @@ from typing import Any, Protocol
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.cache import Cache, default_cache
+from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactLaw, ContactState, contact_law
 from wheelhop.model.physics.energy import energy_terms
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, Structure, build_model
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.roads import RoadProfile, symbolic_road_input
+from wheelhop.model.physics.statics import static_state
 from wheelhop.model.scenario import Scenario
-
-#: The signals the linearisation differentiates (deviations from the static state are its outputs).
-LINEAR_OUTPUTS = ("body_acc", "Q", "travel", "dz", "wC")
+from wheelhop.model.solvers.base import Capability, Need, SchemeFacts
+from wheelhop.model.solvers.outputs import INTEGRANDS, LINEAR_OUTPUTS, SIGNALS
+from wheelhop.model.solvers.result import SimulationResult, assemble_result
 
 #: The road is evaluated this far [s] inside each solver call's interval.
 ROAD_INSET = 1e-13
-
-#: The integrals the solvers carry as quadratures, with the unit of the integral.
-INTEGRANDS: dict[str, str] = {
-    "acc_sq": "m^2/s^3",  # body acceleration squared
-    "Q_sq": "N^2 s",  # tyre force squared
-    "flight": "s",  # 1 - s: time in flight
-    "dissipated": "J",  # dissipated power
-    "road_work": "J",  # power of the road profile
-    "actuator_work": "J",  # power of the actuator
-    "patch_work": "J",  # power of the patch-load mismatch
-}
 
 
 class Problem:
@@ -105,8 +95,6 @@ class Problem:
 
     def eigenvalues(self, params: Parameters) -> np.ndarray:
         """Eigenvalues [1/s] of the state Jacobian at the static state, in contact."""
-        from wheelhop.model.physics.statics import static_state
-
         x0 = static_state(params, self.model).x0
         A = np.array(self.jacobians(x0, 1.0, 0.0, 0.0, 0.0, self.model.parameter_vector(params))[0])
         return np.linalg.eigvals(A)
@@ -120,18 +108,21 @@ class Problem:
         return self.contact_law.smooth_state(self.model, eps)
 
     def driven(self, road: RoadProfile, cache: Cache | None = None) -> DrivenProblem:
-        """This problem on the shape of ``road`` (built once per shape, kept in ``cache``)."""
+        """This problem on the shape of ``road`` (built once per shape, kept in ``cache``; None:
+        the default cache)."""
         key = ("driven", self.structure, self.contact_law, road.key, road.theta.size)
-        return (default_cache if cache is None else cache).get(key, lambda: DrivenProblem(self, road))
+        return resolve_cache(cache).get(key, lambda: DrivenProblem(self, road))
 
 
 def problem_for(structure: Structure | None, law: str | ContactLaw = "unilateral", cache: Cache | None = None) -> Problem:
-    """The problem of a structure and contact law, built once per pair and kept in ``cache``."""
+    """The problem of a structure and contact law, built once per pair and kept in ``cache``
+    (None: the default cache)."""
     structure = structure or Structure()
     if not isinstance(structure, Structure):
         raise ParameterError("structure", type(structure).__name__, "must be a Structure")
     law = contact_law(law)
-    return (default_cache if cache is None else cache).get(("problem", structure, law), lambda: Problem(structure, law, cache))
+    cache = resolve_cache(cache)
+    return cache.get(("problem", structure, law), lambda: Problem(structure, law, cache))
 
 
 class HybridProblem(Protocol):
@@ -151,6 +142,10 @@ class HybridProblem(Protocol):
     n_integrands: int
     #: What fixes the problem's shape, for the steppers' cache keys.
     key: tuple[Any, ...]
+    #: What it asks of a solver (:class:`~wheelhop.model.solvers.base.Need`).
+    needs: tuple[Need, ...]
+
+    def scheme_facts(self, params: Any, dt: float) -> SchemeFacts: ...
 
     def interval_dynamics(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]: ...
 
@@ -228,10 +223,24 @@ class DrivenProblem:
     def key(self) -> tuple[Any, ...]:
         return (self.problem.structure, self.contact_law, self.road_key, self.n_theta)
 
+    @property
+    def needs(self) -> tuple[Need, ...]:
+        """What the problem asks of a solver: the static correction where it is on."""
+        structure = self.problem.structure
+        if self.model.static_correction:
+            return (Need(Capability.STATIC_CORRECTION, "truncation", structure.truncation, "truncation = 'dropped'"),)
+        return ()
+
+    def scheme_facts(self, params: Parameters, dt: float) -> SchemeFacts:
+        """The linear model's eigenvalues at the static state, in contact, for the solver choice."""
+        eig = self.problem.eigenvalues(params)
+        decay, frequency = float(np.max(-eig.real, initial=0.0)), float(np.max(np.abs(eig.imag), initial=0.0))
+        described = f"fastest real part {decay:.4g} 1/s, fastest frequency {frequency:.4g} rad/s, output step {dt:g} s"
+        split = "the static correction's residual state has no linear model of its own" if self.model.static_correction else None
+        return SchemeFacts(decay, frequency, described, split)
+
     def initial_state(self, params: Parameters, scenario: Scenario, base: np.ndarray) -> np.ndarray:
         """The static state of section 3.4."""
-        from wheelhop.model.physics.statics import static_state
-
         return static_state(params, self.model).x0
 
     def load_scale(self, params: Parameters, scenario: Scenario) -> float:
@@ -263,16 +272,12 @@ class DrivenProblem:
 
     def linear_part(self, P: np.ndarray) -> np.ndarray:
         """The Jacobian of the right-hand side at the static state, in P's contact state."""
-        from wheelhop.model.physics.statics import static_state
-
         p = P[: len(MODEL_PARAMETERS)]
         params = Parameters().with_values(**dict(zip(MODEL_PARAMETERS, (float(v) for v in p))))
         return np.array(self.problem.jacobians(static_state(params, self.model).x0, float(P[P.size - 3]), 0.0, 0.0, 0.0, p)[0])
 
-    def assemble(self, signals: Any, **parts: Any) -> Any:
+    def assemble(self, signals: Any, **parts: Any) -> SimulationResult:
         """The :class:`~wheelhop.model.solvers.result.SimulationResult` of a run's output points."""
-        from wheelhop.model.solvers.result import assemble_result
-
         parts["s"] = parts["s"][:, 0]
         return assemble_result(self, signals, **parts)
 
@@ -352,7 +357,3 @@ class DrivenProblem:
         exprs = ca.substitute(exprs, [m.x, m.rC, m.rCd, m.u, m.p], [self.x, rC, rCd, self.u, self.p])
         return dict(zip(names, exprs))
 
-
-#: The output signals a simulation reports at each output point, in the order of
-#: :attr:`DrivenProblem.signal_function`.
-SIGNALS = ("qdd", "body_acc", "Q", "Q_if_contact", "dz", "dzd", "dC2", "wC", "wCd", "travel", "energy", "rC", "rCd")

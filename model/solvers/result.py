@@ -9,7 +9,7 @@ import json
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -20,7 +20,10 @@ from wheelhop.model.physics.equations import Structure, beam_deflection
 from wheelhop.model.physics.parameters import Parameters, to_kmh
 from wheelhop.model.scenario import Bump, Scenario
 from wheelhop.model.solvers.events import Event, EventKind
-from wheelhop.model.solvers.problem import INTEGRANDS, SIGNALS, DrivenProblem
+from wheelhop.model.solvers.outputs import INTEGRANDS, SIGNALS
+
+if TYPE_CHECKING:  # for the annotations only: the problem imports this module
+    from wheelhop.model.solvers.problem import DrivenProblem
 
 
 @dataclass(frozen=True)
@@ -51,7 +54,7 @@ class SimulationResult:
     Q_if_contact : ndarray, shape (nt,)
         k2 dz + c2 dz' [N]: the tyre force in contact, and what the contact guards test in flight.
     cumulative : ndarray, shape (nt, len(INTEGRANDS))
-        Integrals of :data:`~wheelhop.model.solvers.problem.INTEGRANDS` from 0 to each output time.
+        Integrals of :data:`~wheelhop.model.solvers.outputs.INTEGRANDS` from 0 to each output time.
     energy : ndarray, shape (nt,)
         Mechanical energy E of :mod:`wheelhop.model.energy` [J].
     events : list of Event
@@ -134,7 +137,7 @@ class SimulationResult:
         return next((e.t for e in self.switches if e.name == "lift-off"), None)
 
     def integral(self, name: str, t_from: float = 0.0, t_to: float | None = None) -> float:
-        """Integral of an integrand (see :data:`~wheelhop.model.solvers.problem.INTEGRANDS`) over
+        """Integral of an integrand (see :data:`~wheelhop.model.solvers.outputs.INTEGRANDS`) over
         [t_from, t_to].
 
         The quadratures are integrated by the solver, so the value does not depend on the output

@@ -19,11 +19,11 @@ from typing import ClassVar
 
 import casadi as ca
 
-from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.solvers.base import HybridSolver, Stepper
+from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.compiled import CompiledStepper
+from wheelhop.model.solvers.hybrid import HybridSolver
 from wheelhop.model.solvers.problem import DrivenProblem
 
 Rate = Callable[[ca.SX, ca.SX], tuple[ca.SX, ca.SX]]
@@ -99,7 +99,8 @@ class CompiledRK4(HybridSolver):
     """
 
     name: ClassVar[str] = "compiled-rk4"
-    compiled: ClassVar[bool] = True
+    capabilities: ClassVar[frozenset[Capability]] = frozenset({Capability.EVENTS, Capability.ACTUATOR, Capability.COMPILED})
+    lacks = {Capability.STATIC_CORRECTION: "the residual state is too stiff for explicit steps"}
 
     substeps: int | None = None
 
@@ -108,11 +109,11 @@ class CompiledRK4(HybridSolver):
         if self.substeps is not None and (isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1):
             raise ParameterError("substeps", self.substeps, "must be an integer >= 1")
 
-    def stepper(self, problem: DrivenProblem, params: Parameters, dt: float, cache: Cache | None) -> Stepper:
-        problem.problem.structure.refuse_static_correction("CompiledRK4 (the residual state is too stiff for explicit steps)", solver=True)
-        substeps = self.substeps or substeps_for(problem, params, dt)
-        key = ("rk4", *problem.key, dt, substeps, self.chunk)
-        return (default_cache if cache is None else cache).get(key, lambda: CompiledRK4Stepper(problem, dt, substeps, self.chunk))
+    def stepper(self, run: Run) -> Stepper:
+        dt = run.dt
+        substeps = self.substeps or substeps_for(run.problem, run.params, dt)
+        key = ("rk4", *run.problem.key, dt, substeps, self.chunk)
+        return run.cache.get(key, lambda: CompiledRK4Stepper(run.problem, dt, substeps, self.chunk))
 
 
 class CompiledRK4Stepper(CompiledStepper):

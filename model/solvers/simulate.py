@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from wheelhop.model.cache import Cache
+from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactLaw
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
-from wheelhop.model.solvers.base import Actuator, Progress, Solver
+from wheelhop.model.solvers.base import Actuator, Progress, Run, Solver
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.problem import problem_for
 from wheelhop.model.solvers.result import SimulationResult
@@ -39,9 +39,13 @@ def simulate(
     contact : {"unilateral", "paper", "bonded"} or ContactLaw
         Contact law (:mod:`wheelhop.model.physics.contact`).
     solver : Solver, optional
+        Any solver (:data:`~wheelhop.model.solvers.base.SOLVERS` lists them by name; a
+        subclass of :class:`~wheelhop.model.solvers.hybrid.HybridSolver` or
+        :class:`~wheelhop.model.solvers.base.Solver` defined anywhere runs too):
         :class:`~wheelhop.model.solvers.choose.Auto` (default: CVODES's Adams method for an
-        oscillatory model, IDAS's BDF for a stiff one, chosen from the linear model's eigenvalues
-        and reported in ``stats["scheme"]``), :class:`~wheelhop.model.solvers.idas.IDAS`,
+        oscillatory model, the exponential integrator for fast modes, IDAS's BDF for a stiff
+        one, chosen from the linear model's eigenvalues and reported in ``stats["scheme"]``),
+        :class:`~wheelhop.model.solvers.idas.IDAS`,
         :class:`~wheelhop.model.solvers.idas.CVODES`,
         :class:`~wheelhop.model.solvers.choose.Compiled` (compiled RK4 or
         :class:`~wheelhop.model.solvers.alpha.GeneralisedAlpha`),
@@ -50,7 +54,7 @@ def simulate(
     actuator : Actuator, optional
         Active suspension force; default none.
     cache : Cache, optional
-        Where built models and solvers are kept; default :data:`wheelhop.model.cache.default_cache`.
+        Where built models and solvers are kept; None (default): :data:`wheelhop.model.cache.default_cache`.
     progress : callable, optional
         ``progress(t)`` with the simulated time reached [s], as the run goes (for a progress bar).
 
@@ -61,7 +65,8 @@ def simulate(
     Raises
     ------
     ParameterError
-        For an argument of the wrong type or value.
+        For an argument of the wrong type or value, or a run the solver does not support (the
+        static correction, an actuator: :class:`~wheelhop.model.solvers.base.Capability`).
     ProfileError
         If the road ends before V tmax.
     SolverError, ChatteringError
@@ -81,11 +86,10 @@ def simulate(
     for name, value, cls in (("params", params, Parameters), ("scenario", scenario, Scenario), ("solver", solver, Solver)):
         if not isinstance(value, cls):
             raise ParameterError(name, type(value).__name__, f"must be a {cls.__name__}")
-    if actuator is not None and not solver.supports_actuator:
-        raise ParameterError("actuator", type(actuator).__name__, f"is not supported by {solver.name}; use IDAS or CompiledRK4")
     if actuator is not None and not (hasattr(actuator, "force") and hasattr(actuator, "sample_times")):
         raise ParameterError("actuator", type(actuator).__name__, "must have force(t, x, state) and sample_times(tmax)")
     scenario.check_road()
+    cache = resolve_cache(cache)
     problem = problem_for(structure, contact, cache).driven(scenario.profile, cache)
     problem.check_parameters(params)  # before a solver looks at the model (Auto takes its eigenvalues)
-    return solver.solve(problem, params, scenario, actuator, cache, progress)
+    return solver.solve(Run(problem, params, scenario, cache, actuator, progress))

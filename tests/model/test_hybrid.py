@@ -244,8 +244,11 @@ def test_bad_inputs(paper: Parameters) -> None:
         simulate(paper, Scenario(road=TabularProfile(np.arange(6.0), np.zeros(6))))
     with pytest.raises(ParameterError, match="events = 'fast': must be one of auto, casadi, chunked"):
         IDAS(events="fast")
-    with pytest.raises(ParameterError, match="actuator = 'Skyhookish': is not supported by paper-rk4"):
-        simulate(paper, solver=PaperRK4(), actuator=type("Skyhookish", (), {})())
+    with pytest.raises(ParameterError, match="actuator = 'Skyhookish': must have force"):
+        simulate(paper, actuator=type("Skyhookish", (), {})())
+    skyhookish = type("Skyhookish", (), {"force": lambda self, t, x, s: 0.0, "sample_times": lambda self, tmax: np.zeros(0)})()
+    with pytest.raises(ParameterError, match="^actuator = 'Skyhookish': is not supported by PaperRK4 .*: use Auto, IDAS, CVODES"):
+        simulate(paper, solver=PaperRK4(), actuator=skyhookish)
 
 
 def test_sine_road_starts_smoothly_from_rest(paper: Parameters) -> None:
