@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import scipy.linalg
 
-from wheelhop.model import IDAS, Parameters, Structure, simulate
+from wheelhop.model import IDAS, Parameters, Scenario, Structure, simulate
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.statics import static_state
 from wheelhop.model.solvers import exponential
@@ -50,15 +50,18 @@ def test_fourth_order_against_idas() -> None:
 
 
 def test_loss_of_contact_at_twenty_modes_against_idas() -> None:
-    """The default two steps per output step at N = 20: the same switches within 3e-7 s, RMS values
-    within 1e-6 (measured: 8e-8 s, 6e-8)."""
-    structure = Structure(N=20)
-    ref = simulate(structure=structure, solver=IDAS(rtol=1e-11, atol=1e-13))
-    r = simulate(structure=structure, solver=Exponential())
-    assert len(r.switches) == len(ref.switches)
-    assert np.max(np.abs(np.array([e.t for e in r.switches]) - np.array([e.t for e in ref.switches]))) < 3e-7
+    """The default two steps per output step at N = 20, over the bump and its flights (to 1 s; the
+    last touch-down is at 0.88 s): the same switches within 3e-7 s, RMS values within 1e-6
+    (measured: 8e-8 s, 8e-8), the time in flight within the sum of the switch times' errors (it is
+    the sum of the flights' lengths)."""
+    structure, scenario = Structure(N=20), Scenario(tmax=1.0)
+    ref = simulate(scenario=scenario, structure=structure, solver=IDAS(rtol=1e-11, atol=1e-13))
+    r = simulate(scenario=scenario, structure=structure, solver=Exponential())
+    assert len(r.switches) == len(ref.switches) == 4
+    errors = np.abs(np.array([e.t for e in r.switches]) - np.array([e.t for e in ref.switches]))
+    assert np.max(errors) < 3e-7
     assert r.acc_rms == pytest.approx(ref.acc_rms, rel=1e-6) and r.Q_rms == pytest.approx(ref.Q_rms, rel=1e-6)
-    assert r.t_lc == pytest.approx(ref.t_lc, abs=3e-7)
+    assert abs(r.t_lc - ref.t_lc) <= np.sum(errors) + 1e-12
     # The integrals of fast-ringing quantities follow the stages less closely (measured: 2e-6 to 7e-6).
     for name in ("dissipated", "road_work", "patch_work"):
         assert r.integral(name) == pytest.approx(ref.integral(name), rel=3e-5)
@@ -67,7 +70,6 @@ def test_loss_of_contact_at_twenty_modes_against_idas() -> None:
 def test_a_flat_road_keeps_the_static_state() -> None:
     """Nothing drives the model: the exponential step holds the static state (the remainder
     balances A x0 exactly), in contact, over 5 s."""
-    from wheelhop.model import Scenario
     from wheelhop.model.physics.roads import Flat
 
     r = simulate(scenario=Scenario(road=Flat()), structure=Structure(N=8), solver=Exponential())
@@ -77,8 +79,6 @@ def test_a_flat_road_keeps_the_static_state() -> None:
 def test_auto_routes_around_what_it_cannot_do() -> None:
     """No exponential with the static correction (even where c2 makes it not stiff), nor at a
     coarse output step (switches would be looked for every 2.5 ms)."""
-    from wheelhop.model import Scenario
-
     heavy_damper = Parameters().with_values(c2=1e6)
     static = simulate(heavy_damper, Scenario(tmax=0.2), structure=Structure(N=20, truncation="static"))
     assert static.method in ("cvodes", "idas")
@@ -87,25 +87,60 @@ def test_auto_routes_around_what_it_cannot_do() -> None:
 
 
 def test_one_stepper_serves_two_parameter_sets() -> None:
+    """Operators built for one parameter set are not reused for another: runs sharing a cache (a
+    set, another, the first again) equal runs on fresh caches, bit for bit (over the bump's entry
+    and the flight that follows, 0.7 s)."""
     from wheelhop.model.cache import Cache
 
-    shared = Cache()
+    shared, scenario, structure = Cache(), Scenario(tmax=0.7), Structure(N=14)
     soft = Parameters().with_values(k1=200_000.0)
+    fresh = {params: simulate(params, scenario, structure=structure, solver=Exponential(), cache=Cache()) for params in (Parameters(), soft)}
+    assert not np.array_equal(fresh[Parameters()].x, fresh[soft].x)
     for params in (Parameters(), soft, Parameters()):
-        got = simulate(params, structure=Structure(N=14), solver=Exponential(), cache=shared)
-        fresh = simulate(params, structure=Structure(N=14), solver=Exponential(), cache=Cache())
-        assert np.array_equal(got.x, fresh.x)
+        got = simulate(params, scenario, structure=structure, solver=Exponential(), cache=shared)
+        assert np.array_equal(got.x, fresh[params].x)
 
 
 def test_numpy_and_casadi_chunks_agree(monkeypatch: pytest.MonkeyPatch) -> None:
-    from wheelhop.model.cache import Cache
+    """The numpy path (BLAS products in a Python loop) and the CasADi path (one Function, its own
+    C loops) run the same arithmetic in another order, so they differ by rounding only, bounded
+    here from what floating point guarantees, not from one CPU's rounding.
 
-    structure = Structure(N=3)
-    casadi_run = simulate(structure=structure, solver=Exponential(), cache=Cache())
+    Each step makes ten matrix-vector products of size n (E x, E2 x, ... in ``etdrk4_step``); each
+    is off by at most gamma_n |M| |v| componentwise (gamma_n = n eps / (1 - n eps), Higham,
+    Accuracy and Stability, Thm 3.5), so one step's rounding is at most
+    delta = 10 gamma_n max(|| |E| ||, || |E2| ||) max|x| (the remainder's terms are smaller: h N << x).
+    A rounding made at step k is carried by E^(n-k) (bonded contact, no switch, so no switch time
+    to shift; the remainder's dependence on x is small beside A's at this step), so after n steps
+    the two runs differ by at most sum_k ||E^k|| delta, summed here. The tyre force is then within
+    ||dQ/dx||_1 of that (its row of the linearisation). Measured: 4e-13 here, 1.4e-9 on an AMD EPYC
+    (OpenBLAS 0.3.31, unilateral contact); the bound is about 1e-7 [m or m/s]."""
+    from wheelhop.model.cache import Cache
+    from wheelhop.model.solvers.outputs import LINEAR_OUTPUTS
+
+    structure, params, solver = Structure(N=3), Parameters(), Exponential()
+    casadi_run = simulate(params, structure=structure, contact="bonded", solver=solver, cache=Cache())
     monkeypatch.setattr(exponential, "NUMPY_ABOVE", 0)
-    numpy_run = simulate(structure=structure, solver=Exponential(), cache=Cache())
-    assert np.max(np.abs(casadi_run.x - numpy_run.x)) < 1e-10 * np.max(np.abs(casadi_run.x))  # rounding only
-    assert casadi_run.Q_rms == pytest.approx(numpy_run.Q_rms, rel=1e-12)
+    numpy_run = simulate(params, structure=structure, contact="bonded", solver=solver, cache=Cache())
+    problem = problem_for(structure, "bonded")
+    m = problem.model
+    jac = problem.jacobians(static_state(params, m).x0, 1.0, 0.0, 0.0, 0.0, m.parameter_vector(params))
+    A = np.array(jac[0])
+    h = casadi_run.scenario.dt / solver.substeps
+    propagator = Propagator(A)
+    E, E2 = propagator.phis(h)[0], propagator.phis(h / 2.0)[0]
+    n, nx, eps = round(casadi_run.scenario.tmax / h), A.shape[0], np.finfo(float).eps
+    gamma = nx * eps / (1.0 - nx * eps)
+    delta = 10 * gamma * max(np.linalg.norm(np.abs(E), np.inf), np.linalg.norm(np.abs(E2), np.inf)) * np.max(np.abs(casadi_run.x))
+    carried, power = 0.0, np.eye(nx)
+    for _ in range(n):
+        carried += np.linalg.norm(power, np.inf)
+        power = E @ power
+    bound = carried * delta
+    assert np.max(np.abs(casadi_run.x - numpy_run.x)) < bound
+    dQ = np.array(jac[4])[LINEAR_OUTPUTS.index("Q")]
+    assert np.max(np.abs(casadi_run.Q - numpy_run.Q)) < np.sum(np.abs(dQ)) * bound
+    assert bound < 1e-6 * np.max(np.abs(casadi_run.x))  # still "rounding": far below the integrator's own error
 
 
 def test_bad_settings() -> None:

@@ -57,12 +57,14 @@ def test_the_correction_brings_a_few_modes_closer_to_many(paper: Parameters) -> 
     assert gap["acc_rms"] < 0.5 and gap["Q_rms"] < 0.95, gap
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("road", ["bump", "iso8608 C"])
 def test_twenty_corrected_modes_stand_for_fifty(paper: Parameters, road: str) -> None:
     """The issue's target: N = 20 with the correction within 1e-3 (body acceleration RMS) and 2e-3
-    (tyre force RMS) of N = 50, on the paper's case and on a class C road at 30 km/h."""
-    scenario = Scenario() if road == "bump" else Scenario(V=from_kmh(30.0), tmax=5.0, road=ISO8608Profile("C", from_kmh(30.0) * 5.0 + 1.0))
+    (tyre force RMS) of N = 50, on the paper's case over the bump and its flight (the first
+    second: entry at 0.5 s, lift-off 0.65 s, touch-down 0.88 s) and on a class C road at 30 km/h
+    (1 s). Measured: 1.3e-5 and 3e-5 over the bump, 3e-7 and 5e-6 on the rough road (over 5 s: 1.4e-5
+    and 5e-6, 2e-7 and 8e-6)."""
+    scenario = Scenario(tmax=1.0) if road == "bump" else Scenario(V=from_kmh(30.0), tmax=1.0, road=ISO8608Profile("C", from_kmh(30.0) * 1.0 + 1.0))
     reference = simulate(paper, scenario, structure=Structure(N=50))
     corrected = simulate(paper, scenario, structure=Structure(N=20, truncation="static"))
     assert corrected.acc_rms == pytest.approx(reference.acc_rms, rel=1e-3)
