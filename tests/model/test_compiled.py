@@ -74,12 +74,17 @@ def test_compiled_rejects_bad_settings() -> None:
 def test_the_generated_code_does_not_grow_with_the_step_count(paper: Parameters, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Steps beyond the unrolled block are repeated by mapaccum: 64 steps per output step make a
     library about as large as 8 (unrolled, 64 had been 8x the code), with the same results to
-    the accuracy of the finer steps."""
+    the accuracy of the finer steps. Compiled without optimisation (the library's size is then the
+    generated code's, and gcc takes a quarter of the time) and with chunks of 8 output steps (fewer
+    chunk Functions to generate)."""
+    from wheelhop.model.solvers import compiler
+
     monkeypatch.setenv("WHEELHOP_CACHE", str(tmp_path))
+    monkeypatch.setattr(compiler, "OPTIMISATION", ((compiler.MAX_SOURCE_BYTES, "-O0"),))
     structure, scenario = Structure(N=1), Scenario(tmax=1.0)
-    coarse = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=8), cache=Cache())
+    coarse = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=8, chunk=8), cache=Cache())
     small = {p.name: p.stat().st_size for p in tmp_path.glob("*.so")}
-    fine = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=64), cache=Cache())
+    fine = simulate(paper, scenario, structure=structure, solver=CompiledRK4(substeps=64, chunk=8), cache=Cache())
     sizes = {p.name: p.stat().st_size for p in tmp_path.glob("*.so")}
     (large,) = (size for name, size in sizes.items() if name not in small)
     assert large < 1.5 * max(small.values())
