@@ -131,3 +131,17 @@ def test_one_policy_for_the_quarter_car_and_the_crossing() -> None:
         if name != "exponential":
             assert solver.rtol == 1e-7  # the settings are passed on
     assert select(crossing, 1e-3, settings)[0].chunk == settings.chunk
+
+
+def test_a_run_holds_the_blas_to_one_thread_and_gives_it_back(paper: Parameters) -> None:
+    """Inside a run (seen from its progress callback) every BLAS runs one thread; after it, the
+    caller's setting is back."""
+    from threadpoolctl import threadpool_info, threadpool_limits
+
+    with threadpool_limits(limits=2, user_api="blas"):
+        before = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+        seen: list[int] = []
+        simulate(paper, Scenario(tmax=0.05), structure=Structure(N=14), progress=lambda t: seen.extend(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"))
+        after = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
+    assert seen and set(seen) == {1}
+    assert after == before
