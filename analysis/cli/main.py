@@ -15,11 +15,15 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
-from wheelhop.analysis.cli.commands import EXIT_FAILED, command_table
-from wheelhop.analysis.cli.options import FLAGS, Output, add_common
+from wheelhop.analysis.cli.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from wheelhop.analysis.cli.flags import field_flags
+from wheelhop.analysis.cli.options import add_common
+from wheelhop.analysis.cli.output import Output
+from wheelhop.analysis.cli.table import COMMANDS
 
-EXIT_BAD_INPUT = 2
-EXIT_INTERRUPTED = 130
+#: Names the library gives some options' values, and the options' attributes (a value an option
+#: gave is named by the option in errors).
+LIBRARY_NAMES = {"figure": "plot", "path": "save", "assignment": "assignments", "class": "road_class", "range": "values"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -44,14 +48,30 @@ def build_parser(argv: Sequence[str]) -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"wheelhop {__version__}")
     sub = parser.add_subparsers(dest="command", parser_class=_Parser, metavar="COMMAND")
     chosen = next((a for a in argv if not a.startswith("-")), None)
-    for name, (help_text, handler, setup) in command_table().items():
-        p = sub.add_parser(name, help=help_text, description=help_text)
+    for name, command in COMMANDS.items():
+        p = sub.add_parser(name, help=command.HELP, description=command.HELP)
         if name == chosen:
-            add_common(p)
-            if setup is not None:
-                setup(p)
-        p.set_defaults(handler=handler)
+            configure(p, name)
+        p.set_defaults(handler=command.run)
     return parser
+
+
+def configure(p: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
+    """Give the parser ``p`` the options of the command ``name``: the common ones, its own, and the
+    names of its options for errors (``option_names``: attribute -> the option as typed; the field
+    flags name their own errors, see :func:`~wheelhop.analysis.cli.flags.merge`)."""
+    command = COMMANDS[name]
+    add_common(p, command.KIND)
+    command.setup(p)
+    own = {spec.dest for spec in field_flags(p)}
+    names = {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings and a.dest not in own}  # argparse lists no actions publicly
+    p.set_defaults(option_names=names)
+    return p
+
+
+def command_parser(name: str) -> argparse.ArgumentParser:
+    """The parser of one command, alone (``wheelhop NAME`` without the leading name)."""
+    return configure(_Parser(prog=f"wheelhop {name}"), name)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -98,7 +118,8 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     try:
         return args.handler(args, out)
     except (ParameterError, ProfileError) as exc:
-        flag = FLAGS.get(getattr(exc, "field", ""), "")
+        field = getattr(exc, "field", "")
+        flag = args.option_names.get(LIBRARY_NAMES.get(field, field), "")
         _error(args.command, f"{flag}: {exc}" if flag and not str(exc).startswith(flag) else str(exc))
         return EXIT_BAD_INPUT
     except WheelhopError as exc:

@@ -1,17 +1,19 @@
 """Options shared by the commands, and how they become library objects.
 
-The CLI turns flags into the library's objects (a :class:`Config`, a :class:`RoadSpec`, a solver)
-and the library's errors, which name parameters, into one line naming the flag where there is one.
-Nothing here imports CasADi at module level, so ``wheelhop --help`` starts fast.
+The CLI turns flags into the library's objects (a :class:`Config`, a :class:`RoadSpec`, a solver);
+a flag that sets a field is declared with :func:`~wheelhop.analysis.cli.flags.field_flag`, so it
+reaches its field by one path (:func:`~wheelhop.analysis.cli.flags.merge`). Nothing here imports
+CasADi at module level, so ``wheelhop --help`` starts fast.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import sys
 from typing import Any
+
+from wheelhop.analysis.cli.flags import CaseKind, field_flag
+from wheelhop.analysis.cli.limits import check_size
 
 #: The choices of the options (checked against the library's own tables in the tests).
 CONTACT_LAWS = ("unilateral", "paper", "bonded")
@@ -21,43 +23,10 @@ EVENT_MODES = ("auto", "casadi", "chunked")
 ROADS = ("bump", "cosine-bump", "step", "pothole", "sine", "iso8608", "csv", "flat")
 ROAD_CLASSES = tuple("ABCDEFGH")
 
-#: Parameter names of the library and the flags that set them, for error messages.
-FLAGS = {
-    "N": "--modes",
-    "pressure_law": "--law",
-    "tmax": "--tmax",
-    "dt": "--dt",
-    "road": "--road",
-    "profile": "--profile",
-    "seed": "--seed",
-    "class": "--class",
-    "height": "--height",
-    "length": "--length",
-    "start": "--start",
-    "edge": "--edge",
-    "amplitude": "--amplitude",
-    "wavelength": "--wavelength",
-    "workers": "--workers",
-    "scheduler": "--scheduler",
-    "samples": "--samples",
-    "design_seed": "--design-seed",
-    "vary": "--vary",
-    "out": "--out",
-    "format": "--format",
-    "controller": "--controller",
-    "tol": "--tol",
-    "range": "--range",
-    "speeds": "--speeds",
-    "segment": "--segment",
-    "events": "--events",
-    "assignment": "--set",
-    "figure": "--plot",
-    "path": "--save",
-}
 
-
-def add_common(parser: argparse.ArgumentParser) -> None:
-    """``--set``, ``--params``, ``--json`` and ``--plot``: every command has them."""
+def add_common(parser: argparse.ArgumentParser, kind: CaseKind) -> None:
+    """``--set``, ``--params``, ``--json``, ``--plot`` and ``--no-limits``: every command has them;
+    ``kind`` is what the command's case is (a :class:`Config` or a bridge case)."""
     parser.add_argument(
         "--set", dest="assignments", action="append", default=[], metavar="NAME=VALUE",
         help="set any field by name, e.g. --set m1=1200 --set N=8 (repeatable; see --params)",
@@ -66,43 +35,58 @@ def add_common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print machine-readable JSON")
     parser.add_argument("--plot", metavar="FILE", help="save a figure (png, pdf, svg, ...)")
     parser.add_argument("--no-limits", action="store_true", help="let through sizes that take minutes or gigabytes (see LIMITS)")
+    parser.set_defaults(case_kind=kind, field_flags=())
 
 
-#: Sizes above which a command takes minutes or gigabytes, and why; ``--no-limits`` lets them through.
-LIMITS = {
-    "N": (60, "more than 60 beam modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2"),
-    "output points": (2_000_000, "more than 2e6 output points take gigabytes; choose a larger --dt"),
-    "--max-modes": (60, "each N up to it is a run, and more than 60 modes take minutes each"),
-    "--runs": (200, "Monte Carlo runs above 200 take hours"),
-    "speed": (500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)"),
-}
-
-
-def check_size(args: argparse.Namespace, name: str, value: float, source: str | None = None) -> None:
-    """Refuse a size above :data:`LIMITS` unless ``--no-limits`` was given; ``source`` names
-    where the value came from (default ``name``)."""
+def check_speed(args: argparse.Namespace, kmh: float) -> None:
+    """A speed [km/h] a road vehicle can have: finite, > 0 and within the limits."""
     from wheelhop.model.errors import ParameterError
 
-    limit, why = LIMITS[name]
-    if value > limit and not getattr(args, "no_limits", False):
-        raise ParameterError(source or name, value, f"is above {limit:g}: {why}; add --no-limits to run it anyway")
+    if not (math.isfinite(kmh) and kmh > 0):
+        raise ParameterError("--speed", kmh, "must be > 0 km/h")
+    check_size(args, "speed", kmh, "--speed")
+
+
+def _from_kmh(kmh: float) -> float:
+    from wheelhop.model.physics.parameters import from_kmh
+
+    return from_kmh(kmh)
+
+
+def add_speed(parser: argparse.ArgumentParser, what: str = "vehicle speed [km/h] (default 15)") -> None:
+    """``--speed KMH``: the field V [m/s]."""
+    field_flag(parser, "--speed", "V", convert=_from_kmh, check=check_speed, type=float, metavar="KMH", help=what)
+
+
+def add_modes(parser: argparse.ArgumentParser, what: str = "number of beam modes (0: rigid road; default 5)", field: str = "N") -> None:
+    """``--modes N``: the field N."""
+    field_flag(parser, "--modes", field, type=int, metavar="N", help=what)
+
+
+def add_law(parser: argparse.ArgumentParser, what: str = "pressure law over the contact patch (default uniform)") -> None:
+    """``--law NAME``: the field pressure_law."""
+    field_flag(parser, "--law", "pressure_law", choices=PRESSURE_LAWS, help=what)
 
 
 def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
     """Options of the commands that simulate: speed, modes, law, window, solver."""
-    parser.add_argument("--speed", type=float, metavar="KMH", help="vehicle speed [km/h] (default 15)")
-    parser.add_argument("--modes", type=int, metavar="N", help="number of beam modes (0: rigid road; default 5)")
-    parser.add_argument("--law", choices=PRESSURE_LAWS, help="pressure law over the contact patch (default uniform)")
-    parser.add_argument("--tmax", type=float, metavar="S", help="end of the window [s] (default 5)")
-    parser.add_argument("--dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4 (default 0.001)")
+    add_speed(parser)
+    add_modes(parser)
+    add_law(parser)
+    field_flag(parser, "--tmax", "tmax", type=float, metavar="S", help="end of the window [s] (default 5)")
+    field_flag(parser, "--dt", "dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4 (default 0.001)")
     if solver:
-        parser.add_argument("--method", choices=METHODS, default="auto",
-                            help="auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, exponential (ETDRK4 on the linear model's modes), or the paper's paper-rk4")
+        add_method(parser, "auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, exponential (ETDRK4 on the linear model's modes), or the paper's paper-rk4")
         parser.add_argument("--events", choices=EVENT_MODES, help="switch detection of idas: auto (default), casadi or chunked")
         parser.add_argument("--compiled", action="store_true", help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")
 
 
+def add_method(parser: argparse.ArgumentParser, what: str = "auto (default), idas, cvodes, exponential or paper-rk4") -> None:
+    parser.add_argument("--method", choices=METHODS, default="auto", help=what)
+
+
 def add_contact(parser: argparse.ArgumentParser, laws: tuple[str, ...] = CONTACT_LAWS) -> None:
+    """``--contact``: an option of the run (the quarter-car commands; default unilateral)."""
     parser.add_argument("--contact", choices=laws, default="unilateral", help="contact law (default unilateral)")
 
 
@@ -123,56 +107,12 @@ def add_road(parser: argparse.ArgumentParser, default: str | None = "bump") -> N
     group.add_argument("--profile", metavar="CSV", help="measured profile, columns distance_m,height_m (csv)")
 
 
-def config_from(args: argparse.Namespace) -> Any:
-    """The configuration from ``--params``, ``--set`` and the run options."""
-    from wheelhop.analysis.studies.config import Config
-    from wheelhop.model.errors import ParameterError
-    from wheelhop.model.physics.parameters import from_kmh
-
-    config = Config.load(args.params) if args.params else Config()
-    try:
-        config = config.with_assignments(args.assignments)
-    except ParameterError as exc:  # name the option the value came from, not a field's own flag
-        raise ParameterError(f"--set {exc.field}", exc.value, exc.rule) from None
-    set_names = {item.partition("=")[0].strip() for item in args.assignments}
-    values: dict[str, Any] = {}
-    speed = getattr(args, "speed", None)
-    if speed is not None:
-        if not (math.isfinite(speed) and speed > 0):
-            raise ParameterError("--speed", speed, "must be > 0 km/h")
-        check_size(args, "speed", speed, "--speed")
-        values["V"] = from_kmh(speed)
-    for option, name in (("modes", "N"), ("law", "pressure_law"), ("tmax", "tmax"), ("dt", "dt")):
-        if getattr(args, option, None) is not None:
-            values[name] = getattr(args, option)
-    for name in values:
-        if name in set_names or (name == "pressure_law" and "law" in set_names):
-            raise ParameterError("--set", name, f"is also given by its own option ({FLAGS.get(name, '--speed')}): give it once")
-    config = config.with_values(**values) if values else config
-    source = "--modes" if getattr(args, "modes", None) is not None else "--set N" if "N" in set_names else "N"
-    check_size(args, "N", config.structure.N, source)
-    check_size(args, "output points", round(config.scenario.tmax / config.scenario.dt), "tmax / dt")
-    return config
-
-
-def check_not_set(args: argparse.Namespace, names: list[str], option: str) -> None:
-    """Refuse a field that ``option`` varies and ``--set`` (or ``--params``' file, which is only
-    a default) also sets: one of the two would be silently ignored."""
-    from wheelhop.model.errors import ParameterError
-
-    field = {"speed": "V"}
-    set_names = {item.partition("=")[0].strip() for item in args.assignments}
-    for name in names:
-        if field.get(name, name) in set_names:
-            raise ParameterError(f"--set {field.get(name, name)}", None, f"is varied by {option} {name}: give it once")
-
-
-def road_from(args: argparse.Namespace) -> Any:
-    """The road options as a :class:`RoadSpec`."""
+def road_from(args: argparse.Namespace, default: str | None = None) -> Any:
+    """The road options as a :class:`RoadSpec` (``--road``, else ``default``: a case's own road)."""
     from wheelhop.analysis.studies.roads import RoadSpec
 
     given = {k: getattr(args, k) for k in ROAD_OPTIONS if getattr(args, k, None) is not None}
-    return RoadSpec(args.road, **given)
+    return RoadSpec(args.road or default, **given)
 
 
 #: The shape options of ``--road`` (the fields of a RoadSpec).
@@ -180,7 +120,8 @@ ROAD_OPTIONS = ("height", "length", "start", "edge", "amplitude", "wavelength", 
 
 
 def solver_from(args: argparse.Namespace) -> Any:
-    """The solver the options name: auto (CVODES or IDAS by the model's eigenvalues), IDAS,
+    """The solver the options name (``--method``, ``--compiled``, ``--events``; a command without
+    one of them has its default): auto (CVODES or IDAS by the model's eigenvalues), IDAS,
     CVODES, the compiled path (RK4 or the implicit step, by the fastest eigenvalue) or the paper's
     procedure."""
     from wheelhop.model.errors import ParameterError
@@ -188,26 +129,26 @@ def solver_from(args: argparse.Namespace) -> Any:
     from wheelhop.model.solvers.idas import CVODES, IDAS
     from wheelhop.model.solvers.paper import PaperRK4
 
-    events = getattr(args, "events", None)
-    if args.method == "paper-rk4":
-        if args.compiled:
+    method, compiled, events = getattr(args, "method", "auto"), getattr(args, "compiled", False), getattr(args, "events", None)
+    if method == "paper-rk4":
+        if compiled:
             raise ParameterError("--compiled", True, "picks its own scheme: give no --method (paper-rk4 is the paper's own procedure)")
         if events is not None:
             raise ParameterError("--events", events, "applies to the adaptive methods only (paper-rk4 checks the guard after each step)")
         return PaperRK4()
-    if args.compiled:
-        if args.method not in ("auto", "idas"):
-            raise ParameterError("--compiled", True, f"picks its own scheme: give no --method (got {args.method})")
+    if compiled:
+        if method not in ("auto", "idas"):
+            raise ParameterError("--compiled", True, f"picks its own scheme: give no --method (got {method})")
         if events == "casadi":
             raise ParameterError("--events", events, "the compiled path locates switches itself: use auto or chunked")
         return Compiled()
-    if args.method == "exponential":
+    if method == "exponential":
         from wheelhop.model.solvers.exponential import Exponential
 
         if events is not None:
             raise ParameterError("--events", events, "applies to idas and cvodes (exponential locates switches on its output grid)")
         return Exponential()
-    return {"auto": Auto, "idas": IDAS, "cvodes": CVODES}[args.method](events=events or "auto")
+    return {"auto": Auto, "idas": IDAS, "cvodes": CVODES}[method](events=events or "auto")
 
 
 def check_plot(args: argparse.Namespace) -> None:
@@ -216,46 +157,3 @@ def check_plot(args: argparse.Namespace) -> None:
         from wheelhop.analysis.studies.plots import check_figure_path
 
         check_figure_path(args.plot)
-
-
-class Output:
-    """Standard output that survives a reader going away (``| head``): the rest of the output is
-    dropped, but the command goes on and writes the files it was asked for."""
-
-    def __init__(self) -> None:
-        self.closed = False
-        self.warnings: list[str] = []  # the run's WheelhopWarnings, added to the JSON output
-
-    def print(self, text: str = "") -> None:
-        if self.closed or sys.stdout is None:  # None: started with stdout closed (>&-)
-            self.closed = True
-            return
-        try:
-            print(text)
-            sys.stdout.flush()
-        except BrokenPipeError:
-            import os
-
-            self.closed = True
-            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-
-    def emit(self, as_json: bool, payload: Any, text: Any) -> None:
-        """Print ``payload()`` as JSON or ``text()`` as it is (each made only if it is printed)."""
-        if as_json:
-            self.json(payload())
-        else:
-            self.print(text())
-
-    def json(self, payload: Any) -> None:
-        """Print ``payload`` as JSON (with the run's warnings); NaN and infinities are refused
-        rather than printed."""
-        if self.warnings and isinstance(payload, dict):
-            payload = {**payload, "warnings": list(self.warnings)}
-        self.print(json.dumps(payload, indent=2, allow_nan=False, default=_plain))
-
-
-def _plain(value: Any) -> Any:
-    """numpy scalars and arrays as plain numbers and lists."""
-    if hasattr(value, "tolist"):
-        return value.tolist()
-    raise TypeError(f"{type(value).__name__} is not JSON serialisable")

@@ -219,3 +219,89 @@ def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixtur
     assert code == 0
     assert err.strip().splitlines() == [f"wheelhop iri: warning: profile {tmp_path / 'p.csv'}: columns after distance_m,height_m are ignored: lane"]
     assert json.loads(out)["warnings"] == [err.strip().split("warning: ", 1)[1]]
+
+
+# -- every flag reaches its field by one path ------------------------------------------------------
+
+from wheelhop.analysis.cli.cases import BRIDGE, case_from  # noqa: E402
+from wheelhop.analysis.cli.flags import field_flags  # noqa: E402
+from wheelhop.analysis.cli.main import command_parser  # noqa: E402
+from wheelhop.analysis.cli.table import COMMANDS  # noqa: E402
+
+#: What a command needs besides its options to be parsed at all (its required arguments).
+REQUIRED = {"iri": ["p.csv"], "sweep": ["--vary", "hE=0.05,0.1", "--out", "s.csv"], "export": ["--format", "txt", "--out", "d"]}
+#: Every (command, field flag), read from the commands' parsers.
+FIELD_FLAGS = [(name, spec) for name in COMMANDS for spec in field_flags(command_parser(name))]
+FLAG_IDS = [f"{name} {spec.flag}" for name, spec in FIELD_FLAGS]
+
+
+def test_the_walk_finds_the_field_flags() -> None:
+    """The parametrisation below is read from the parsers: it holds the flags of the issue."""
+    found = {(name, spec.flag, spec.field) for name, spec in FIELD_FLAGS}
+    assert {("preview", "--u-max", "u_max"), ("bridge", "--modes", "N"), ("simulate", "--speed", "V"), ("bridge", "--contact", "contact"),
+            ("drive-by", "--contact", "contact"), ("sweep", "--law", "pressure_law")} <= found  # fmt: skip
+    assert len({name for name, _ in FIELD_FLAGS}) == 10  # all but table1, iri, statics and export have some
+
+
+def _text(spec, value) -> str:
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def _flag_value(spec) -> str:
+    """A valid value of the flag, as typed."""
+    if spec.action.choices:
+        return list(spec.action.choices)[-1]
+    return "3" if spec.action.type is int else "0.5"
+
+
+@pytest.mark.parametrize("name,spec", FIELD_FLAGS, ids=FLAG_IDS)
+def test_a_field_given_by_set_and_by_its_flag_is_refused(name: str, spec, capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    value = _flag_value(spec)
+    code, out, err = run(capsys, name, *REQUIRED.get(name, []), spec.flag, value, "--set", f"{spec.field}={value}")
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and out == "", err
+    assert lines[0] == f"wheelhop {name}: error: --set {spec.field}: is also given by {spec.flag}: give it once"
+
+
+def _other_value(spec, default):
+    """A valid value of the field other than its default."""
+    if spec.action.choices:
+        return next(c for c in spec.action.choices if c != default)
+    if default is None:
+        return 1234.5
+    return default + 1 if isinstance(default, int) else default * 1.5
+
+
+def _file(kind, field: str, value) -> str:
+    """A case file setting one field."""
+    text = f'"{value}"' if isinstance(value, str) else repr(value)
+    if kind is BRIDGE:
+        return f"[[vehicles]]\nspeed = {text}\n" if field == "speed" else f"[structure]\n{field} = {text}\n"
+    from wheelhop.analysis.studies.config import Config
+
+    return Config().with_values(**{field: value}).to_toml()
+
+
+@pytest.mark.parametrize("source", ["file", "--set"])
+@pytest.mark.parametrize("name,spec", FIELD_FLAGS, ids=FLAG_IDS)
+def test_a_flag_not_given_leaves_the_files_or_sets_value(name: str, spec, source: str, tmp_path: Path) -> None:
+    """A field flag has no default of its own: without it, the file's value or --set's stays; with
+    it, the flag's value wins over the file's (defaults, file, --set, flags, in that order)."""
+    assert spec.action.default is None
+    parser = command_parser(name)
+    kind = parser.get_default("case_kind")
+    required = [str(tmp_path / a) if a.endswith(".csv") else a for a in REQUIRED.get(name, [])]
+    default = kind.get(case_from(parser.parse_args(required)).case, spec.field)
+    value = _other_value(spec, default)
+    if source == "file":
+        (tmp_path / "case.toml").write_text(_file(kind, spec.field, value))
+        given = ["--params", str(tmp_path / "case.toml")]
+    else:
+        given = ["--set", f"{spec.field}={_text(spec, value)}"]
+    got = kind.get(case_from(parser.parse_args([*required, *given])).case, spec.field)
+    assert got == (value if isinstance(value, str) else pytest.approx(value, rel=1e-12))
+    if source == "file":  # the flag over the file
+        flagged = case_from(parser.parse_args([*required, *given, spec.flag, _flag_value(spec)])).case
+        assert kind.get(flagged, spec.field) != got

@@ -1,0 +1,43 @@
+"""``wheelhop bode``: frequency responses from road height, rigid and deformable road."""
+
+from __future__ import annotations
+
+import argparse
+
+from wheelhop.analysis.cli.cases import CONFIG, case_from
+from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.output import Output
+
+HELP = "frequency responses from road height, rigid and deformable road"
+KIND = CONFIG
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    add_speed(p, "speed for the wavelength axis [km/h] (default 15)")
+    add_modes(p, "number of beam modes of the deformable road")
+    p.add_argument("--fmin", type=float, default=0.1, help="lowest frequency [Hz] (default 0.1)")
+    p.add_argument("--fmax", type=float, default=100.0, help="highest frequency [Hz] (default 100)")
+    p.add_argument("--points", type=int, default=1000, help="number of frequencies (default 1000)")
+    p.add_argument("--load-width", action="store_true", help="also show the consistent load width against the paper's")
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    import numpy as np
+
+    from wheelhop.analysis.studies.frequency import bode_study, format_peaks
+    from wheelhop.model.errors import ParameterError
+
+    config = case_from(args).case
+    if not 0 < args.fmin < args.fmax:
+        raise ParameterError("--fmin/--fmax", (args.fmin, args.fmax), "must satisfy 0 < fmin < fmax [Hz]")
+    if not 2 <= args.points <= 100_000:
+        raise ParameterError("--points", args.points, "must be from 2 to 100000")
+    check_plot(args)
+    f = np.geomspace(args.fmin, args.fmax, args.points)
+    study = bode_study(config.params, config.structure, f, config.scenario.V, args.load_width)
+    if args.plot:
+        from wheelhop.analysis.studies.plots import bode_figure, save_figure
+
+        save_figure(bode_figure(f, study["responses"], config.scenario.V), args.plot)
+    out.emit(args.json, lambda: {k: v for k, v in study.items() if k != "responses"}, lambda: format_peaks(study))
+    return 0

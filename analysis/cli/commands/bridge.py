@@ -1,0 +1,74 @@
+"""``wheelhop bridge``: vehicles crossing a bridge, one crossing or the amplification over speeds."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+
+from wheelhop.analysis.cli.cases import BRIDGE, case_from
+from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
+from wheelhop.analysis.cli.exits import EXIT_FAILED
+from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.options import ROAD_OPTIONS, add_road, check_plot, road_from
+from wheelhop.analysis.cli.output import Output
+
+HELP = "vehicles crossing a bridge: deflection, amplification factor (over speeds), accelerations, lift-off"
+KIND = BRIDGE
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    add_bridge_case(p)
+    p.add_argument("--speeds", metavar="START:STOP:STEP", help="the amplification factor over these speeds [km/h] (in parallel, resumable with --out)")
+    p.add_argument("--workers", type=int, default=2, help="worker processes of --speeds (default 2)")
+    p.add_argument("--out", metavar="FILE.csv", help="with --speeds: write each speed's row as it finishes; run again to resume")
+    p.add_argument("--retry-failed", action="store_true", help="with --out: run the file's failed speeds again")
+    add_road(p, default=None)
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.model.errors import ParameterError
+
+    resolved = case_from(args)
+    case = resolved.case
+    if args.road is not None or any(getattr(args, k, None) is not None for k in ROAD_OPTIONS):
+        case = dataclasses.replace(case, road=road_from(args, case.road.name))  # shape options alone change the case's own road
+    if args.speeds is None and (args.out is not None):
+        raise ParameterError("--out", args.out, "applies to --speeds only")
+    if args.retry_failed and args.out is None:
+        raise ParameterError("--retry-failed", True, "applies to --speeds with --out only")
+    check_plot(args)
+    if args.speeds is not None:
+        from wheelhop.analysis.studies.bridge import format_speeds, speed_sweep
+        from wheelhop.analysis.studies.parallel import check_workers
+        from wheelhop.analysis.studies.sweep import parse_axis
+
+        if "speed" in resolved.given:
+            raise ParameterError(resolved.given["speed"], None, "is varied by --speeds: give it once")
+        speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
+        check_size(args, "speed", max(speeds), "--speeds")
+        check_workers(args.workers)
+        if args.out:
+            from wheelhop.model.files import check_writable
+
+            check_writable(args.out)
+        rows = speed_sweep(case, speeds, args.workers, args.out, retry_failed=args.retry_failed)
+        if args.plot:
+            from wheelhop.analysis.studies.bridge_plots import speeds_figure
+            from wheelhop.analysis.studies.plots import save_figure
+
+            save_figure(speeds_figure(rows, case.span), args.plot)
+        out.emit(args.json, lambda: {"rows": rows, "case": case.describe()}, lambda: format_speeds(rows))
+        return EXIT_FAILED if any(r["status"] != "ok" for r in rows) else 0
+    from wheelhop.analysis.studies.bridge import format_crossing
+    from wheelhop.analysis.studies.progress import time_progress
+
+    traffic = case.traffic()
+    with time_progress(traffic.tmax(case.span.L), "bridge") as progress:
+        result = case.run(progress=progress)
+    if args.plot:
+        from wheelhop.analysis.studies.bridge_plots import crossing_figure
+        from wheelhop.analysis.studies.plots import save_figure
+
+        save_figure(crossing_figure(result), args.plot)
+    out.emit(args.json, lambda: {**result.summary(), "case": case.describe()}, lambda: format_crossing(result))
+    return 0

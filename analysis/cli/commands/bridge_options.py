@@ -1,0 +1,21 @@
+"""The options of a bridge case, shared by ``wheelhop bridge`` and ``wheelhop drive-by``."""
+
+from __future__ import annotations
+
+import argparse
+
+from wheelhop.analysis.cli.flags import field_flag
+from wheelhop.analysis.cli.options import CONTACT_LAWS, add_law, add_modes, check_speed
+
+
+def add_bridge_case(p: argparse.ArgumentParser) -> None:
+    """--speed, --vehicle, --vehicles, --modes, --law, --contact (the fields of the case, but for
+    the vehicles' files and kinds)."""
+    from wheelhop.analysis.studies.bridge_case import VEHICLE_CLASSES
+
+    field_flag(p, "--speed", "speed", check=check_speed, type=float, metavar="KMH", help="every vehicle's speed [km/h] (default: the file's, or 100)")
+    p.add_argument("--vehicle", choices=tuple(VEHICLE_CLASSES), help="one vehicle of this kind, with its default values (see --set)")
+    p.add_argument("--vehicles", metavar="FILE", help="the vehicles from a TOML file of [[vehicles]] tables (a convoy, opposing traffic)")
+    add_modes(p, "number of span modes, all of them (default 20)")
+    add_law(p, "the quarter car's pressure law (default uniform)")
+    field_flag(p, "--contact", "contact", choices=CONTACT_LAWS, help="contact law (default: the file's, or unilateral)")

@@ -1,0 +1,41 @@
+"""``wheelhop drive-by``: the bridge's frequencies from the spectra of a crossing vehicle's accelerations."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from wheelhop.analysis.cli.cases import BRIDGE, case_from
+from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
+from wheelhop.analysis.cli.options import ROAD_CLASSES, check_plot
+from wheelhop.analysis.cli.output import Output
+
+HELP = "drive-by bridge frequencies: spectra of the crossing vehicle's accelerations"
+KIND = BRIDGE
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    add_bridge_case(p)
+    p.add_argument("--class", dest="road_class", choices=ROAD_CLASSES, default="A", help="ISO 8608 class of the rough road (default A)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the rough road (default 0)")
+    p.add_argument("--truck", type=float, default=300e3, metavar="N", help="the force crossing while the vehicle is parked [N] (default 300 kN)")
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.analysis.studies.bridge import drive_by, drive_by_json, format_drive_by
+    from wheelhop.model.errors import ParameterError
+
+    case = case_from(args).case
+    if args.seed < 0:
+        raise ParameterError("--seed", args.seed, "must be an integer >= 0")
+    if not (math.isfinite(args.truck) and args.truck > 0):
+        raise ParameterError("--truck", args.truck, "must be > 0 N")
+    check_plot(args)
+    found = drive_by(case, args.road_class, args.seed, args.truck)
+    if args.plot:
+        from wheelhop.analysis.studies.bridge_plots import drive_by_figure
+        from wheelhop.analysis.studies.plots import save_figure
+
+        save_figure(drive_by_figure(found), args.plot)
+    out.emit(args.json, lambda: drive_by_json(found), lambda: format_drive_by(found))
+    return 0

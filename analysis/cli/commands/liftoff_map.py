@@ -1,0 +1,62 @@
+"""``wheelhop liftoff-map``: where the wheel leaves the road over speed and bump height (or another field)."""
+
+from __future__ import annotations
+
+import argparse
+
+from wheelhop.analysis.cli.cases import CONFIG, case_from
+from wheelhop.analysis.cli.exits import EXIT_FAILED
+from wheelhop.analysis.cli.flags import named, refuse_given
+from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.options import CONTACT_LAWS, add_contact, add_modes, check_plot, solver_from
+from wheelhop.analysis.cli.output import Output
+
+HELP = "where the wheel leaves the road over speed and bump height (or another field)"
+KIND = CONFIG
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--speeds", default="5:30:5", metavar="START:STOP:STEP", help="speeds [km/h] (default 5:30:5)")
+    p.add_argument("--param", default="hE", help="second axis: hE (default) or any field, e.g. c2")
+    p.add_argument("--range", dest="values", metavar="START:STOP:STEP", help="values of --param (default 0.01:0.20:0.01 for hE)")
+    p.add_argument("--tol", type=float, default=1e-3, help="bisection tolerance of the onset (default 0.001, i.e. 1 mm for hE)")
+    add_modes(p, "number of beam modes")
+    add_contact(p, tuple(law for law in CONTACT_LAWS if law != "bonded"))
+    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster")
+    p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.analysis.studies.liftoff_map import format_map, liftoff_map
+    from wheelhop.analysis.studies.parallel import ALIASES, RunSetup, check_workers, connect
+    from wheelhop.analysis.studies.roads import RoadSpec
+    from wheelhop.analysis.studies.sweep import parse_axis
+    from wheelhop.model.errors import ParameterError
+
+    resolved = case_from(args)
+    with named("--speeds"):
+        speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
+    check_size(args, "speed", max(speeds), "--speeds")
+    default = "0.01:0.20:0.01" if args.param == "hE" else None
+    if args.values is None and default is None:
+        raise ParameterError("--range", None, f"is required with --param {args.param}")
+    with named("--range"):
+        values = parse_axis(f"{args.param}={args.values or default}", random=False, option="--range").values
+    refuse_given(resolved, {"V": "--speeds", ALIASES.get(args.param, args.param): f"--param {args.param}"})
+    setup = RunSetup(resolved.case, RoadSpec(), args.contact, solver_from(args))
+    check_plot(args)
+    client = connect(args.scheduler) if args.scheduler else None
+    if client is None:
+        check_workers(args.workers)
+    try:
+        found = liftoff_map(setup, speeds, args.param, values, args.tol, args.workers, client)
+    finally:
+        if client is not None:
+            client.close()
+    if args.plot:
+        from wheelhop.analysis.studies.plots import liftoff_map_figure, save_figure
+
+        save_figure(liftoff_map_figure(found), args.plot)
+    out.emit(args.json, lambda: found, lambda: format_map(found, args.contact))
+    return EXIT_FAILED if found["failures"] else 0

@@ -1,0 +1,47 @@
+"""``wheelhop preview``: active suspension across the bump, every controller on the hybrid simulator."""
+
+from __future__ import annotations
+
+import argparse
+
+from wheelhop.analysis.cli.cases import CONFIG, case_from
+from wheelhop.analysis.cli.flags import field_flag
+from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.output import Output
+
+HELP = "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, OCP"
+KIND = CONFIG
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    from wheelhop.analysis.studies.preview import CONTROLLERS
+
+    add_speed(p)
+    add_modes(p, "number of beam modes")
+    p.add_argument("--controller", action="append", choices=CONTROLLERS, help="a controller (repeatable; default all)")
+    field_flag(p, "--u-max", "u_max", type=float, metavar="N", help="actuator force limit [N] (the u_max field)")
+    field_flag(p, "--travel-max", "travel_max", type=float, metavar="M", help="suspension travel limit [m] (the travel_max field)")
+    field_flag(p, "--q-min", "Q_min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (the Q_min field)")
+    p.add_argument("--compiled", action="store_true", help="compile the OCP's and the NMPC's interval Functions (cached on disk)")
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.analysis.studies.preview import DEFAULT_CONTROLLERS, format_table, preview_study
+
+    config = case_from(args).case
+    check_plot(args)
+    rows, runs = preview_study(
+        config.params, args.controller or DEFAULT_CONTROLLERS, config.scenario, config.structure, config.limits, config.weights,
+        config.controller, compiled=args.compiled,
+    )  # fmt: skip
+    if args.plot:
+        from wheelhop.analysis.studies.plots import preview_figure, save_figure
+
+        save_figure(preview_figure(runs), args.plot)
+    if args.json:
+        from wheelhop.model.physics.parameters import to_kmh
+
+        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": config.limits.describe(config.params, config.scenario)})
+    else:
+        out.print(format_table(rows, config.scenario.V, config.limits.resolved(config.params, config.scenario)))
+    return 0

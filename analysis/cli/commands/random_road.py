@@ -1,0 +1,47 @@
+"""``wheelhop random-road``: ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from wheelhop.analysis.cli.cases import CONFIG, case_from
+from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.options import ROAD_CLASSES, add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.output import Output
+
+HELP = "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo"
+KIND = CONFIG
+
+
+def setup(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--class", dest="road_class", choices=ROAD_CLASSES, default="C", help="ISO 8608 class (default C)")
+    add_speed(p, "speed [km/h] (default 15)")
+    add_modes(p, "number of beam modes")
+    p.add_argument("--runs", type=int, default=4, help="Monte Carlo runs (default 4)")
+    p.add_argument("--duration", type=float, default=30.0, help="analysed seconds per run (default 30)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first profile (default 0)")
+
+
+def run(args: argparse.Namespace, out: Output) -> int:
+    from wheelhop.analysis.studies.random_road import RoadSpectrum, format_study, random_road_study
+    from wheelhop.model.errors import ParameterError
+
+    config = case_from(args).case
+    if args.runs < 1:
+        raise ParameterError("--runs", args.runs, "must be >= 1")
+    check_size(args, "--runs", args.runs)
+    if not (math.isfinite(args.duration) and args.duration > 0):
+        raise ParameterError("--duration", args.duration, "must be > 0 s")
+    check_size(args, "output points", round(args.duration / config.scenario.dt), "--duration / dt")
+    if args.seed < 0:
+        raise ParameterError("--seed", args.seed, "must be an integer >= 0")
+    check_plot(args)
+    road = RoadSpectrum(args.road_class, config.scenario.V, config.iso8608)
+    study = random_road_study(config.params, road, config.structure, args.runs, args.duration, args.seed, dt=config.scenario.dt)
+    if args.plot:
+        from wheelhop.analysis.studies.plots import random_road_figure, save_figure
+
+        save_figure(random_road_figure(config.params, config.structure, road, study), args.plot)
+    out.emit(args.json, lambda: study, lambda: format_study(study))
+    return 0

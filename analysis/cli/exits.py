@@ -1,0 +1,10 @@
+"""The exit codes of ``wheelhop``: nothing that failed exits 0."""
+
+#: The command did what it was asked.
+EXIT_OK = 0
+#: The computation failed (a solver, some runs of a study).
+EXIT_FAILED = 1
+#: Bad input (one line on stderr names it).
+EXIT_BAD_INPUT = 2
+#: Interrupted (Ctrl-C, SIGTERM).
+EXIT_INTERRUPTED = 130
