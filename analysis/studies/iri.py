@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, quantity
@@ -102,6 +101,8 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     ProfileError
         If the profile is malformed, unevenly spaced or shorter than the initialisation length.
     """
+    import scipy.signal  # here, not at the top: it takes a second to import, and only this filter needs it
+
     d, z = check_samples(distance, height, "IRI profile", minimum=2)
     steps = np.diff(d)
     dx = float(np.mean(steps))

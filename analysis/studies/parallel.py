@@ -221,9 +221,18 @@ def run_many(tasks: Iterable[Any], workers: int = 2, client: Any = None) -> Iter
                     nxt = next(tasks, None)
                     if nxt is not None:
                         pending.add(pool.submit(run_task, nxt))
-        finally:
-            for future in pending:
-                future.cancel()
+        except BaseException:  # an interrupt, or the caller stopping early: the running runs are not waited for
+            _end_workers(pool)
+            raise
+
+
+def _end_workers(pool: ProcessPoolExecutor) -> None:
+    """Kill the pool's workers now, rather than let its shutdown wait for their running runs."""
+    if hasattr(pool, "terminate_workers"):  # Python >= 3.14
+        pool.terminate_workers()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):  # older: the pool's own table
+        process.kill()
 
 
 def _run_dask(tasks: Iterator[Any], client: Any) -> Iterator[dict[str, Any]]:

@@ -97,10 +97,34 @@ def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixtu
     assert data["solver"]["name"] == "compiled-rk4" and f"RK4 needs {data['solver']['substeps']} steps" in data["stats"]["scheme"]
 
 
-@pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])
-def test_simulate_roads(road: list[str], capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", *road)
-    assert code == 0 and json.loads(out)["road"]["road"] in {"sine", "pothole", "ramped-step", "cosine-bump"}
+#: Each road with its description and its height h(x) [m] in closed form (the paper's bump: LE = 0.8,
+#: hE = 0.15, reached at t0 = 0.5 s, i.e. x0 = V t0; the road input is rC = -h at x = V t).
+X0 = 15 / 3.6 * 0.5
+ROADS = {
+    "sine": ([], {"road": "sine", "amplitude": 0.01, "wavelength": 5.0, "start": 0.0}, lambda x: 0.01 * np.sin(2 * np.pi * x / 5.0)),
+    "pothole": ([], {"road": "pothole", "depth": 0.15, "length": 0.8, "edge": 0.05},
+                lambda x: np.where((x > X0 + 0.05) & (x < X0 + 0.75), -0.15, np.where((x < X0) | (x > X0 + 0.8), 0.0, np.nan))),
+    "step": (["--height", "0.03"], {"road": "ramped-step", "height": 0.03, "ramp": 0.8},
+             lambda x: np.where(x < X0, 0.0, np.where(x > X0 + 0.8, 0.03, np.nan))),
+    "cosine-bump": ([], {"road": "cosine-bump", "length": 0.8, "height": 0.15},
+                    lambda x: np.where((x > X0) & (x < X0 + 0.8), 0.075 * (1 - np.cos(2 * np.pi * (x - X0) / 0.8)), 0.0)),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("road", list(ROADS))
+def test_simulate_roads(road: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Each road drives the run: the run's road input rC is -h(V t) of that road's closed form at
+    every output point (NaN marks the ramps and edges, whose exact shape is the profile's own)."""
+    options, described, height = ROADS[road]
+    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", "--road", road, *options, "--save", str(tmp_path / "r.npz"))
+    assert code == 0 and json.loads(out)["road"] == {**described, **({"start": pytest.approx(X0)} if "start" not in described else {})}
+    saved = np.load(tmp_path / "r.npz")
+    t, rC = saved["t"], saved["rC"]
+    expected = -height(15 / 3.6 * t)
+    known = ~np.isnan(expected)
+    assert known.sum() > 0.8 * t.size and np.ptp(expected[known]) > 0.01  # the check covers the road's feature
+    # 1 nm: rounding of the profile's piecewise formula (1e-12 m seen), far below the 1-15 cm features
+    np.testing.assert_allclose(rC[known], expected[known], rtol=0, atol=1e-9)
 
 
 def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -166,7 +166,7 @@ def _wait_for(condition, seconds: float = 120.0) -> bool:
     while time.time() < deadline:
         if condition():
             return True
-        time.sleep(0.05)
+        time.sleep(0.01)
     return False
 
 
@@ -178,9 +178,9 @@ def _alive(pid: int) -> bool:
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_an_interrupted_sweep_leaves_no_process(tmp_path: Path, signum: int) -> None:
     out = tmp_path / "s.csv"
-    cmd = [*WHEELHOP, "sweep", "--vary", "speed=5:30:1", "--modes", "0", "--tmax", "1.5", "--workers", "2", "--out", str(out)]
+    cmd = [*WHEELHOP, "sweep", "--vary", "speed=5:30:1", "--modes", "0", "--tmax", "1", "--workers", "2", "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    assert _wait_for(lambda: out.exists() and len(out.read_text().splitlines()) >= 3)
+    assert _wait_for(lambda: out.exists() and len(out.read_text().splitlines()) >= 2)  # the workers are running
     family = [pid for pid, _ in _descendants(proc.pid)]
     assert family  # the workers (and the resource tracker)
     proc.send_signal(signum)
@@ -208,7 +208,7 @@ def test_an_interrupted_compile_kills_the_compiler_and_cleans_up(tmp_path: Path,
 
 @pytest.mark.parametrize("stdout", ["| head -1", ">&-"], ids=["pipe closed early", "stdout closed"])
 def test_a_closed_stdout_loses_no_requested_file(tmp_path: Path, stdout: str) -> None:
-    cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "1", "--plot", "p.png", "--save", "r.npz"])
+    cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "0.75", "--plot", "p.png", "--save", "r.npz"])
     run = subprocess.run(["bash", "-c", f"{cmd} {stdout}; exit ${{PIPESTATUS[0]}}"], cwd=tmp_path, capture_output=True, text=True)
     assert run.returncode == 0 and run.stderr == ""
     assert (tmp_path / "p.png").stat().st_size > 1000 and (tmp_path / "r.npz").stat().st_size > 1000

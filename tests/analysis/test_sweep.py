@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from wheelhop.analysis.cli import main
 from wheelhop.analysis.studies.config import Config
 from wheelhop.analysis.studies.parallel import RunSetup
 from wheelhop.analysis.studies.sweep import Axis, design, parse_axis, plan_sweep, sweep
@@ -96,32 +97,39 @@ def test_bad_run_options_are_refused_before_any_file(tmp_path: Path) -> None:
 
 
 def test_killed_sweep_resumes_to_the_same_rows(tmp_path: Path) -> None:
-    """Kill a sweep midway (SIGKILL), run the same command again, and compare with a sweep that
+    """Kill a sweep midway (SIGKILL), run the same sweep again, and compare with a sweep that
     was never interrupted: the same rows, none lost, none done twice; no worker outlives it."""
-    args = ["--vary", "speed=5:30:2.5", "--vary", "hE=0.05:0.15:0.05", "--modes", "0", "--tmax", "1.5", "--workers", "2"]
-    cmd = [sys.executable, "-m", "wheelhop.analysis.cli", "sweep", *args]
+    args = ["--vary", "speed=5:30:5", "--vary", "hE=0.05,0.1,0.15", "--modes", "0", "--tmax", "1", "--workers", "2"]
     killed = tmp_path / "killed.csv"
-    proc = subprocess.Popen([*cmd, "--out", str(killed)], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.time() + 120
-    while time.time() < deadline:
-        if killed.exists() and len(killed.read_text().splitlines()) >= 6:
-            break
-        time.sleep(0.05)
+    proc = subprocess.Popen([sys.executable, "-m", "wheelhop.analysis.cli", "sweep", *args, "--out", str(killed)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    assert _wait_for(lambda: killed.exists() and len(killed.read_text().splitlines()) >= 3, 120.0, 0.01)
     children = _children(proc.pid)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     partial = read(killed)
-    assert 5 <= len(partial) < 33
-    time.sleep(1.5)  # the workers' parent-death check runs every 0.5 s
-    assert [pid for pid in children if _alive(pid)] == []
-    subprocess.run([*cmd, "--out", str(killed)], check=True, capture_output=True)
+    assert children and 2 <= len(partial) < 18
+    assert _wait_for(lambda: not any(_alive(pid) for pid in children), 10.0)  # the workers die with their parent
+    # The same sweep again, resumed, and one never interrupted: in this process, with one worker
+    # (the file resumes, whatever the workers; a row does not depend on which worker ran it).
+    one_worker = [*args[:-1], "1"]
+    assert main(["sweep", *one_worker, "--out", str(killed)]) == 0
     full = tmp_path / "full.csv"
-    subprocess.run([*cmd, "--out", str(full)], check=True, capture_output=True)
-    resumed, reference = read(killed), read(full)
-    assert len(reference) == 33
-    assert resumed == reference
+    assert main(["sweep", *one_worker, "--out", str(full)]) == 0
+    resumed, uninterrupted = read(killed), read(full)
+    assert len(uninterrupted) == 18
+    assert resumed == uninterrupted
     ids = [line.split(",")[0] for line in killed.read_text().splitlines()[1:]]
     assert len(ids) == len(set(ids))  # no run twice
+
+
+def _wait_for(condition, seconds: float, poll: float = 0.05) -> bool:
+    deadline = time.time() + seconds
+    while time.time() < deadline:
+        if condition():
+            return True
+        time.sleep(poll)
+    return False
 
 
 def _children(pid: int) -> list[int]:
@@ -135,11 +143,16 @@ def _alive(pid: int) -> bool:
 
 
 def test_dask_local_cluster_gives_the_same_rows(tmp_path: Path) -> None:
+    """The same rows on a Dask cluster (one worker process, on loopback) as in this process; five
+    runs make two of the cluster's batches."""
     distributed = pytest.importorskip("dask.distributed")
-    axes = [Axis("speed", (10.0, 20.0, 30.0))]
+    from wheelhop.analysis.studies.parallel import DASK_BATCH
+
+    axes = [Axis("speed", (10.0, 15.0, 20.0, 25.0, 30.0))]
+    assert len(axes[0].values) > DASK_BATCH
     local = tmp_path / "local.csv"
-    run_sweep(axes, local, workers=2)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, processes=True) as cluster:
+    run_sweep(axes, local, workers=1)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, host="127.0.0.1", dashboard_address=None, processes=True) as cluster:
         remote = tmp_path / "dask.csv"
         run_sweep(axes, remote, scheduler=cluster.scheduler_address)
     assert read(remote) == read(local)
