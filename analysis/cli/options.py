@@ -76,9 +76,16 @@ def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
     field_flag(parser, "--tmax", "tmax", type=float, metavar="S", help="end of the window [s] (default 5)")
     field_flag(parser, "--dt", "dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4 (default 0.001)")
     if solver:
-        add_method(parser, "auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, exponential (ETDRK4 on the linear model's modes), or the paper's paper-rk4")
+        add_method(
+            parser,
+            "auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, exponential (ETDRK4 on the linear model's modes), or the paper's paper-rk4",
+        )
         parser.add_argument("--events", choices=EVENT_MODES, help="switch detection of idas: auto (default), casadi or chunked")
-        parser.add_argument("--compiled", action="store_true", help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")
+        parser.add_argument(
+            "--compiled",
+            action="store_true",
+            help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)",
+        )
 
 
 def add_method(parser: argparse.ArgumentParser, what: str = "auto (default), idas, cvodes, exponential or paper-rk4") -> None:

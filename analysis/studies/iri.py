@@ -101,7 +101,7 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     ProfileError
         If the profile is malformed, unevenly spaced or shorter than the initialisation length.
     """
-    import scipy.signal  # here, not at the top: it takes a second to import, and only this filter needs it
+    from scipy.signal import dlsim  # here, not at the top: it takes a second to import, and only this filter needs it
 
     d, z = check_samples(distance, height, "IRI profile", minimum=2)
     steps = np.diff(d)
@@ -130,7 +130,7 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     x0 = np.array([s0, 0.0, s0, 0.0])
     C = np.array([[1.0, 0.0, -1.0, 0.0]])
     # RS_i = |Z1 - Z3| after step i: the output of x_{i+1} = ST x_i + PR y'_i read as C ST x_i + C PR y'_i.
-    _, rel, _ = scipy.signal.dlsim((ST, PR[:, None], C @ ST, C @ PR[:, None], 1.0), slope[:, None], x0=x0)
+    _, rel, _ = dlsim((ST, PR[:, None], C @ ST, C @ PR[:, None], 1.0), slope[:, None], x0=x0)
     rs = np.abs(rel.ravel())
     result_segments = []
     if segment is not None:

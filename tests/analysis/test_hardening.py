@@ -97,6 +97,17 @@ BAD_INPUT = [
     (["bridge", "--speed", "1e4"], "--speed = 10000.0: is above 500"),
     (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0 N"),
     (["drive-by", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
+    # each field once, whichever way it is given; errors name what was typed
+    (["preview", "--u-max", "3000", "--set", "u_max=4000"], "error: --set u_max: is also given by --u-max: give it once"),
+    (["bridge", "--modes", "3", "--set", "N=5"], "error: --set N: is also given by --modes: give it once"),
+    (["simulate", "--law", "cosine", "--set", "law=parabola"], "error: --set law: is also given by --law: give it once"),
+    (["simulate", "--speed", "10", "--speed", "20"], "error: argument --speed: is given twice: give it once"),
+    (["sweep", "--vary", "speed=5,10", "--speed", "20", "--out", "s.csv"], "error: --speed: is varied by --vary speed: give it once"),
+    (["sweep", "--vary", "N=1:2:0.5", "--out", "s.csv"], "error: --vary N = '0.5': must be an integer"),
+    (["liftoff-map", "--param", "c2", "--range", "1000:2000:1000", "--set", "c2=5"], "error: --set c2: is varied by --param c2: give it once"),
+    (["liftoff-map", "--modes", "0", "--set", "V=3"], "error: --set V: is varied by --speeds: give it once"),
+    (["bridge", "--speeds", "10:30:10", "--set", "speed=20"], "error: --set speed: is varied by --speeds: give it once"),
+    (["bridge", "--contact", "bonded", "--set", "contact=paper"], "error: --set contact: is also given by --contact: give it once"),
 ]
 
 

@@ -18,7 +18,9 @@ KIND = BRIDGE
 
 def setup(p: argparse.ArgumentParser) -> None:
     add_bridge_case(p)
-    p.add_argument("--speeds", metavar="START:STOP:STEP", help="the amplification factor over these speeds [km/h] (in parallel, resumable with --out)")
+    p.add_argument(
+        "--speeds", metavar="START:STOP:STEP", help="the amplification factor over these speeds [km/h] (in parallel, resumable with --out)"
+    )
     p.add_argument("--workers", type=int, default=2, help="worker processes of --speeds (default 2)")
     p.add_argument("--out", metavar="FILE.csv", help="with --speeds: write each speed's row as it finishes; run again to resume")
     p.add_argument("--retry-failed", action="store_true", help="with --out: run the file's failed speeds again")
