@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from figure_check import assert_drawn_png
 
 from wheelhop.analysis.cli import main
 
@@ -50,7 +51,7 @@ def test_statics_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
         assert key in data
     assert len(data["T"]) == 5
     assert data["dz0"] == pytest.approx(0.024525)
-    assert (tmp_path / "s.png").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "s.png")
 
 
 def test_set_applies_to_every_section(capsys: pytest.CaptureFixture[str]) -> None:
@@ -87,7 +88,10 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert data["scenario"]["V"] == pytest.approx(20 / 3.6) and data["method"] == "cvodes" and data["stats"]["scheme"].startswith("CVODES, Adams")
     assert {e["kind"] for e in data["events"]} == {"lift-off", "touch-down"}
     assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
-    assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
+    saved = np.load(tmp_path / "r.npz")  # the run itself: its output grid and its events
+    assert saved["t"][-1] == pytest.approx(data["scenario"]["tmax"]) and saved["body_acc"].shape == saved["t"].shape
+    assert list(saved["event_name"][saved["event_kind"] == "switch"]) == [e["kind"] for e in data["events"] if e["kind"] in ("lift-off", "touch-down")]
+    assert_drawn_png(tmp_path / "r.png")
 
 
 def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixture[str]) -> None:
@@ -128,12 +132,15 @@ def test_simulate_roads(road: str, capsys: pytest.CaptureFixture[str], tmp_path:
 
 
 def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    import numpy as np
-
+    """A measured profile drives the run: the road input is -h(V t) of the sampled sine, within
+    the error of interpolating it linearly between samples 0.1 m apart (0.1^2 / 8 * 0.01 m)."""
     x = np.arange(0.0, 12.0, 0.1)
     (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.01 * np.sin(a)}" for a in x) + "\n")
-    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv"))
+    args = ["simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv"), "--save", str(tmp_path / "r.npz")]
+    code, out, _ = run(capsys, *args)
     assert code == 0 and json.loads(out)["road"]["points"] == x.size
+    saved = np.load(tmp_path / "r.npz")
+    np.testing.assert_allclose(saved["rC"], -0.01 * np.sin(15 / 3.6 * saved["t"]), rtol=0, atol=0.1**2 / 8 * 0.01 * (1 + 1e-6))
 
 
 def test_table1_json(capsys: pytest.CaptureFixture[str]) -> None:
@@ -191,7 +198,7 @@ def test_bode_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     # the body bounce is an interior peak; Q_dyn rises to the end of 0.1-100 Hz: no peak reported
     assert 1.5 < first["body_acc"]["peaks"][0]["f_hz"] < 3.5
     assert all(p["f_hz"] < 100.0 for p in first["Q_dyn"]["peaks"])
-    assert (tmp_path / "b.png").stat().st_size > 0
+    assert_drawn_png(tmp_path / "b.png")
 
 
 def test_random_road_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -210,7 +217,7 @@ def test_iri_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     code, out, _ = run(capsys, "iri", str(tmp_path / "road.csv"), "--segment", "50", "--json", "--plot", str(tmp_path / "i.png"))
     data = json.loads(out)
     assert code == 0 and data["iri"] > 0 and len(data["segments"]) == 4
-    assert (tmp_path / "i.png").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "i.png")
 
 
 def test_iri_malformed_profile(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -232,7 +239,7 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert rows["ocp"]["replay_check"]["passed"]
     assert data["limits"]["u_max_from"] == "m1 g" and data["limits"]["travel_max"] == 0.15
     assert rows["ocp"]["acc_rms"] < 0.5 * rows["passive"]["acc_rms"]
-    assert (tmp_path / "p.png").stat().st_size > 0
+    assert_drawn_png(tmp_path / "p.png")
 
 
 def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

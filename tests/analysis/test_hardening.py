@@ -12,7 +12,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+from figure_check import assert_drawn_png
 
 from wheelhop.analysis.cli import main
 
@@ -222,7 +224,8 @@ def test_a_closed_stdout_loses_no_requested_file(tmp_path: Path, stdout: str) ->
     cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "0.75", "--plot", "p.png", "--save", "r.npz"])
     run = subprocess.run(["bash", "-c", f"{cmd} {stdout}; exit ${{PIPESTATUS[0]}}"], cwd=tmp_path, capture_output=True, text=True)
     assert run.returncode == 0 and run.stderr == ""
-    assert (tmp_path / "p.png").stat().st_size > 1000 and (tmp_path / "r.npz").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "p.png")
+    assert np.load(tmp_path / "r.npz")["t"][-1] == pytest.approx(0.75)  # the whole run
 
 
 @pytest.mark.parametrize("umask,mode", [(0o022, 0o644), (0o077, 0o600)], ids=["umask 022", "umask 077"])

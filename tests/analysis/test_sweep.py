@@ -38,7 +38,9 @@ def test_axes_and_designs() -> None:
     assert parse_axis("pressure_law=uniform,cosine", random=False).values == ("uniform", "cosine")
     assert len(list(design([parse_axis("speed=5:30:5", False), parse_axis("c2=0:62000:31000", False)]))) == 18
     a = list(design([parse_axis("hE=0.01:0.2", True), parse_axis("speed=5:30", True)], samples=7, seed=3))
-    assert a == list(design([parse_axis("hE=0.01:0.2", True), parse_axis("speed=5:30", True)], samples=7, seed=3))
+    assert a == list(design([parse_axis("hE=0.01:0.2", True), parse_axis("speed=5:30", True)], samples=7, seed=3))  # seeded
+    assert a != list(design([parse_axis("hE=0.01:0.2", True), parse_axis("speed=5:30", True)], samples=7, seed=4))
+    assert len({(p["hE"], p["speed"]) for p in a}) == 7  # seven distinct points, not one repeated
     assert all(0.01 <= p["hE"] <= 0.2 and 5 <= p["speed"] <= 30 for p in a)
     for text, message in (
         ("mass=1:2:1", "unknown parameter"),
