@@ -33,6 +33,11 @@ class ConfigKind:
     def get(self, case: Any, name: str) -> Any:
         return case.get(name)
 
+    def names(self) -> set[str]:
+        from wheelhop.analysis.studies.config import LEGACY_NAMES, Config
+
+        return set(Config.names()) | set(LEGACY_NAMES)
+
     def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
         config = resolved.case
         check_size(args, "N", config.structure.N, resolved.source("N"))
@@ -83,6 +88,14 @@ class BridgeKind:
         if hasattr(case, name):
             return getattr(case, name)
         return getattr(case.passages[0].vehicle, name)
+
+    def names(self) -> set[str]:
+        from wheelhop.analysis.studies.bridge_case import PASSAGE_FIELDS, TRAFFIC_FIELDS, VEHICLE_CLASSES
+        from wheelhop.model.physics.crossing import CrossingStructure
+        from wheelhop.model.physics.span import Span
+
+        owners = (Span, CrossingStructure, *VEHICLE_CLASSES.values())
+        return {f.name for cls in owners for f in dataclasses.fields(cls)} | set(TRAFFIC_FIELDS) | {"g", *PASSAGE_FIELDS}
 
     def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
         case = resolved.case

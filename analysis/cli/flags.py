@@ -105,6 +105,9 @@ class CaseKind(Protocol):
     def get(self, case: Any, name: str) -> Any:
         """The value of a field of ``case``."""
 
+    def names(self) -> set[str]:
+        """The names ``--set`` accepts."""
+
     def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
         """Refuse sizes above the limits (``--no-limits`` lets them through)."""
 
@@ -143,7 +146,8 @@ def merge(args: argparse.Namespace, kind: CaseKind | None = None) -> Resolved:
     try:
         case = kind.assign(case, assignments)
     except ParameterError as exc:  # name the option the value came from
-        raise ParameterError(exc.field if exc.field.startswith("--set") else f"--set {exc.field}", exc.value, exc.rule) from None
+        where = "--set" if exc.field == "assignment" else exc.field if exc.field.startswith("--set") else f"--set {exc.field}"
+        raise ParameterError(where, exc.value, exc.rule) from None
     values: dict[str, Any] = {}
     for spec, value in flags:
         if spec.check is not None:

@@ -336,3 +336,16 @@ def test_a_flag_not_given_leaves_the_files_or_sets_value(name: str, spec, source
     if source == "file":  # the flag over the file
         flagged = case_from(parser.parse_args([*required, *given, spec.flag, _flag_value(spec)])).case
         assert kind.get(flagged, spec.field) != got
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_no_other_option_sets_a_field(name: str) -> None:
+    """Every option that is not a field flag names no field of the command's case: a flag that set
+    one would bypass the one path (and its default would replace the file's value)."""
+    parser = command_parser(name)
+    kind = parser.get_default("case_kind")
+    fields = kind.names()
+    own = {spec.dest for spec in field_flags(parser)}
+    others = {a.dest for a in parser._actions if a.option_strings and a.dest not in own}
+    assert others and not (others & fields), others & fields
+    assert all(spec.field in fields for spec in field_flags(parser))

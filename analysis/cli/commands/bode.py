@@ -18,7 +18,10 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fmin", type=float, default=0.1, help="lowest frequency [Hz] (default 0.1)")
     p.add_argument("--fmax", type=float, default=100.0, help="highest frequency [Hz] (default 100)")
     p.add_argument("--points", type=int, default=1000, help="number of frequencies (default 1000)")
-    p.add_argument("--load-width", action="store_true", help="also show the consistent load width against the paper's")
+    # Not the field load_width (which --set load_width=consistent sets): the other width beside it.
+    p.add_argument(
+        "--load-width", dest="both_load_widths", action="store_true", help="also show the other load width (consistent beside the paper's)"
+    )
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
@@ -34,7 +37,7 @@ def run(args: argparse.Namespace, out: Output) -> int:
         raise ParameterError("--points", args.points, "must be from 2 to 100000")
     check_plot(args)
     f = np.geomspace(args.fmin, args.fmax, args.points)
-    study = bode_study(config.params, config.structure, f, config.scenario.V, args.load_width)
+    study = bode_study(config.params, config.structure, f, config.scenario.V, args.both_load_widths)
     if args.plot:
         from wheelhop.analysis.studies.plots import bode_figure, save_figure
 
