@@ -13,8 +13,8 @@ def assert_drawn_png(path: Path, min_pixels: int = 200_000) -> None:
     import matplotlib.image
 
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", path
-    image = matplotlib.image.imread(path)[..., :3]
-    pixels = image.reshape(-1, 3)
-    assert pixels.shape[0] >= min_pixels, image.shape
-    colours, counts = np.unique(np.round(pixels * 255).astype(np.uint8), axis=0, return_counts=True)
-    assert len(colours) > 10 and counts.max() < 0.99 * pixels.shape[0], (len(colours), counts.max() / pixels.shape[0])
+    image = matplotlib.image.imread(path)
+    assert image.shape[0] * image.shape[1] >= min_pixels, image.shape
+    rgb = (image[::2, ::2, :3].reshape(-1, 3) * 255).astype(np.int64)  # every fourth pixel is enough to tell
+    colours, counts = np.unique((rgb[:, 0] << 16) | (rgb[:, 1] << 8) | rgb[:, 2], return_counts=True)
+    assert len(colours) > 10 and counts.max() < 0.99 * rgb.shape[0], (len(colours), counts.max() / rgb.shape[0])

@@ -221,11 +221,11 @@ def test_an_interrupted_compile_kills_the_compiler_and_cleans_up(tmp_path: Path,
 
 @pytest.mark.parametrize("stdout", ["| head -1", ">&-"], ids=["pipe closed early", "stdout closed"])
 def test_a_closed_stdout_loses_no_requested_file(tmp_path: Path, stdout: str) -> None:
-    cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "0.75", "--plot", "p.png", "--save", "r.npz"])
+    cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "1", "--plot", "p.png", "--save", "r.npz"])
     run = subprocess.run(["bash", "-c", f"{cmd} {stdout}; exit ${{PIPESTATUS[0]}}"], cwd=tmp_path, capture_output=True, text=True)
     assert run.returncode == 0 and run.stderr == ""
     assert_drawn_png(tmp_path / "p.png")
-    assert np.load(tmp_path / "r.npz")["t"][-1] == pytest.approx(0.75)  # the whole run
+    assert np.load(tmp_path / "r.npz")["t"][-1] == pytest.approx(1.0)  # the whole run
 
 
 @pytest.mark.parametrize("umask,mode", [(0o022, 0o644), (0o077, 0o600)], ids=["umask 022", "umask 077"])
