@@ -146,7 +146,7 @@ def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -
 def test_table1_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "table1", "--json")
     rows = json.loads(out)["rows"]
-    assert code == 0 and len(rows) == 6
+    assert code == 0 and [r["speed_kmh"] for r in rows] == [5, 10, 15, 20, 25, 30]  # Table 1's speeds
     for key in ("speed_kmh", "acc_rms_yes", "acc_rms_no", "Q_rms_yes", "Q_rms_no", "t_lc", "paper"):
         assert key in rows[0]
 
@@ -349,3 +349,14 @@ def test_no_other_option_sets_a_field(name: str) -> None:
     others = {a.dest for a in parser._actions if a.option_strings and a.dest not in own}
     assert others and not (others & fields), others & fields
     assert all(spec.field in fields for spec in field_flags(parser))
+
+
+@pytest.mark.parametrize("name,text", [("simulate", "[structure]\nN = 3\n"), ("bridge", "[structure]\nN = 3\n")])
+def test_set_wins_over_the_file_and_the_field_default_stays_otherwise(name: str, text: str, tmp_path: Path) -> None:
+    parser = command_parser(name)
+    (tmp_path / "case.toml").write_text(text)
+    resolved = case_from(parser.parse_args(["--params", str(tmp_path / "case.toml"), "--set", "N=4"]))
+    assert resolved.case.structure.N == 4 and resolved.given == {"N": "--set N"} and resolved.source("N") == "--set N"
+    assert case_from(parser.parse_args(["--params", str(tmp_path / "case.toml")])).case.structure.N == 3
+    default = case_from(parser.parse_args([])).case
+    assert default.structure.N == type(default.structure)().N  # the field's own default
