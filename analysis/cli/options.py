@@ -114,12 +114,17 @@ def add_road(parser: argparse.ArgumentParser, default: str | None = "bump") -> N
     group.add_argument("--profile", metavar="CSV", help="measured profile, columns distance_m,height_m (csv)")
 
 
-def road_from(args: argparse.Namespace, default: str | None = None) -> Any:
-    """The road options as a :class:`RoadSpec` (``--road``, else ``default``: a case's own road)."""
+def road_from(args: argparse.Namespace, base: Any = None) -> Any:
+    """The road options as a :class:`RoadSpec`. Over ``base`` (a case file's road), the options
+    given replace its own and leave the rest; a ``--road`` of another name starts afresh."""
+    import dataclasses
+
     from wheelhop.analysis.studies.roads import RoadSpec
 
     given = {k: getattr(args, k) for k in ROAD_OPTIONS if getattr(args, k, None) is not None}
-    return RoadSpec(args.road or default, **given)
+    if base is not None and args.road in (None, base.name):
+        return dataclasses.replace(base, **given)
+    return RoadSpec(args.road, **given)
 
 
 #: The shape options of ``--road`` (the fields of a RoadSpec).

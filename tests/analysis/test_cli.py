@@ -360,3 +360,16 @@ def test_set_wins_over_the_file_and_the_field_default_stays_otherwise(name: str,
     assert case_from(parser.parse_args(["--params", str(tmp_path / "case.toml")])).case.structure.N == 3
     default = case_from(parser.parse_args([])).case
     assert default.structure.N == type(default.structure)().N  # the field's own default
+
+
+def test_bridge_road_options_change_the_files_road_and_keep_the_rest(tmp_path: Path) -> None:
+    from wheelhop.analysis.cli.options import road_from
+    from wheelhop.analysis.studies.roads import RoadSpec
+
+    (tmp_path / "case.toml").write_text('[road]\nname = "bump"\nheight = 0.05\n')
+    parser = command_parser("bridge")
+    args = parser.parse_args(["--params", str(tmp_path / "case.toml"), "--length", "2"])
+    case = case_from(args).case
+    assert road_from(args, case.road) == RoadSpec("bump", height=0.05, length=2.0)
+    args = parser.parse_args(["--params", str(tmp_path / "case.toml"), "--road", "sine", "--amplitude", "0.02"])
+    assert road_from(args, case_from(args).case.road) == RoadSpec("sine", amplitude=0.02)  # another road: the bump's height is not its

@@ -33,7 +33,7 @@ def run(args: argparse.Namespace, out: Output) -> int:
     resolved = case_from(args)
     case = resolved.case
     if args.road is not None or any(getattr(args, k, None) is not None for k in ROAD_OPTIONS):
-        case = dataclasses.replace(case, road=road_from(args, case.road.name))  # shape options alone change the case's own road
+        case = dataclasses.replace(case, road=road_from(args, case.road))  # shape options alone change the case's own road
     if args.speeds is None and (args.out is not None):
         raise ParameterError("--out", args.out, "applies to --speeds only")
     if args.retry_failed and args.out is None:
