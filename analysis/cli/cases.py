@@ -7,7 +7,7 @@ import argparse
 import dataclasses
 from typing import Any
 
-from wheelhop.analysis.cli.flags import Resolved, merge
+from wheelhop.analysis.cli.flags import Resolved, merge, named
 from wheelhop.analysis.cli.limits import check_size
 
 
@@ -17,7 +17,10 @@ class ConfigKind:
     def base(self, args: argparse.Namespace) -> Any:
         from wheelhop.analysis.studies.config import Config
 
-        return Config.load(args.params) if getattr(args, "params", None) else Config()
+        if not getattr(args, "params", None):
+            return Config()
+        with named(args.params, ": "):
+            return Config.load(args.params)
 
     def canonical(self, name: str) -> str:
         from wheelhop.analysis.studies.config import LEGACY_NAMES

@@ -179,16 +179,16 @@ def refuse_given(resolved: Resolved, varied: dict[str, str]) -> None:
 
 
 @contextlib.contextmanager
-def named(option: str) -> Iterator[None]:
-    """Name ``option`` (as typed) in the ParameterErrors of the values it gave."""
+def named(option: str, separator: str = " ") -> Iterator[None]:
+    """Name ``option`` (as typed: a flag, a file) in the ParameterErrors of the values it gave."""
     from wheelhop.model.errors import ParameterError
 
     try:
         yield
     except ParameterError as exc:
-        if exc.field.startswith(option):
+        if exc.field.startswith(option) or option in str(exc):  # named already
             raise
-        raise ParameterError(f"{option} {exc.field}", exc.value, exc.rule) from None
+        raise ParameterError(f"{option}{separator}{exc.field}", exc.value, exc.rule) from None
 
 
 __all__ = ["CaseKind", "FieldFlag", "Resolved", "field_flag", "field_flags", "merge", "named", "refuse_given"]

@@ -76,6 +76,7 @@ BAD_INPUT = [
     (["statics", "--set", "bogus=1"], "bogus: unknown parameter; valid names are"),
     (["statics", "--set", "N=x"], "N = 'x': must be an integer"),
     (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
+    (["statics", "--params", "negative.toml"], "error: negative.toml: m1 = -1.0: must be > 0"),
     (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
     (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
     (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
@@ -115,10 +116,11 @@ BAD_INPUT = [
 
 @pytest.fixture
 def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """A working folder holding a plain file, a broken TOML file and a valid profile."""
+    """A working folder holding a plain file, a broken TOML file, one with a value out of range and a valid profile."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "afile").write_text("")
     (tmp_path / "broken.toml").write_text("[vehicle\nm1 = 1\n")
+    (tmp_path / "negative.toml").write_text("[vehicle]\nm1 = -1\n")
     (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "".join(f"{0.25 * i},0.0\n" for i in range(400)))
     return tmp_path
 
