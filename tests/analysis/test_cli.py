@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from figure_check import assert_drawn_png
 
 from wheelhop.analysis.cli import main
 
@@ -50,7 +51,7 @@ def test_statics_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
         assert key in data
     assert len(data["T"]) == 5
     assert data["dz0"] == pytest.approx(0.024525)
-    assert (tmp_path / "s.png").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "s.png")
 
 
 def test_set_applies_to_every_section(capsys: pytest.CaptureFixture[str]) -> None:
@@ -87,7 +88,10 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert data["scenario"]["V"] == pytest.approx(20 / 3.6) and data["method"] == "cvodes" and data["stats"]["scheme"].startswith("CVODES, Adams")
     assert {e["kind"] for e in data["events"]} == {"lift-off", "touch-down"}
     assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
-    assert (tmp_path / "r.npz").stat().st_size > 0 and (tmp_path / "r.png").stat().st_size > 0
+    saved = np.load(tmp_path / "r.npz")  # the run itself: its output grid and its events
+    assert saved["t"][-1] == pytest.approx(data["scenario"]["tmax"]) and saved["body_acc"].shape == saved["t"].shape
+    assert list(saved["event_name"][saved["event_kind"] == "switch"]) == [e["kind"] for e in data["events"] if e["kind"] in ("lift-off", "touch-down")]
+    assert_drawn_png(tmp_path / "r.png")
 
 
 def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixture[str]) -> None:
@@ -97,25 +101,52 @@ def test_simulate_compiled_names_the_scheme_it_chose(capsys: pytest.CaptureFixtu
     assert data["solver"]["name"] == "compiled-rk4" and f"RK4 needs {data['solver']['substeps']} steps" in data["stats"]["scheme"]
 
 
-@pytest.mark.parametrize("road", [["--road", "sine"], ["--road", "pothole"], ["--road", "step", "--height", "0.03"], ["--road", "cosine-bump"]])
-def test_simulate_roads(road: list[str], capsys: pytest.CaptureFixture[str]) -> None:
-    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", *road)
-    assert code == 0 and json.loads(out)["road"]["road"] in {"sine", "pothole", "ramped-step", "cosine-bump"}
+#: Each road with its description and its height h(x) [m] in closed form (the paper's bump: LE = 0.8,
+#: hE = 0.15, reached at t0 = 0.5 s, i.e. x0 = V t0; the road input is rC = -h at x = V t).
+X0 = 15 / 3.6 * 0.5
+ROADS = {
+    "sine": ([], {"road": "sine", "amplitude": 0.01, "wavelength": 5.0, "start": 0.0}, lambda x: 0.01 * np.sin(2 * np.pi * x / 5.0)),
+    "pothole": ([], {"road": "pothole", "depth": 0.15, "length": 0.8, "edge": 0.05},
+                lambda x: np.where((x > X0 + 0.05) & (x < X0 + 0.75), -0.15, np.where((x < X0) | (x > X0 + 0.8), 0.0, np.nan))),
+    "step": (["--height", "0.03"], {"road": "ramped-step", "height": 0.03, "ramp": 0.8},
+             lambda x: np.where(x < X0, 0.0, np.where(x > X0 + 0.8, 0.03, np.nan))),
+    "cosine-bump": ([], {"road": "cosine-bump", "length": 0.8, "height": 0.15},
+                    lambda x: np.where((x > X0) & (x < X0 + 0.8), 0.075 * (1 - np.cos(2 * np.pi * (x - X0) / 0.8)), 0.0)),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("road", list(ROADS))
+def test_simulate_roads(road: str, capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Each road drives the run: the run's road input rC is -h(V t) of that road's closed form at
+    every output point (NaN marks the ramps and edges, whose exact shape is the profile's own)."""
+    options, described, height = ROADS[road]
+    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--modes", "2", "--road", road, *options, "--save", str(tmp_path / "r.npz"))
+    assert code == 0 and json.loads(out)["road"] == {**described, **({"start": pytest.approx(X0)} if "start" not in described else {})}
+    saved = np.load(tmp_path / "r.npz")
+    t, rC = saved["t"], saved["rC"]
+    expected = -height(15 / 3.6 * t)
+    known = ~np.isnan(expected)
+    assert known.sum() > 0.8 * t.size and np.ptp(expected[known]) > 0.01  # the check covers the road's feature
+    # 1 nm: rounding of the profile's piecewise formula (1e-12 m seen), far below the 1-15 cm features
+    np.testing.assert_allclose(rC[known], expected[known], rtol=0, atol=1e-9)
 
 
 def test_simulate_csv_road(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    import numpy as np
-
+    """A measured profile drives the run: the road input is -h(V t) of the sampled sine, within
+    the error of interpolating it linearly between samples 0.1 m apart (0.1^2 / 8 * 0.01 m)."""
     x = np.arange(0.0, 12.0, 0.1)
     (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "\n".join(f"{a},{0.01 * np.sin(a)}" for a in x) + "\n")
-    code, out, _ = run(capsys, "simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv"))
+    args = ["simulate", "--json", "--tmax", "2", "--road", "csv", "--profile", str(tmp_path / "p.csv"), "--save", str(tmp_path / "r.npz")]
+    code, out, _ = run(capsys, *args)
     assert code == 0 and json.loads(out)["road"]["points"] == x.size
+    saved = np.load(tmp_path / "r.npz")
+    np.testing.assert_allclose(saved["rC"], -0.01 * np.sin(15 / 3.6 * saved["t"]), rtol=0, atol=0.1**2 / 8 * 0.01 * (1 + 1e-6))
 
 
 def test_table1_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "table1", "--json")
     rows = json.loads(out)["rows"]
-    assert code == 0 and len(rows) == 6
+    assert code == 0 and [r["speed_kmh"] for r in rows] == [5, 10, 15, 20, 25, 30]  # Table 1's speeds
     for key in ("speed_kmh", "acc_rms_yes", "acc_rms_no", "Q_rms_yes", "Q_rms_no", "t_lc", "paper"):
         assert key in rows[0]
 
@@ -167,7 +198,7 @@ def test_bode_json_and_plot(tmp_path: Path, capsys: pytest.CaptureFixture[str]) 
     # the body bounce is an interior peak; Q_dyn rises to the end of 0.1-100 Hz: no peak reported
     assert 1.5 < first["body_acc"]["peaks"][0]["f_hz"] < 3.5
     assert all(p["f_hz"] < 100.0 for p in first["Q_dyn"]["peaks"])
-    assert (tmp_path / "b.png").stat().st_size > 0
+    assert_drawn_png(tmp_path / "b.png")
 
 
 def test_random_road_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -186,7 +217,7 @@ def test_iri_command(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None
     code, out, _ = run(capsys, "iri", str(tmp_path / "road.csv"), "--segment", "50", "--json", "--plot", str(tmp_path / "i.png"))
     data = json.loads(out)
     assert code == 0 and data["iri"] > 0 and len(data["segments"]) == 4
-    assert (tmp_path / "i.png").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "i.png")
 
 
 def test_iri_malformed_profile(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
@@ -208,7 +239,7 @@ def test_preview_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Non
     assert rows["ocp"]["replay_check"]["passed"]
     assert data["limits"]["u_max_from"] == "m1 g" and data["limits"]["travel_max"] == 0.15
     assert rows["ocp"]["acc_rms"] < 0.5 * rows["passive"]["acc_rms"]
-    assert (tmp_path / "p.png").stat().st_size > 0
+    assert_drawn_png(tmp_path / "p.png")
 
 
 def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -219,3 +250,126 @@ def test_warnings_are_one_line_each_and_in_the_json(capsys: pytest.CaptureFixtur
     assert code == 0
     assert err.strip().splitlines() == [f"wheelhop iri: warning: profile {tmp_path / 'p.csv'}: columns after distance_m,height_m are ignored: lane"]
     assert json.loads(out)["warnings"] == [err.strip().split("warning: ", 1)[1]]
+
+
+# -- every flag reaches its field by one path ------------------------------------------------------
+
+from wheelhop.analysis.cli.cases import BRIDGE, case_from  # noqa: E402
+from wheelhop.analysis.cli.flags import field_flags  # noqa: E402
+from wheelhop.analysis.cli.main import command_parser  # noqa: E402
+from wheelhop.analysis.cli.table import COMMANDS  # noqa: E402
+
+#: What a command needs besides its options to be parsed at all (its required arguments).
+REQUIRED = {"iri": ["p.csv"], "sweep": ["--vary", "hE=0.05,0.1", "--out", "s.csv"], "export": ["--format", "txt", "--out", "d"]}
+#: Every (command, field flag), read from the commands' parsers.
+FIELD_FLAGS = [(name, spec) for name in COMMANDS for spec in field_flags(command_parser(name))]
+FLAG_IDS = [f"{name} {spec.flag}" for name, spec in FIELD_FLAGS]
+
+
+def test_the_walk_finds_the_field_flags() -> None:
+    """The parametrisation below is read from the parsers: it holds the flags of the issue."""
+    found = {(name, spec.flag, spec.field) for name, spec in FIELD_FLAGS}
+    assert {("preview", "--u-max", "u_max"), ("bridge", "--modes", "N"), ("simulate", "--speed", "V"), ("bridge", "--contact", "contact"),
+            ("drive-by", "--contact", "contact"), ("sweep", "--law", "pressure_law")} <= found  # fmt: skip
+    assert len({name for name, _ in FIELD_FLAGS}) == 10  # all but table1, iri, statics and export have some
+
+
+def _text(spec, value) -> str:
+    return repr(value) if isinstance(value, float) else str(value)
+
+
+def _flag_value(spec) -> str:
+    """A valid value of the flag, as typed."""
+    if spec.action.choices:
+        return list(spec.action.choices)[-1]
+    return "3" if spec.action.type is int else "0.5"
+
+
+@pytest.mark.parametrize("name,spec", FIELD_FLAGS, ids=FLAG_IDS)
+def test_a_field_given_by_set_and_by_its_flag_is_refused(name: str, spec, capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                                                         monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    monkeypatch.chdir(tmp_path)
+    value = _flag_value(spec)
+    code, out, err = run(capsys, name, *REQUIRED.get(name, []), spec.flag, value, "--set", f"{spec.field}={value}")
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and out == "", err
+    assert lines[0] == f"wheelhop {name}: error: --set {spec.field}: is also given by {spec.flag}: give it once"
+
+
+def _other_value(spec, default):
+    """A valid value of the field other than its default."""
+    if spec.action.choices:
+        return next(c for c in spec.action.choices if c != default)
+    if default is None:
+        return 1234.5
+    return default + 1 if isinstance(default, int) else default * 1.5
+
+
+def _file(kind, field: str, value) -> str:
+    """A case file setting one field."""
+    text = f'"{value}"' if isinstance(value, str) else repr(value)
+    if kind is BRIDGE:
+        return f"[[vehicles]]\nspeed = {text}\n" if field == "speed" else f"[structure]\n{field} = {text}\n"
+    from wheelhop.analysis.studies.config import Config
+
+    return Config().with_values(**{field: value}).to_toml()
+
+
+@pytest.mark.parametrize("source", ["file", "--set"])
+@pytest.mark.parametrize("name,spec", FIELD_FLAGS, ids=FLAG_IDS)
+def test_a_flag_not_given_leaves_the_files_or_sets_value(name: str, spec, source: str, tmp_path: Path) -> None:
+    """A field flag has no default of its own: without it, the file's value or --set's stays; with
+    it, the flag's value wins over the file's (defaults, file, --set, flags, in that order)."""
+    assert spec.action.default is None
+    parser = command_parser(name)
+    kind = parser.get_default("case_kind")
+    required = [str(tmp_path / a) if a.endswith(".csv") else a for a in REQUIRED.get(name, [])]
+    default = kind.get(case_from(parser.parse_args(required)).case, spec.field)
+    value = _other_value(spec, default)
+    if source == "file":
+        (tmp_path / "case.toml").write_text(_file(kind, spec.field, value))
+        given = ["--params", str(tmp_path / "case.toml")]
+    else:
+        given = ["--set", f"{spec.field}={_text(spec, value)}"]
+    got = kind.get(case_from(parser.parse_args([*required, *given])).case, spec.field)
+    assert got == (value if isinstance(value, str) else pytest.approx(value, rel=1e-12))
+    if source == "file":  # the flag over the file
+        flagged = case_from(parser.parse_args([*required, *given, spec.flag, _flag_value(spec)])).case
+        assert kind.get(flagged, spec.field) != got
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_no_other_option_sets_a_field(name: str) -> None:
+    """Every option that is not a field flag names no field of the command's case: a flag that set
+    one would bypass the one path (and its default would replace the file's value)."""
+    parser = command_parser(name)
+    kind = parser.get_default("case_kind")
+    fields = kind.names()
+    own = {spec.dest for spec in field_flags(parser)}
+    others = {a.dest for a in parser._actions if a.option_strings and a.dest not in own}
+    assert others and not (others & fields), others & fields
+    assert all(spec.field in fields for spec in field_flags(parser))
+
+
+@pytest.mark.parametrize("name,text", [("simulate", "[structure]\nN = 3\n"), ("bridge", "[structure]\nN = 3\n")])
+def test_set_wins_over_the_file_and_the_field_default_stays_otherwise(name: str, text: str, tmp_path: Path) -> None:
+    parser = command_parser(name)
+    (tmp_path / "case.toml").write_text(text)
+    resolved = case_from(parser.parse_args(["--params", str(tmp_path / "case.toml"), "--set", "N=4"]))
+    assert resolved.case.structure.N == 4 and resolved.given == {"N": "--set N"} and resolved.source("N") == "--set N"
+    assert case_from(parser.parse_args(["--params", str(tmp_path / "case.toml")])).case.structure.N == 3
+    default = case_from(parser.parse_args([])).case
+    assert default.structure.N == type(default.structure)().N  # the field's own default
+
+
+def test_bridge_road_options_change_the_files_road_and_keep_the_rest(tmp_path: Path) -> None:
+    from wheelhop.analysis.cli.options import road_from
+    from wheelhop.analysis.studies.roads import RoadSpec
+
+    (tmp_path / "case.toml").write_text('[road]\nname = "bump"\nheight = 0.05\n')
+    parser = command_parser("bridge")
+    args = parser.parse_args(["--params", str(tmp_path / "case.toml"), "--length", "2"])
+    case = case_from(args).case
+    assert road_from(args, case.road) == RoadSpec("bump", height=0.05, length=2.0)
+    args = parser.parse_args(["--params", str(tmp_path / "case.toml"), "--road", "sine", "--amplitude", "0.02"])
+    assert road_from(args, case_from(args).case.road) == RoadSpec("sine", amplitude=0.02)  # another road: the bump's height is not its

@@ -12,7 +12,9 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+from figure_check import assert_drawn_png
 
 from wheelhop.analysis.cli import main
 
@@ -26,7 +28,7 @@ BAD_INPUT = [
     (["simulate", "--speed", "nan"], "--speed = nan: must be > 0 km/h"),
     (["simulate", "--speed", "1e6"], "--speed = 1000000.0: is above 500"),
     (["simulate", "--modes", "500"], "--modes = 500: is above 60"),
-    (["simulate", "--dt", "1e-9"], "dt = 1e-09: must be >= 1e-05 s"),
+    (["simulate", "--dt", "1e-9"], "error: --dt = 1e-09: must be >= 1e-05 s"),
     (["simulate", "--tmax", "1e7"], "tmax / dt = 10000000000: is above 2e+06"),
     (["simulate", "--road", "iso8608", "--seed", "-1"], "seed = -1: must be an integer >= 0"),
     (["simulate", "--road", "sine", "--wavelength", "0"], "sine wavelength = 0.0: must be > 0"),
@@ -39,13 +41,13 @@ BAD_INPUT = [
     (["simulate", "--set", "V=1", "--set", "V=2"], "sets V a second time"),
     (["simulate", "--compiled", "--method", "paper-rk4"], "--compiled = True: picks its own scheme: give no --method"),
     (["convergence", "--max-modes", "100"], "--max-modes = 100: is above 60"),
-    (["modes", "--modes", "-1"], "N = -1: must be an integer >= 0"),
+    (["modes", "--modes", "-1"], "error: --modes = -1: must be an integer >= 0"),
     (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),
     (["bode", "--load-width", "-1"], "bode: error: unrecognized arguments: -1"),
     (["random-road", "--seed", "-1"], "--seed = -1: must be an integer >= 0"),
     (["random-road", "--duration", "1e9"], "--duration / dt = 1000000000000: is above 2e+06"),
     (["random-road", "--runs", "1000"], "--runs = 1000: is above 200"),
-    (["preview", "--u-max", "-1"], "u_max = -1.0: must be > 0"),
+    (["preview", "--u-max", "-1"], "error: --u-max = -1.0: must be > 0"),
     (["iri", "p.csv", "--set", "m1=100"], "does not apply to the IRI, whose car is the golden car"),
     (["iri", "broken.toml"], "the header must be 'distance_m,height_m'"),
     (["sweep", "--vary", "speed=5,10", "--workers", "0", "--out", "s.csv"], "workers = 0: must be an integer >= 1"),
@@ -67,13 +69,14 @@ BAD_INPUT = [
     (["simulate", "--road", "cobbles"], "argument --road: invalid choice: 'cobbles'"),
     (["simulate", "--road", "csv"], "--profile: profile: is required with the road 'csv'"),
     (["simulate", "--road", "csv", "--profile", "/nonexistent.csv"], "cannot read profile"),
-    (["simulate", "--modes", "-2"], "--modes: N = -2: must be an integer >= 0"),
+    (["simulate", "--modes", "-2"], "error: --modes = -2: must be an integer >= 0"),
     (["simulate", "--save", "out.xlsx", "--tmax", "0.1"], "must end in .npz or .csv"),
-    (["simulate", "--speed", "20", "--set", "V=3"], "is also given by its own option"),
+    (["simulate", "--speed", "20", "--set", "V=3"], "error: --set V: is also given by --speed: give it once"),
     (["statics", "--set", "m1=-1"], "m1 = -1.0: must be > 0"),
     (["statics", "--set", "bogus=1"], "bogus: unknown parameter; valid names are"),
     (["statics", "--set", "N=x"], "N = 'x': must be an integer"),
     (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
+    (["statics", "--params", "negative.toml"], "error: negative.toml: m1 = -1.0: must be > 0"),
     (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
     (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
     (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
@@ -87,7 +90,7 @@ BAD_INPUT = [
     (["simulate", "--set", "c2=0", "--set", "truncation=static"], "c2 = 0.0: must be > 0 with truncation = 'static'"),
     (["bridge", "--set", "zeta=-1"], "--set zeta = -1.0: must be >= 0"),
     (["bridge", "--set", "bogus=1"], "--set bogus: is not a field of the span, the structure, the run or the vehicles"),
-    (["bridge", "--modes", "0"], "--modes = 0: must be an integer >= 1"),
+    (["bridge", "--modes", "0"], "error: --modes = 0: must be an integer from 1 to 400"),
     (["bridge", "--speeds", "10:5:5"], "needs STEP > 0 and STOP >= START"),
     (["bridge", "--out", "x.csv"], "--out = 'x.csv': applies to --speeds only"),
     (["bridge", "--vehicle", "bus"], "argument --vehicle: invalid choice: 'bus'"),
@@ -97,15 +100,27 @@ BAD_INPUT = [
     (["bridge", "--speed", "1e4"], "--speed = 10000.0: is above 500"),
     (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0 N"),
     (["drive-by", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
+    # each field once, whichever way it is given; errors name what was typed
+    (["preview", "--u-max", "3000", "--set", "u_max=4000"], "error: --set u_max: is also given by --u-max: give it once"),
+    (["bridge", "--modes", "3", "--set", "N=5"], "error: --set N: is also given by --modes: give it once"),
+    (["simulate", "--law", "cosine", "--set", "law=parabola"], "error: --set law: is also given by --law: give it once"),
+    (["simulate", "--speed", "10", "--speed", "20"], "error: argument --speed: is given twice: give it once"),
+    (["sweep", "--vary", "speed=5,10", "--speed", "20", "--out", "s.csv"], "error: --speed: is varied by --vary speed: give it once"),
+    (["sweep", "--vary", "N=1:2:0.5", "--out", "s.csv"], "error: --vary N = '0.5': must be an integer"),
+    (["liftoff-map", "--param", "c2", "--range", "1000:2000:1000", "--set", "c2=5"], "error: --set c2: is varied by --param c2: give it once"),
+    (["liftoff-map", "--modes", "0", "--set", "V=3"], "error: --set V: is varied by --speeds: give it once"),
+    (["bridge", "--speeds", "10:30:10", "--set", "speed=20"], "error: --set speed: is varied by --speeds: give it once"),
+    (["bridge", "--contact", "bonded", "--set", "contact=paper"], "error: --set contact: is also given by --contact: give it once"),
 ]
 
 
 @pytest.fixture
 def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """A working folder holding a plain file, a broken TOML file and a valid profile."""
+    """A working folder holding a plain file, a broken TOML file, one with a value out of range and a valid profile."""
     monkeypatch.chdir(tmp_path)
     (tmp_path / "afile").write_text("")
     (tmp_path / "broken.toml").write_text("[vehicle\nm1 = 1\n")
+    (tmp_path / "negative.toml").write_text("[vehicle]\nm1 = -1\n")
     (tmp_path / "p.csv").write_text("distance_m,height_m\n" + "".join(f"{0.25 * i},0.0\n" for i in range(400)))
     return tmp_path
 
@@ -166,7 +181,7 @@ def _wait_for(condition, seconds: float = 120.0) -> bool:
     while time.time() < deadline:
         if condition():
             return True
-        time.sleep(0.05)
+        time.sleep(0.01)
     return False
 
 
@@ -178,9 +193,9 @@ def _alive(pid: int) -> bool:
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_an_interrupted_sweep_leaves_no_process(tmp_path: Path, signum: int) -> None:
     out = tmp_path / "s.csv"
-    cmd = [*WHEELHOP, "sweep", "--vary", "speed=5:30:1", "--modes", "0", "--tmax", "1.5", "--workers", "2", "--out", str(out)]
+    cmd = [*WHEELHOP, "sweep", "--vary", "speed=5:30:1", "--modes", "0", "--tmax", "1", "--workers", "2", "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-    assert _wait_for(lambda: out.exists() and len(out.read_text().splitlines()) >= 3)
+    assert _wait_for(lambda: out.exists() and len(out.read_text().splitlines()) >= 2)  # the workers are running
     family = [pid for pid, _ in _descendants(proc.pid)]
     assert family  # the workers (and the resource tracker)
     proc.send_signal(signum)
@@ -211,7 +226,8 @@ def test_a_closed_stdout_loses_no_requested_file(tmp_path: Path, stdout: str) ->
     cmd = " ".join([*WHEELHOP, "simulate", "--modes", "0", "--tmax", "1", "--plot", "p.png", "--save", "r.npz"])
     run = subprocess.run(["bash", "-c", f"{cmd} {stdout}; exit ${{PIPESTATUS[0]}}"], cwd=tmp_path, capture_output=True, text=True)
     assert run.returncode == 0 and run.stderr == ""
-    assert (tmp_path / "p.png").stat().st_size > 1000 and (tmp_path / "r.npz").stat().st_size > 1000
+    assert_drawn_png(tmp_path / "p.png")
+    assert np.load(tmp_path / "r.npz")["t"][-1] == pytest.approx(1.0)  # the whole run
 
 
 @pytest.mark.parametrize("umask,mode", [(0o022, 0o644), (0o077, 0o600)], ids=["umask 022", "umask 077"])
