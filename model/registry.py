@@ -21,7 +21,7 @@ group ``wheelhop.plugins`` (``[project.entry-points."wheelhop.plugins"] name = "
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from importlib.metadata import entry_points
 from importlib import import_module
 from typing import Generic, TypeVar
@@ -94,6 +94,12 @@ class Registry(Generic[T]):
     def items(self) -> tuple[tuple[str, T], ...]:
         return tuple(self._items.items())
 
+    @property
+    def choices(self) -> Sequence[str]:
+        """The names as a live sequence: a field's ``choices`` that sees what is registered
+        later (read at check time, not frozen at import)."""
+        return _Names(self)
+
     def __contains__(self, name: object) -> bool:
         return name in self._items
 
@@ -110,6 +116,28 @@ class Registry(Generic[T]):
     def _describe(item: object) -> str:
         cls = item if isinstance(item, type) else type(item)
         return f"{cls.__module__}.{cls.__qualname__}"
+
+
+class _Names(Sequence[str]):
+    """The names of a registry, read when used (see :attr:`Registry.choices`)."""
+
+    def __init__(self, registry: Registry[object]) -> None:
+        self._registry = registry
+
+    def __getitem__(self, index):  # type: ignore[no-untyped-def]
+        return self._registry.names()[index]
+
+    def __len__(self) -> int:
+        return len(self._registry)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._registry
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._registry.names())
+
+    def __repr__(self) -> str:
+        return repr(self._registry.names())
 
 
 def load_plugins(group: str = PLUGIN_GROUP) -> list[str]:

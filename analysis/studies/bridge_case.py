@@ -97,8 +97,7 @@ class BridgeCase:
         reach = self.approach + self.span.L + FASTEST * window
         # RoadSpec builds profiles for a scenario: over `reach` metres, a feature at the span's near end.
         scenario = Scenario(V=1.0, tmax=reach + 1.0, bump=Bump(t0=self.approach))
-        road = self.road.profile_for(scenario)
-        return dataclasses.replace(base, road=road if road is not None else scenario.profile)
+        return dataclasses.replace(base, road=self.road.profile_for(scenario))
 
     def run(self, progress: Any = None, solver: Any = None) -> CrossingResult:
         """Simulate the crossing."""

@@ -1,129 +1,80 @@
 """Named road profiles with their shape options, as a study describes a road to its workers.
 
 A :class:`RoadSpec` is a small, picklable description ("a pothole 8 cm deep", "ISO 8608 class C,
-seed 3") that becomes a :class:`~wheelhop.model.physics.roads.RoadProfile` once the scenario is
-known: unset lengths and heights default to the scenario's bump (L_E, h_E, reached at t0), and a
-random road is generated as long as the run needs.
+seed 3"): the name of a road registered in :data:`~wheelhop.model.physics.roads.ROADS` and the
+options that road declares (:meth:`~wheelhop.model.physics.profile.RoadProfile.road_options`). It
+becomes a :class:`~wheelhop.model.physics.profile.RoadProfile` once the scenario is known: unset
+lengths and heights default to the scenario's bump (L_E, h_E, reached at t0), and a random road is
+generated as long as the run needs.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.iso8608 import CLASSES, ISO8608, ISO8608Profile, check_class
-from wheelhop.model.physics.roads import CosineBump, Flat, ParabolicBump, Pothole, RampedStep, RoadProfile, Sine, TabularProfile
+from wheelhop.model.physics.iso8608 import CLASSES, ISO8608
+from wheelhop.model.physics.roads import ROADS, RoadContext, RoadProfile
 from wheelhop.model.scenario import Scenario
 
-#: The road names.
-ROADS = ("bump", "cosine-bump", "step", "pothole", "sine", "iso8608", "csv", "flat")
 
-#: Which options each road reads (the rest must be left unset).
-_OPTIONS = {
-    "bump": ("height", "length", "start"),
-    "cosine-bump": ("height", "length", "start"),
-    "step": ("height", "length", "start"),
-    "pothole": ("height", "length", "start", "edge"),
-    "sine": ("amplitude", "wavelength", "start"),
-    "iso8608": ("road_class", "seed"),
-    "csv": ("profile",),
-    "flat": (),
-}
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, init=False)
 class RoadSpec:
-    """A road by name and shape options (None: the default).
+    """A road by name and shape options.
 
     Parameters
     ----------
     name : str
-        One of :data:`ROADS`.
-    height : float, optional
-        Bump or step height, pothole depth [m] (default h_E).
-    length : float, optional
-        Bump, pothole or ramp length [m] (default L_E).
-    start : float, optional
-        Distance before the feature [m] (default V t0; 0 for the sine).
-    edge : float, optional
-        Length of a pothole's sloped edges [m] (default 0.05).
-    amplitude, wavelength : float, optional
-        Of the sine road [m] (default 0.01 and 5).
-    road_class : str, optional
-        ISO 8608 class A-H (default C).
-    seed : int, optional
-        Seed of the random road, >= 0 (default 0).
-    profile : str, optional
-        A ``distance_m,height_m`` CSV file (required by ``csv``).
+        A name registered in :data:`~wheelhop.model.physics.roads.ROADS`.
+    **options
+        The road's own options, each checked by its field's rule (None: the default). The
+        built-in roads read ``height`` (bump or step height, pothole depth; default h_E),
+        ``length`` (bump, pothole or ramp length; default L_E), ``start`` (default V t0; 0 for the
+        sine), ``edge`` (pothole, 0.05 m), ``amplitude`` and ``wavelength`` (sine, 0.01 and 5 m),
+        ``road_class`` and ``seed`` (iso8608, C and 0), ``profile`` (csv, required).
     """
 
-    name: str = "bump"
-    height: float | None = None
-    length: float | None = None
-    start: float | None = None
-    edge: float | None = None
-    amplitude: float | None = None
-    wavelength: float | None = None
-    road_class: str | None = None
-    seed: int | None = None
-    profile: str | None = None
+    name: str
+    options: tuple[tuple[str, Any], ...]
 
-    def __post_init__(self) -> None:
-        if self.name not in ROADS:
-            raise ParameterError("road", self.name, f"must be one of {', '.join(ROADS)}")
-        for f in dataclasses.fields(self):
-            value = getattr(self, f.name)
-            if f.name != "name" and value is not None and f.name not in _OPTIONS[self.name]:
-                raise ParameterError(f.name, value, f"is not an option of the road '{self.name}' (its options: {', '.join(_OPTIONS[self.name]) or 'none'})")
-        for name in ("height", "length", "start", "edge", "amplitude", "wavelength"):
-            value = getattr(self, name)
-            if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):
-                raise ParameterError(name, value, "must be a finite number [m]")
-        if self.road_class is not None:
-            object.__setattr__(self, "road_class", check_class(self.road_class))
-        if self.seed is not None and (isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0):
-            raise ParameterError("seed", self.seed, "must be an integer >= 0")
-        if self.name == "csv" and not self.profile:
-            raise ParameterError("profile", None, "is required with the road 'csv'")
+    def __init__(self, name: str = "bump", **options: Any) -> None:
+        road = ROADS[name]
+        declared = {o.name: o for o in road.road_options()}
+        given: dict[str, Any] = {}
+        for key, value in options.items():
+            if value is None:
+                continue
+            if key not in declared:
+                raise ParameterError(key, value, f"is not an option of the road '{name}' (its options: {', '.join(declared) or 'none'})")
+            given[key] = declared[key].check(value)
+        for option in declared.values():
+            if option.required and option.name not in given:
+                raise ParameterError(option.name, None, f"is required with the road '{name}'")
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "options", tuple(given.items()))
+
+    def __getattr__(self, option: str) -> Any:
+        """An option's value as given (None where unset)."""
+        if option.startswith("_") or option in ("name", "options"):
+            raise AttributeError(option)
+        return dict(self.options).get(option)
 
     def describe(self) -> dict[str, Any]:
-        """The set options, for reports and sweep descriptions."""
-        return {k: v for k, v in dataclasses.asdict(self).items() if v is not None}
+        """The name and the set options, for reports and sweep descriptions."""
+        return {"name": self.name, **dict(self.options)}
 
-    def profile_for(self, scenario: Scenario, iso: ISO8608 | None = None) -> RoadProfile | None:
-        """The road profile for a scenario (None: the scenario's own bump, unchanged)."""
-        bump, V = scenario.bump, scenario.V
-        height = bump.hE if self.height is None else self.height
-        length = bump.LE if self.length is None else self.length
-        start = V * bump.t0 if self.start is None else self.start
-        if self.name == "bump":
-            return None if (self.height, self.length, self.start) == (None, None, None) else ParabolicBump(length, height, start)
-        if self.name == "cosine-bump":
-            return CosineBump(length, height, start)
-        if self.name == "step":
-            return RampedStep(height, length, start)
-        if self.name == "pothole":
-            return Pothole(height, length, 0.05 if self.edge is None else self.edge, start)
-        if self.name == "sine":
-            amplitude = 0.01 if self.amplitude is None else self.amplitude
-            wavelength = 5.0 if self.wavelength is None else self.wavelength
-            return Sine(amplitude, wavelength, 0.0 if self.start is None else self.start)
-        if self.name == "iso8608":
-            spec = iso or ISO8608()
-            road_class = self.road_class or "C"
-            return ISO8608Profile(road_class, scenario.distance + spec.dx, seed=self.seed or 0, spec=spec)
-        if self.name == "flat":
-            return Flat()
-        return TabularProfile.from_csv(Path(str(self.profile)))
+    def profile_for(self, scenario: Scenario, iso: ISO8608 | None = None) -> RoadProfile:
+        """The road profile for a scenario."""
+        bump = scenario.bump
+        context = RoadContext(bump.LE, bump.hE, scenario.V * bump.t0, scenario.distance, iso)
+        return ROADS[self.name].from_options(context, **dict(self.options))
 
     def scenario(self, scenario: Scenario, iso: ISO8608 | None = None) -> Scenario:
-        """``scenario`` driving this road."""
+        """``scenario`` driving this road (unchanged if that is the road it drives already)."""
         road = self.profile_for(scenario, iso)
-        return scenario if road is None else dataclasses.replace(scenario, road=road)
+        return scenario if road == scenario.profile else dataclasses.replace(scenario, road=road)
 
 
-__all__ = ["CLASSES", "ROADS", "RoadSpec"]
+__all__ = ["CLASSES", "RoadSpec"]

@@ -27,8 +27,8 @@ from typing import ClassVar
 
 import casadi as ca
 
-from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.equations import QuarterCarModel
+from wheelhop.model.registry import Registry
 
 #: A contact state carried as a floating-point CasADi state drifts by ~1e-15: compare with this.
 _STATE_THRESHOLD = 0.5
@@ -135,15 +135,14 @@ class Bonded(ContactLaw):
         return ca.SX(1.0)
 
 
-#: The contact laws by name.
-CONTACT_LAWS: dict[str, ContactLaw] = {law.name: law for law in (Unilateral(), PaperRule(), Bonded())}
+#: The contact laws by name (law instances).
+CONTACT_LAWS: Registry[ContactLaw] = Registry("contact law", "contact_law")
+for _law in (Unilateral(), PaperRule(), Bonded()):
+    CONTACT_LAWS.add(_law.name, _law)
+del _law
 
 
 def contact_law(law: str | ContactLaw) -> ContactLaw:
-    """The :class:`ContactLaw` called ``law`` (a law object is returned as it is)."""
-    if isinstance(law, ContactLaw):
-        return law
-    try:
-        return CONTACT_LAWS[law]
-    except (KeyError, TypeError):
-        raise ParameterError("contact_law", law, f"must be one of {', '.join(CONTACT_LAWS)}") from None
+    """The :class:`ContactLaw` called ``law`` in :data:`CONTACT_LAWS` (a law object is returned as
+    it is)."""
+    return law if isinstance(law, ContactLaw) else CONTACT_LAWS[law]

@@ -26,7 +26,7 @@ from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
 from wheelhop.model.physics.parameters import Parameters
-from wheelhop.model.physics.pressure import LAWS, load_ratio, patch_length_squared, pressure_law
+from wheelhop.model.physics.pressure import PRESSURE_LAWS, load_ratio, patch_length_squared, pressure_law
 
 #: Physical parameters the symbolic model depends on, in the order of its parameter vector ``p``.
 MODEL_PARAMETERS: tuple[str, ...] = (
@@ -60,7 +60,7 @@ class Structure(Checked):
     """
 
     N: int = integer(5, "number of beam modes (0: rigid road)", minimum=0)
-    pressure_law: str = choice("uniform", "pressure law over the contact patch", tuple(LAWS))
+    pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
     load_width: str = choice("paper", "width dividing the beam load: paper (bL) or consistent (b)", LOAD_WIDTH_FORMS)
     truncation: str = choice("dropped", "modes above N: dropped, or static (their quasi-static response, in series with the tyre)",
                              TRUNCATIONS)  # fmt: skip

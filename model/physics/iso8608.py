@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
-from wheelhop.model.physics.roads import TabularProfile
+from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
+from wheelhop.model.physics.profile import RoadContext, RoadOption, TabularProfile
 
 _CLASSES: tuple[tuple[str, float], ...] = (
     ("A", 16e-6), ("B", 64e-6), ("C", 256e-6), ("D", 1024e-6),
@@ -131,3 +132,18 @@ class ISO8608Profile(TabularProfile):
 
     def describe(self) -> dict[str, object]:
         return {**super().describe(), "class": self.road_class, "seed": self.seed, "band": list(self.spec.band)}
+
+    @classmethod
+    def road_options(cls) -> tuple[RoadOption, ...]:
+        """``road_class`` (default C) and ``seed`` (default 0); the length is the run's."""
+        return (
+            RoadOption("road_class", "road_class", {"kind": "choice", "unit": "-", "doc": "ISO 8608 class", "choices": CLASSES}, "C", parse=check_class),
+            RoadOption("seed", "seed", integer(0, "seed of the random road").metadata, 0),
+        )
+
+    @classmethod
+    def from_options(cls, context: RoadContext, **values: Any) -> ISO8608Profile:
+        """The class and seed given, over the run's length plus one sample, with the run's ISO 8608
+        settings (``context.iso8608``)."""
+        spec = context.iso8608 or ISO8608()
+        return cls(values.get("road_class", "C"), context.run_length + spec.dx, seed=values.get("seed", 0), spec=spec)

@@ -25,6 +25,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.registry import Registry
 
 Symbolic = ca.SX | ca.MX | ca.DM | float
 
@@ -155,20 +156,22 @@ class PressureLaw:
         return self.I0(dC) * _numeric_load_ratio(self.name, k, dC * dC, L)
 
 
-LAWS: dict[str, PressureLaw] = {
-    "uniform": PressureLaw("uniform", 1.0, _ratio_uniform, _shape_uniform),
-    "parabola": PressureLaw("parabola", 2.0 / 3.0, _ratio_parabola, _shape_parabola),
-    "cosine": PressureLaw("cosine", 2.0 / math.pi, _ratio_cosine, _shape_cosine),
-    "cosine2": PressureLaw("cosine2", 0.5, _ratio_cosine2, _shape_cosine2),
-}
+#: The pressure laws by name (law instances).
+PRESSURE_LAWS: Registry[PressureLaw] = Registry("pressure law", "pressure_law")
+for _law in (
+    PressureLaw("uniform", 1.0, _ratio_uniform, _shape_uniform),
+    PressureLaw("parabola", 2.0 / 3.0, _ratio_parabola, _shape_parabola),
+    PressureLaw("cosine", 2.0 / math.pi, _ratio_cosine, _shape_cosine),
+    PressureLaw("cosine2", 0.5, _ratio_cosine2, _shape_cosine2),
+):
+    PRESSURE_LAWS.add(_law.name, _law)
+del _law
 
 
-def pressure_law(name: str) -> PressureLaw:
-    """The :class:`PressureLaw` called ``name``."""
-    try:
-        return LAWS[name]
-    except (KeyError, TypeError):
-        raise ParameterError("pressure_law", name, f"must be one of {', '.join(LAWS)}") from None
+def pressure_law(name: str | PressureLaw) -> PressureLaw:
+    """The :class:`PressureLaw` called ``name`` in :data:`PRESSURE_LAWS` (a law object is returned
+    as it is)."""
+    return name if isinstance(name, PressureLaw) else PRESSURE_LAWS[name]
 
 
 def load_ratio(law: PressureLaw, k: int, dC2: Symbolic, L: Symbolic) -> Symbolic:
@@ -181,4 +184,4 @@ def _numeric_load_ratio(name: str, k: int, dC2: np.ndarray, L: float) -> np.ndar
     if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
         raise ParameterError("k", k, "beam mode index must be an integer >= 1")
     flat = ca.DM(np.atleast_1d(np.asarray(dC2, dtype=float)).ravel())
-    return np.array(load_ratio(LAWS[name], int(k), flat, L)).reshape(np.shape(dC2))
+    return np.array(load_ratio(PRESSURE_LAWS[name], int(k), flat, L)).reshape(np.shape(dC2))

@@ -10,9 +10,9 @@ import pytest
 from scipy.integrate import quad
 
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.pressure import LAWS, load_ratio, patch_length, patch_length_squared, pressure_law
+from wheelhop.model.physics.pressure import PRESSURE_LAWS, PressureLaw, load_ratio, patch_length, patch_length_squared, pressure_law
 
-PRESSURE_LAWS = tuple(LAWS)
+LAW_NAMES = PRESSURE_LAWS.names()
 
 L_BEAM = 20.0
 # Patch lengths from a near point load to patches so long (against L / (2k - 1)) that beta_k passes
@@ -39,13 +39,21 @@ def quad_I0(law: str, d: float) -> float:
     return value
 
 
-def test_law_table_follows_the_structure_choices() -> None:
+def test_law_table_follows_the_structure_choices(monkeypatch: pytest.MonkeyPatch) -> None:
+    from wheelhop.model.physics.crossing import CrossingStructure
     from wheelhop.model.physics.equations import Structure
 
-    assert Structure.__dataclass_fields__["pressure_law"].metadata["choices"] == PRESSURE_LAWS
+    assert tuple(Structure.__dataclass_fields__["pressure_law"].metadata["choices"]) == LAW_NAMES == ("uniform", "parabola", "cosine", "cosine2")
+    with pytest.raises(ParameterError, match="pressure_law = 'flat-top'"):
+        Structure(pressure_law="flat-top")
+    # A law registered after import is a valid choice at once, for both structures.
+    flat_top = PressureLaw("flat-top", 1.0, pressure_law("uniform").shape_ratio, pressure_law("uniform").shape)
+    monkeypatch.setitem(PRESSURE_LAWS._items, "flat-top", flat_top)
+    assert Structure(pressure_law="flat-top").pressure_law == CrossingStructure(pressure_law="flat-top").pressure_law == "flat-top"
+    assert pressure_law("flat-top") is flat_top
 
 
-@pytest.mark.parametrize("law", PRESSURE_LAWS)
+@pytest.mark.parametrize("law", LAW_NAMES)
 @pytest.mark.parametrize("d,k", CASES)
 def test_closed_form_Ik_matches_quadrature(law: str, d: float, k: int) -> None:
     reference = quad_Ik(law, k, d, L_BEAM) / quad_I0(law, d)
@@ -62,7 +70,7 @@ def test_I0_matches_eq6(law: str, factor: float, d: float) -> None:
     assert quad_I0(law, d) == pytest.approx(factor * d, rel=1e-12)
 
 
-@pytest.mark.parametrize("law", PRESSURE_LAWS)
+@pytest.mark.parametrize("law", LAW_NAMES)
 @pytest.mark.parametrize("k", [1, 2, 7])
 def test_point_load_limit(law: str, k: int) -> None:
     """As d_C -> 0, I_k / I_0 -> (-1)^(k+1) (the notes' point-load limit)."""
@@ -80,7 +88,7 @@ def test_patch_length_eq1() -> None:
         patch_length(1.0, r0)
 
 
-@pytest.mark.parametrize("law", PRESSURE_LAWS)
+@pytest.mark.parametrize("law", LAW_NAMES)
 def test_load_coefficients_smooth_through_zero_deflection(law: str) -> None:
     """mu_k is written through d_C^2, so its derivative in dz stays finite (no NaN) at and below
     dz = 0, where d_C itself has an infinite slope; for dz > 0 it matches a central difference."""
@@ -103,5 +111,5 @@ def test_unknown_law_is_rejected() -> None:
 
 def test_shapes_are_the_papers() -> None:
     xi = np.linspace(-0.1, 0.1, 7)
-    for law in PRESSURE_LAWS:
+    for law in LAW_NAMES:
         np.testing.assert_allclose(pressure_law(law).shape(xi, 0.2), [U[law](v, 0.2) for v in xi], rtol=1e-14)
