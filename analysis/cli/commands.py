@@ -456,10 +456,10 @@ def run_export(args: argparse.Namespace, out: Output) -> int:
 
 
 def _add_bridge_case(p: argparse.ArgumentParser) -> None:
-    from wheelhop.analysis.studies.bridge_case import VEHICLE_CLASSES
+    from wheelhop.model.physics.vehicles import VEHICLES
 
     p.add_argument("--speed", type=float, metavar="KMH", help="every vehicle's speed [km/h] (default: the file's, or 100)")
-    p.add_argument("--vehicle", choices=tuple(VEHICLE_CLASSES), help="one vehicle of this kind, with its default values (see --set)")
+    p.add_argument("--vehicle", choices=VEHICLES.names(), help="one vehicle of this kind, with its default values (see --set)")
     p.add_argument("--vehicles", metavar="FILE", help="the vehicles from a TOML file of [[vehicles]] tables (a convoy, opposing traffic)")
     p.add_argument("--modes", type=int, metavar="N", help="number of span modes, all of them (default 20)")
     p.add_argument("--law", choices=("uniform", "parabola", "cosine", "cosine2"), help="the quarter car's pressure law (default uniform)")
@@ -471,7 +471,8 @@ def bridge_case_from(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     --speed, --modes, --law, --contact and the road."""
     import dataclasses
 
-    from wheelhop.analysis.studies.bridge_case import VEHICLE_CLASSES, BridgeCase, passage_from
+    from wheelhop.analysis.studies.bridge_case import BridgeCase, passage_from
+    from wheelhop.model.physics.vehicles import VEHICLES
     from wheelhop.model.errors import ParameterError
     from wheelhop.model.fields import parse_toml
     from wheelhop.model.physics.parameters import from_kmh, read_text
@@ -485,7 +486,7 @@ def bridge_case_from(args: argparse.Namespace):  # type: ignore[no-untyped-def]
     if args.vehicle:
         if args.vehicles:
             raise ParameterError("--vehicle", args.vehicle, "and --vehicles both name the vehicles: give one")
-        case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLE_CLASSES[args.vehicle]()),))
+        case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLES[args.vehicle]()),))
     try:
         case = case.with_assignments(args.assignments)
     except ParameterError as exc:

@@ -27,8 +27,8 @@ from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.analysis.studies.sweep import SweepFile
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.parameters import Vehicle, from_kmh, to_kmh
-from wheelhop.model.physics.vehicles import MovingForce, Passage, SprungMass
+from wheelhop.model.physics.parameters import from_kmh, to_kmh
+from wheelhop.model.physics.vehicles import MovingForce, Passage
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
 #: The figures each speed's row carries.
@@ -173,14 +173,7 @@ def spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
 
 def vehicle_frequencies(passage: Passage) -> list[float]:
     """The vehicle's own frequencies on a rigid road [Hz]."""
-    v = passage.vehicle
-    if isinstance(v, SprungMass):
-        return [math.sqrt(v.k / v.m) / (2.0 * math.pi)]
-    if isinstance(v, Vehicle):
-        K = np.array([[v.k1, -v.k1], [-v.k1, v.k1 + v.k2]])
-        M = np.diag([v.m1, v.m2])
-        return sorted(float(math.sqrt(w2) / (2.0 * math.pi)) for w2 in np.linalg.eigvals(np.linalg.solve(M, K)).real)
-    return []
+    return passage.vehicle.natural_frequencies()
 
 
 def marked_frequencies(case: BridgeCase, V: float, modes: int = 3) -> dict[str, list[float]]:

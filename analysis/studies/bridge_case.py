@@ -6,7 +6,7 @@
     [span]        # L, EI (or E and I, or E b h rho), mu, kS, cS, zeta, zetas (a list), rayleigh_a, rayleigh_b
     [structure]   # N, pressure_law, contact
     [traffic]     # approach, after, duration, dt
-    [[vehicles]]  # kind = "quarter-car" | "sprung-mass" | "force" | "mass", its values,
+    [[vehicles]]  # kind = a name in VEHICLES ("quarter-car", "sprung-mass", "force", "mass", ...), its values,
                   # speed [km/h], entry [s], path = "forward" | "backward" | "fixed"
 
 A :class:`BridgeCase` is frozen and picklable, so a speed sweep sends it to its workers as it is.
@@ -23,16 +23,14 @@ from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import check_value, checked_fields, parse_text, parse_toml
 from wheelhop.model.physics.crossing import CrossingStructure
-from wheelhop.model.physics.parameters import Parameters, Vehicle, from_kmh, read_text
+from wheelhop.model.physics.parameters import Parameters, from_kmh, read_text
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import MovingForce, MovingMass, Passage, SprungMass
+from wheelhop.model.physics.vehicles import VEHICLES, Passage
 from wheelhop.model.scenario import Bump, Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.solvers.crossing_result import CrossingResult
 from wheelhop.model.traffic import Traffic
 
-#: The vehicle class of each kind.
-VEHICLE_CLASSES: dict[str, type] = {"quarter-car": Vehicle, "sprung-mass": SprungMass, "force": MovingForce, "mass": MovingMass}
 #: The run settings of [traffic], with their defaults.
 TRAFFIC_FIELDS = ("approach", "after", "duration", "dt")
 #: The speed [m/s] the deck's road is built for (the CLI's limit, 500 km/h): its length does not
@@ -221,10 +219,10 @@ def passage_from(values: dict[str, Any], source: str) -> Passage:
     """A :class:`Passage` from a ``[[vehicles]]`` table (``speed`` in km/h, default 100)."""
     values = dict(values)
     kind = values.pop("kind", "quarter-car")
-    if kind not in VEHICLE_CLASSES:
-        raise ParameterError(f"{source} kind", kind, f"must be one of {', '.join(VEHICLE_CLASSES)}")
+    if kind not in VEHICLES:
+        raise ParameterError(f"{source} kind", kind, f"must be one of {', '.join(VEHICLES)}")
     own = {k: values.pop(k) for k in PASSAGE_FIELDS if k in values}
-    vehicle = _checked(VEHICLE_CLASSES[kind], values, source)
+    vehicle = _checked(VEHICLES[kind], values, source)
     speed = own.pop("speed", 100.0)
     if isinstance(speed, bool) or not isinstance(speed, (int, float)):
         raise ParameterError(f"{source} speed", speed, "must be a number [km/h]")

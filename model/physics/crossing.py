@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import functools
 import math
-import types
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -51,37 +50,25 @@ from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
 from wheelhop.model.physics.contact import CONTACT_LAWS, contact_law
-from wheelhop.model.physics.pressure import LAWS, PressureLaw, patch_length_squared, pressure_law
-from wheelhop.model.physics.roads import RoadProfile
-from wheelhop.model.physics.vehicles import KINDS, SWITCHING_KINDS
+from wheelhop.model.physics.pressure import PRESSURE_LAWS, PressureLaw, pressure_law
+from wheelhop.model.physics.profile import RoadProfile
+from wheelhop.model.physics.vehicle_kind import ContactPoint, CrossingVehicle, DeckPoint, VehicleBlock
+from wheelhop.model.physics.vehicles import VEHICLES
 
 #: The span's entries of ``base``, then g and the N modes' damping ratios.
 SPAN_VALUES = ("L", "EI", "mu", "kS", "cS", "rayleigh_a", "rayleigh_b", "load_factor")
-#: Each kind's physical values in ``base`` (then x0, v, xi0, w: position and road kinematics).
-VEHICLE_VALUES: dict[str, tuple[str, ...]] = {
-    "quarter-car": ("m1", "k1", "c1", "m2", "k2", "c2", "r0"),
-    "sprung-mass": ("m", "k", "c"),
-    "force": ("P",),
-    "mass": ("m",),
-}
+#: Each vehicle's entries of ``base`` after its kind's values: its position and road kinematics.
 KINEMATICS = ("x0", "v", "xi0", "w")
-#: Each kind's states.
-VEHICLE_STATES: dict[str, tuple[str, ...]] = {
-    "quarter-car": ("u1", "u2", "du1", "du2"),
-    "sprung-mass": ("q", "dq"),
-    "force": (),
-    "mass": ("z", "dz"),
-}
-#: The gap of a flying mass enters its guard as a force: its weight per this distance [m].
-#: (R_if of a flying mass is the force it would need to follow the deck: m (g - a_deck).)
-GAP_SCALE = 1e-3
 #: Gauss-Legendre points over a patch partly on the span.
 PATCH_POINTS = 8
 
-#: Per-vehicle signals, each (nv,) per point.
+#: Per-vehicle signals, each (nv,) per point (one contact point per vehicle: the signals of
+#: several contact points per vehicle come with the axles).
 VEHICLE_SIGNALS = ("position", "R", "R_if_contact", "wC", "body_acc", "axle_acc", "dz", "rC")
 #: Span signals.
 SPAN_SIGNALS = ("w_mid", "acc_mid", "energy")
+#: The signals at output points, in the order of the crossing problem's ``signal_function``.
+CROSSING_SIGNALS = VEHICLE_SIGNALS + SPAN_SIGNALS + ("Tdd",)
 #: The integrals carried as quadratures.
 CROSSING_INTEGRANDS = ("dissipated", "road_work", "patch_work", "convective_work")
 
@@ -95,7 +82,8 @@ class CrossingStructure(Checked):
     N : int
         Number of span modes, all of them: sin(k pi x / L), k = 1..N.
     kinds : tuple of str
-        The vehicles' kinds in order (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``).
+        The vehicles' kinds in order, names in :data:`~wheelhop.model.physics.vehicles.VEHICLES`
+        (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ...).
     pressure_law : str
         The quarter cars' pressure law over the patch.
     contact : {"unilateral", "paper", "bonded"}
@@ -105,21 +93,36 @@ class CrossingStructure(Checked):
 
     N: int = integer(20, "number of span modes", minimum=1, maximum=400)
     kinds: tuple[str, ...] = field(default=("quarter-car",))
-    pressure_law: str = choice("uniform", "pressure law over the contact patch", tuple(LAWS))
-    contact: str = choice("unilateral", "contact law of the quarter cars and masses", tuple(CONTACT_LAWS))
+    pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
+    contact: str = choice("unilateral", "contact law of the contact points that can lose contact", CONTACT_LAWS.choices)
 
     def __post_init__(self) -> None:
         super().__post_init__()
         if not isinstance(self.kinds, tuple) or not self.kinds:
             raise ParameterError("kinds", self.kinds, "must be a non-empty tuple of vehicle kinds")
         for kind in self.kinds:
-            if kind not in VEHICLE_VALUES:
-                raise ParameterError("vehicle", kind, f"must be one of {', '.join(KINDS.values())}")
+            VEHICLES[kind]
+
+    @property
+    def classes(self) -> tuple[type[CrossingVehicle], ...]:
+        """The vehicles' classes."""
+        return tuple(VEHICLES[k] for k in self.kinds)
+
+    @property
+    def contacts(self) -> tuple[tuple[int, ContactPoint], ...]:
+        """Every contact point, as (vehicle, point), vehicle by vehicle: one contact state each."""
+        return tuple((j, point) for j, cls in enumerate(self.classes) for point in cls.contact_points)
 
     @property
     def switching(self) -> tuple[bool, ...]:
-        """Whether each vehicle's contact state can switch."""
-        return tuple(k in SWITCHING_KINDS and self.contact != "bonded" for k in self.kinds)
+        """Whether each contact point's state can switch."""
+        law = contact_law(self.contact)
+        return tuple(point.switching and law.switching for _, point in self.contacts)
+
+    @property
+    def riding(self) -> bool:
+        """Whether a contact point's mass rides the deck (its inertia couples the modes)."""
+        return any(point.riding is not None for _, point in self.contacts)
 
 
 def harmonics(theta: ca.SX, N: int) -> tuple[ca.SX, ca.SX]:
@@ -174,28 +177,32 @@ class CrossingModel:
         self.structure = structure
         self.road_key = road.key
         self.n_theta = road.theta.size
-        N, kinds = structure.N, structure.kinds
-        self.N, self.nv = N, len(kinds)
+        N, classes = structure.N, structure.classes
+        self.N, self.nv = N, len(classes)
+        self.contacts = structure.contacts
+        self.nc = len(self.contacts)
         law = pressure_law(structure.pressure_law)
         self.law = law
         # -- the layout of base and x ------------------------------------------------------------
         names = [*SPAN_VALUES, "g"] + [f"zeta{k}" for k in range(1, N + 1)] + [f"theta{i}" for i in range(self.n_theta)]
         self.vehicle_offsets: list[int] = []
-        for j, kind in enumerate(kinds):
+        self.kinematics_offsets: list[int] = []
+        for j, cls in enumerate(classes):
             self.vehicle_offsets.append(len(names))
-            names += [f"{v}_{j}" for v in VEHICLE_VALUES[kind] + KINEMATICS]
+            self.kinematics_offsets.append(len(names) + len(cls.crossing_values))
+            names += [f"{v}_{j}" for v in cls.crossing_values + KINEMATICS]
         self.base_names = names
         state_names = [f"T{k}" for k in range(1, N + 1)] + [f"dT{k}" for k in range(1, N + 1)]
         self.state_offsets: list[int] = []
-        for j, kind in enumerate(kinds):
+        for j, cls in enumerate(classes):
             self.state_offsets.append(len(state_names))
-            state_names += [f"{v}_{j}" for v in VEHICLE_STATES[kind]]
+            state_names += [f"{v}_{j}" for v in cls.crossing_states]
         self.state_names = state_names
         self.nx = len(state_names)
 
         self.t = ca.SX.sym("t")
         self.x = ca.SX.sym("x", self.nx)
-        self.s = ca.SX.sym("s", self.nv)
+        self.s = ca.SX.sym("s", self.nc)
         self.base = ca.SX.sym("base", len(names))
         b = {n: self.base[i] for i, n in enumerate(names)}
         L, EI, mu, lf, g = b["L"], b["EI"], b["mu"], b["load_factor"], b["g"]
@@ -210,135 +217,104 @@ class CrossingModel:
         xi, th = ca.SX.sym("xi"), ca.SX.sym("theta", self.n_theta)
         height = road.symbolic(xi, th)
         road_fn = ca.Function("road", [xi, th], [height, ca.jacobian(height, xi)])
+        contact = contact_law(structure.contact)
+        switching_law = contact if contact.switching else CONTACT_LAWS["unilateral"]  # its guard is replaced by +1 below
 
-        F = ca.SX.zeros(N)  # modal loads of the non-mass vehicles [N]
-        masses: list[tuple[int, ca.SX, ca.SX, ca.SX, ca.SX]] = []  # (j, m, phi, dphi, ddphi)
-        v_of: list[ca.SX] = []
-        pending: list[dict[str, object]] = []
-        for j, kind in enumerate(kinds):
+        # -- each vehicle's block, at its contact points -------------------------------------------
+        points: list[DeckPoint] = []
+        blocks: list[VehicleBlock] = []
+        acc = ca.SX.sym("a", self.nc)  # the deck's acceleration following each point, resolved below
+        c = 0
+        for j, cls in enumerate(classes):
             o = self.vehicle_offsets[j]
-            val = {n: self.base[o + i] for i, n in enumerate(VEHICLE_VALUES[kind] + KINEMATICS)}
-            xj = val["x0"] + val["v"] * self.t
-            on = ca.logic_and(xj >= 0.0, xj <= L)
-            sines, cosines = harmonics(math.pi * xj / L, N)
-            phi = on * sines
-            dphi = on * kappa * cosines
-            ddphi = -on * kappa**2 * sines
-            wC, wt, wx = ca.dot(phi, T), ca.dot(phi, Td), ca.dot(dphi, T)
-            h, slope = road_fn(val["xi0"] + val["w"] * self.t, theta)
-            rC, rCd = -h, -val["w"] * slope
-            y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(VEHICLE_STATES[kind])]
-            entry = {"j": j, "kind": kind, "val": val, "x": xj, "phi": phi, "dphi": dphi, "ddphi": ddphi,
-                     "wC": wC, "wt": wt, "wx": wx, "rC": rC, "rCd": rCd, "y": y}  # fmt: skip
-            sj = self.s[j]
-            if kind == "quarter-car":
-                m1, k1, c1, m2, k2, c2, r0 = (val[n] for n in VEHICLE_VALUES[kind])
-                u1, u2, du1, du2 = y[0], y[1], y[2], y[3]
-                dz = u2 - wC - rC
-                dzd = du2 - (wt + val["v"] * wx) - rCd
-                R_if = k2 * dz + c2 * dzd
-                R = sj * R_if
-                psi = patch_shape(law, kappa, xj, patch_length_squared(dz, r0), L)
-                F += lf * psi * R
-                suspension = k1 * (u1 - u2) + c1 * (du1 - du2)
-                acc1, acc2 = (m1 * g - suspension) / m1, (m2 * g + suspension - R) / m2
-                law_obj = contact_law("unilateral" if structure.contact == "bonded" else structure.contact)
-                view = types.SimpleNamespace(Q_if_contact=R_if, dz=dz, par={"k2": k2})
-                guard = ca.if_else(sj > 0.5, R_if, law_obj.flight_guard(view))
-                entry.update(R=R, R_if=R_if, psi=psi, ydot=ca.vertcat(du1, du2, acc1, acc2), body=acc1, axle=acc2, dz=dz,
-                             energy=0.5 * m1 * du1**2 + 0.5 * m2 * du2**2 + 0.5 * k1 * (u1 - u2) ** 2 + 0.5 * sj * k2 * dz**2 - g * (m1 * u1 + m2 * u2),
-                             dissipation=c1 * (du1 - du2) ** 2 + sj * c2 * dzd**2, guard=guard)  # fmt: skip
-            elif kind == "sprung-mass":
-                m, k, c = val["m"], val["k"], val["c"]
-                q, dq = y[0], y[1]
-                foot, dfoot = wC + rC, wt + val["v"] * wx + rCd
-                R = k * (q - foot) + c * (dq - dfoot)
-                F += lf * phi * R
-                acc = g - R / m
-                entry.update(R=R, R_if=R, psi=phi, ydot=ca.vertcat(dq, acc), body=acc, axle=acc, dz=q - foot,
-                             energy=0.5 * m * dq**2 + 0.5 * k * (q - foot) ** 2 - m * g * q, dissipation=c * (dq - dfoot) ** 2,
-                             guard=ca.SX(1.0))  # fmt: skip
-            elif kind == "force":
-                R = val["P"] + 0.0 * sj
-                F += lf * phi * R
-                entry.update(R=R, R_if=R, psi=phi, ydot=ca.SX(0, 1), body=ca.SX(0.0), axle=ca.SX(0.0), dz=ca.SX(0.0),
-                             energy=-R * wC, dissipation=ca.SX(0.0), guard=ca.SX(1.0))  # fmt: skip
-            else:  # a moving mass: its load enters through the coupled accelerations below
-                masses.append((j, val["m"], phi, dphi, ddphi))
-            v_of.append(val["v"])
-            pending.append(entry)
+            val = {n: self.base[o + i] for i, n in enumerate(cls.crossing_values + KINEMATICS)}
+            own: list[DeckPoint] = []
+            for _ in cls.contact_points:
+                xj = val["x0"] + val["v"] * self.t
+                on = ca.logic_and(xj >= 0.0, xj <= L)
+                sines, cosines = harmonics(math.pi * xj / L, N)
+                phi = on * sines
+                dphi = on * kappa * cosines
+                ddphi = -on * kappa**2 * sines
+                h, slope = road_fn(val["xi0"] + val["w"] * self.t, theta)
+                own.append(DeckPoint(x=xj, v=val["v"], phi=phi, dphi=dphi, ddphi=ddphi, wC=ca.dot(phi, T), wt=ca.dot(phi, Td), wx=ca.dot(dphi, T),
+                                     rC=-h, rCd=-val["w"] * slope, s=self.s[c], acc=acc[c], law=switching_law,
+                                     patch=functools.partial(patch_shape, law, kappa, xj, L=L)))  # fmt: skip
+                c += 1
+            y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
+            block = cls.crossing_block(val, y, own, g)
+            if len(block.contacts) != len(own):
+                raise ParameterError("vehicle", VEHICLES.name_of(cls), f"gave {len(block.contacts)} contacts for its {len(own)} contact points")
+            points += own
+            blocks.append(block)
+        outputs = [out for block in blocks for out in block.contacts]
 
-        # -- the span's accelerations, with the masses' inertia (Woodbury) ------------------------
+        # -- the span's accelerations, with the riding masses' inertia (Woodbury) -----------------
+        # A riding point's force is affine in the deck's acceleration under it: R = R0 - M a, with
+        # a = phi . T'' + 2 v phi' . T' + v^2 phi'' . T.
+        convective = [2.0 * p.v * ca.dot(p.dphi, Td) + p.v**2 * ca.dot(p.ddphi, T) for p in points]
+        riding = [i for i, (_, point) in enumerate(self.contacts) if point.riding is not None]
+        at_rest = ca.substitute([out.R for out in outputs], [acc], [ca.vertcat(*convective)]) if riding else [out.R for out in outputs]
+        F = ca.SX.zeros(N)
+        for i, (out, R0) in enumerate(zip(outputs, at_rest)):
+            F += lf * out.psi * (R0 if i in riding else out.R)
         rhs = -damping * Td - omega2 * T + F / modal_mass
-        if masses:
-            U = ca.horzcat(*[phi for (_, _, phi, _, _) in masses])
-            Wd = ca.vertcat(*[self.s[j] * m for (j, m, _, _, _) in masses])
-            # The masses' weight and velocity-dependent inertia, as loads.
-            for (j, m, phi, dphi, ddphi), v in ((mm, v_of[mm[0]]) for mm in masses):
-                rhs += lf * self.s[j] * m * phi * (g - 2.0 * v * ca.dot(dphi, Td) - v**2 * ca.dot(ddphi, T)) / modal_mass
-            c = lf / modal_mass
-            G = c * ca.mtimes(U.T, U)
-            K = ca.SX.eye(len(masses)) + ca.mtimes(G, ca.diag(Wd))
-            Tdd = rhs - c * ca.mtimes(U, Wd * ca.solve(K, ca.mtimes(U.T, rhs)))
+        if riding:
+            Phi = ca.horzcat(*[points[i].phi for i in riding])
+            Psi = ca.horzcat(*[outputs[i].psi for i in riding])
+            inertia = ca.vertcat(*[-ca.jacobian(outputs[i].R, acc[i]) for i in riding])
+            if ca.depends_on(inertia, acc):
+                raise ParameterError("vehicle", "riding contact", "its contact force must be affine in the deck's acceleration")
+            cm = lf / modal_mass
+            K = ca.SX.eye(len(riding)) + ca.mtimes(cm * ca.mtimes(Phi.T, Psi), ca.diag(inertia))
+            Tdd = rhs - cm * ca.mtimes(Psi, inertia * ca.solve(K, ca.mtimes(Phi.T, rhs)))
         else:
             Tdd = rhs
-        for (j, m, phi, dphi, ddphi) in masses:
-            e = pending[j]
-            v = v_of[j]
-            acc_contact = ca.dot(phi, Tdd) + 2.0 * v * ca.dot(dphi, Td) + v**2 * ca.dot(ddphi, T)
-            sj = self.s[j]
-            z, dzm = e["y"][0], e["y"][1]
-            R_if = m * (g - acc_contact)
-            R = sj * R_if
-            acc = sj * acc_contact + (1.0 - sj) * g
-            # Flight holds while the mass is above the deck or the deck falls away faster than g
-            # (as the quarter car's unilateral law: touch-down needs the gap closed and a pressing force).
-            gap = (e["wC"] - z) * m * g / GAP_SCALE
-            guard = ca.if_else(sj > 0.5, R_if, ca.fmax(gap, -R_if)) if structure.switching[j] else ca.SX(1.0)
-            # In contact the mass moves with the deck: its energy is taken from the deck's motion
-            # (its states z, z' only carry a flight, and are set at each switch: CrossingProblem.reset).
-            dw = e["wt"] + v * e["wx"]
-            energy = sj * (0.5 * m * dw**2 - m * g * e["wC"]) + (1.0 - sj) * (0.5 * m * dzm**2 - m * g * z)
-            e.update(R=R, R_if=R_if, psi=phi, ydot=ca.vertcat(sj * dw + (1.0 - sj) * dzm, acc), body=acc, axle=acc, dz=(1.0 - sj) * (z - e["wC"]),
-                     energy=energy, dissipation=ca.SX(0.0), guard=guard)  # fmt: skip
-        for e, switching in zip(pending, structure.switching):
-            if not switching:
-                e["guard"] = ca.SX(1.0)
+        deck_acc = ca.vertcat(*[ca.dot(p.phi, Tdd) + conv for p, conv in zip(points, convective)])
 
-        self.xdot = ca.vertcat(Td, Tdd, *[e["ydot"] for e in pending])
-        self.guards = ca.vertcat(*[e["guard"] for e in pending])
-        F_total = F + sum((lf * e["phi"] * e["R"] for e in pending if e["kind"] == "mass"), ca.SX.zeros(N))
+        def resolved(exprs: list[ca.SX]) -> list[ca.SX]:
+            return ca.substitute(exprs, [acc], [deck_acc]) if riding else exprs
+
+        ydot = resolved([block.ydot for block in blocks])
+        R = resolved([out.R for out in outputs])
+        R_if = resolved([out.R_if for out in outputs])
+        guards = resolved([out.guard if on else ca.SX(1.0) for out, on in zip(outputs, structure.switching)])
+        body, axle = resolved([block.body for block in blocks]), resolved([block.axle for block in blocks])
+        energy, dissipation = resolved([block.energy for block in blocks]), resolved([block.dissipation for block in blocks])
+
+        self.xdot = ca.vertcat(Td, Tdd, *ydot)
+        self.guards = ca.vertcat(*guards)
+        F_total = sum((lf * out.psi * Rc for out, Rc in zip(outputs, R)), ca.SX.zeros(N))
         mid = ca.sin(kappa * L / 2.0)
         beam_energy = 0.5 * modal_mass * (ca.sumsqr(Td) + ca.dot(omega2, T * T))
         self.signals: dict[str, ca.SX] = {
-            "position": ca.vertcat(*[e["x"] for e in pending]),
-            "R": ca.vertcat(*[e["R"] for e in pending]),
-            "R_if_contact": ca.vertcat(*[e["R_if"] for e in pending]),
-            "wC": ca.vertcat(*[e["wC"] for e in pending]),
-            "body_acc": ca.vertcat(*[e["body"] for e in pending]),
-            "axle_acc": ca.vertcat(*[e["axle"] for e in pending]),
-            "dz": ca.vertcat(*[e["dz"] for e in pending]),
-            "rC": ca.vertcat(*[e["rC"] for e in pending]),
+            "position": ca.vertcat(*[p.x for p in points]),
+            "R": ca.vertcat(*R),
+            "R_if_contact": ca.vertcat(*R_if),
+            "wC": ca.vertcat(*[p.wC for p in points]),
+            "body_acc": ca.vertcat(*body),
+            "axle_acc": ca.vertcat(*axle),
+            "dz": ca.vertcat(*resolved([out.dz for out in outputs])),
+            "rC": ca.vertcat(*[p.rC for p in points]),
             "w_mid": ca.dot(mid, T),
             "acc_mid": ca.dot(mid, Tdd),
-            "energy": beam_energy + sum((e["energy"] for e in pending), ca.SX(0.0)),
+            "energy": beam_energy + sum(energy, ca.SX(0.0)),
         }
-        R_all = [e["R"] for e in pending]
         self.integrands = ca.vertcat(
-            modal_mass * ca.dot(damping, Td * Td) + sum((e["dissipation"] for e in pending), ca.SX(0.0)),
-            -sum((R * e["rCd"] for R, e in zip(R_all, pending) if e["kind"] in ("quarter-car", "sprung-mass")), ca.SX(0.0)),
-            ca.dot(Td, F_total) - sum((R * e["wt"] for R, e in zip(R_all, pending)), ca.SX(0.0)),
-            -sum((R * v * e["wx"] for R, v, e in zip(R_all, v_of, pending)), ca.SX(0.0)),
+            modal_mass * ca.dot(damping, Td * Td) + sum(dissipation, ca.SX(0.0)),
+            sum(resolved([out.road_power for out in outputs]), ca.SX(0.0)),
+            ca.dot(Td, F_total) - sum((Rc * p.wt for Rc, p in zip(R, points)), ca.SX(0.0)),
+            -sum((Rc * p.v * p.wx for Rc, p in zip(R, points)), ca.SX(0.0)),
         )
-        self._pending = pending
+        self._points = points
 
     @functools.cached_property
     def kinematics(self) -> ca.Function:
-        """``(phi, wt, wx) = kinematics(t, x, base)``: each vehicle's mode values (N, nv), and
-        the deck's velocity and slope under it (nv,) [m/s, -]."""
-        e = self._pending
+        """``(phi, wt, wx) = kinematics(t, x, base)``: each contact point's mode values (N, nc),
+        and the deck's velocity and slope under it (nc,) [m/s, -]."""
+        e = self._points
         return ca.Function("kinematics", [self.t, self.x, self.base],
-                           [ca.horzcat(*[p["phi"] for p in e]), ca.vertcat(*[p["wt"] for p in e]), ca.vertcat(*[p["wx"] for p in e])])  # fmt: skip
+                           [ca.horzcat(*[p.phi for p in e]), ca.vertcat(*[p.wt for p in e]), ca.vertcat(*[p.wx for p in e])])  # fmt: skip
 
     @functools.cached_property
     def loaded_shape(self) -> ca.Function:

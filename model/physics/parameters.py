@@ -20,17 +20,28 @@ from __future__ import annotations
 
 import math
 import os
+import types
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
+
+import casadi as ca
+import numpy as np
 
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, Composite, parse_toml, quantity
 from wheelhop.model.files import write_text_atomic
+from wheelhop.model.physics.pressure import patch_length_squared
+from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
 
 
 @dataclass(frozen=True)
-class Vehicle(Checked):
-    """Quarter-car data: body, wheel, suspension and tyre (Fig. 4 of the paper)."""
+class Vehicle(Checked, CrossingVehicle):
+    """Quarter-car data: body, wheel, suspension and tyre (Fig. 4 of the paper).
+
+    On a span (the crossing model's ``"quarter-car"``) its tyre rides the deck and the road on it
+    with a growing patch, under the structure's pressure and contact laws.
+    """
 
     m1: float = quantity(1500.0, "kg", "sprung (body) mass")
     k1: float = quantity(246_000.0, "N/m", "suspension stiffness")
@@ -40,6 +51,41 @@ class Vehicle(Checked):
     c2: float = quantity(62_000.0, "N s/m", "tyre damping", NONNEGATIVE)
     r0: float = quantity(0.45, "m", "unloaded tyre radius")
     bL: float = quantity(0.25, "m", "tyre (load) width")
+
+    crossing_values: ClassVar[tuple[str, ...]] = ("m1", "k1", "c1", "m2", "k2", "c2", "r0")
+    crossing_states: ClassVar[tuple[str, ...]] = ("u1", "u2", "du1", "du2")
+    contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("tyre", switching=True),)
+
+    @classmethod
+    def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
+        m1, k1, c1, m2, k2, c2, r0 = (values[n] for n in cls.crossing_values)
+        u1, u2, du1, du2 = y[0], y[1], y[2], y[3]
+        p = points[0]
+        dz = u2 - p.wC - p.rC
+        dzd = du2 - p.deck_rate - p.rCd
+        R_if = k2 * dz + c2 * dzd
+        R = p.s * R_if
+        suspension = k1 * (u1 - u2) + c1 * (du1 - du2)
+        acc1, acc2 = (m1 * g - suspension) / m1, (m2 * g + suspension - R) / m2
+        view = types.SimpleNamespace(Q_if_contact=R_if, dz=dz, par={"k2": k2})
+        contact = ContactOutput(R=R, R_if=R_if, psi=p.patch(patch_length_squared(dz, r0)), guard=ca.if_else(p.s > 0.5, R_if, p.law.flight_guard(view)),
+                                dz=dz, road_power=-R * p.rCd)  # fmt: skip
+        energy = 0.5 * m1 * du1**2 + 0.5 * m2 * du2**2 + 0.5 * k1 * (u1 - u2) ** 2 + 0.5 * p.s * k2 * dz**2 - g * (m1 * u1 + m2 * u2)
+        return VehicleBlock(ydot=ca.vertcat(du1, du2, acc1, acc2), contacts=[contact], body=acc1, axle=acc2, energy=energy,
+                            dissipation=c1 * (du1 - du2) ** 2 + p.s * c2 * dzd**2)  # fmt: skip
+
+    def static_loads(self, g: float) -> list[tuple[float, float | None]]:
+        W = (self.m1 + self.m2) * g
+        return [(W, float(patch_length_squared(W / self.k2, self.r0)))]
+
+    def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
+        u2 = (self.m1 + self.m2) * g / self.k2 + deck[0].w + deck[0].r
+        return np.array([u2 + self.m1 * g / self.k1, u2, 0.0, 0.0])
+
+    def natural_frequencies(self) -> list[float]:
+        K = np.array([[self.k1, -self.k1], [-self.k1, self.k1 + self.k2]])
+        M = np.diag([self.m1, self.m2])
+        return sorted(float(math.sqrt(w2) / (2.0 * math.pi)) for w2 in np.linalg.eigvals(np.linalg.solve(M, K)).real)
 
 
 @dataclass(frozen=True)

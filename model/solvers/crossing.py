@@ -3,9 +3,11 @@
 :class:`CrossingProblem` gives the crossing model (:mod:`wheelhop.model.physics.crossing`) the
 interface of :class:`~wheelhop.model.solvers.problem.HybridProblem`, so the event-locating
 solvers (IDAS, CVODES, the exponential integrator) and the driver loop serve it unchanged: one contact state per vehicle, the
-guard the least of the vehicles' guards (positive while every state holds), and at its zero the
-vehicle whose guard vanished switches. A moving mass lands in a perfectly plastic impact
-(:meth:`CrossingProblem.reset`). Integration restarts where a vehicle enters or leaves the span and
+guard the least of the contact points' guards (positive while every state holds), and at its zero
+the contact point whose guard vanished switches. A mass riding the deck lands in a perfectly
+plastic impact (:meth:`CrossingProblem.reset`). Nothing here depends on a vehicle's kind: each
+kind brings its values, states, static state and contact points
+(:mod:`wheelhop.model.physics.vehicle_kind`). Integration restarts where a vehicle enters or leaves the span and
 at the road's kinks under each vehicle.
 """
 
@@ -22,20 +24,19 @@ from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
-    CROSSING_INTEGRANDS, KINEMATICS, SPAN_SIGNALS, SPAN_VALUES, VEHICLE_SIGNALS, VEHICLE_VALUES, CrossingModel,
-    CrossingStructure, build_crossing_model,
+    CROSSING_INTEGRANDS, CROSSING_SIGNALS, KINEMATICS, SPAN_SIGNALS, SPAN_VALUES, VEHICLE_SIGNALS, CrossingModel, CrossingStructure,
+    build_crossing_model,
 )  # fmt: skip
-from wheelhop.model.physics.pressure import patch_length_squared
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import Passage, weight
+from wheelhop.model.physics.vehicle_kind import StaticDeck
+from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import HybridSolver, Progress
+from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
 from wheelhop.model.solvers.exponential import Exponential
 from wheelhop.model.solvers.idas import CVODES, IDAS
+from wheelhop.model.solvers.loop import HybridRun
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
-
-#: The signals at output points, in the order of :attr:`CrossingProblem.signal_function`.
-CROSSING_SIGNALS = VEHICLE_SIGNALS + SPAN_SIGNALS + ("Tdd",)
 
 
 class CrossingProblem:
@@ -50,7 +51,7 @@ class CrossingProblem:
         self.x, self.t = model.x, model.t
         self.nv = model.nv
         self.switching = any(model.structure.switching)
-        self.initial_contact = (ContactState.CONTACT,) * self.nv
+        self.initial_contact = (ContactState.CONTACT,) * model.nc
         self.n_integrands = len(CROSSING_INTEGRANDS)
         self.key = ("crossing", model.structure, model.road_key, model.n_theta)
         switching = [i for i, on in enumerate(model.structure.switching) if on]
@@ -91,7 +92,7 @@ class CrossingProblem:
     def linear_key(self, P: np.ndarray) -> Any:
         """What :meth:`linear_part` depends on: base (the span's and the vehicles' values) and s."""
         nb = self.model.base.numel()
-        return np.ascontiguousarray(P[: nb + 1 + self.nv]).tobytes()
+        return np.ascontiguousarray(P[: nb + 1 + self.model.nc]).tobytes()
 
     def linear_part(self, P: np.ndarray) -> np.ndarray:
         """The Jacobian of the right-hand side with every vehicle off the span: the span's modes as
@@ -100,9 +101,9 @@ class CrossingProblem:
         m = self.model
         nb = m.base.numel()
         base = np.array(P[:nb], dtype=float)
-        for j, kind in enumerate(self.structure.kinds):
-            base[m.vehicle_offsets[j] + len(VEHICLE_VALUES[kind]) + KINEMATICS.index("x0")] = -1e9
-        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + 1 : nb + 1 + self.nv], base))
+        for o in m.kinematics_offsets:
+            base[o + KINEMATICS.index("x0")] = -1e9
+        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + 1 : nb + 1 + m.nc], base))
 
     @functools.cached_property
     def _jacobian(self) -> ca.Function:
@@ -135,12 +136,12 @@ class CrossingProblem:
         for p in traffic.passages:
             x0, v = p.kinematics(span.L)
             xi0, w = traffic.road_kinematics(p, span.L)
-            values += [getattr(p.vehicle, name) for name in VEHICLE_VALUES[p.kind]] + [x0, v, xi0, w]
+            values += [getattr(p.vehicle, name) for name in p.vehicle.crossing_values] + [x0, v, xi0, w]
         return np.array(values, dtype=float)
 
     def load_scale(self, params: tuple[Span, float], traffic: Traffic) -> float:
         """The heaviest vehicle's weight [N], the scale of the guards."""
-        return max(weight(p.vehicle, params[1]) for p in traffic.passages)
+        return max(p.vehicle.weight(params[1]) for p in traffic.passages)
 
     def window(self, params: tuple[Span, float], traffic: Traffic) -> tuple[float, float]:
         """(dt, tmax) of a run [s]."""
@@ -167,29 +168,26 @@ class CrossingProblem:
     # -- the static state ----------------------------------------------------------------------------
 
     def static_modes(self, span: Span, g: float, passages: tuple[Passage, ...], positions: np.ndarray) -> np.ndarray:
-        """Static modal amplitudes (N, n) [m] with each vehicle's weight at ``positions`` (nv, n)
-        [m]: K_k T_k = load_factor sum_j psi_kj W_j, with the quarter car's patch at its static
+        """Static modal amplitudes (N, n) [m] with each contact point's static load at ``positions``
+        (nc, n) [m]: K_k T_k = load_factor sum_i psi_ki W_i, with a tyre's patch at its static
         length (the same shapes as the dynamic model)."""
         N = self.model.N
         kappa = span.wavenumbers(N)[:, None]
         positions = np.atleast_2d(positions)
         load = np.zeros((N, positions.shape[1]))
-        for j, p in enumerate(passages):
-            W = weight(p.vehicle, g)
-            xj = positions[j]
-            if p.kind == "quarter-car":
-                dz0 = W / p.vehicle.k2
-                dC2 = float(patch_length_squared(dz0, p.vehicle.r0))
-                psi = np.array(self.model.loaded_shape.map(xj.size)(xj[None, :], dC2, span.L))
-            else:
+        loads = [item for p in passages for item in p.vehicle.static_loads(g)]
+        for xj, (W, dC2) in zip(positions, loads):
+            if dC2 is None:
                 psi = np.where((xj >= 0.0) & (xj <= span.L), np.sin(kappa * xj), 0.0)
+            else:
+                psi = np.array(self.model.loaded_shape.map(xj.size)(xj[None, :], dC2, span.L))
             load += span.load_factor * psi * W
         return load / (span.modal_mass * span.frequencies(N)[:, None] ** 2)
 
     def positions(self, span: Span, traffic: Traffic, t: np.ndarray) -> np.ndarray:
-        """Each vehicle's contact point (nv, n) [m] at times t [s]."""
-        kin = [p.kinematics(span.L) for p in traffic.passages]
-        return np.array([x0 + v * np.asarray(t, dtype=float) for x0, v in kin])
+        """Each contact point's position (nc, n) [m] at times t [s]."""
+        t = np.asarray(t, dtype=float)
+        return np.array([x0 + v * t for p in traffic.passages for x0, v in [p.kinematics(span.L)] * len(p.vehicle.contact_points)])
 
     def initial_state(self, params: tuple[Span, float], traffic: Traffic, base: np.ndarray) -> np.ndarray:
         """At rest at t = 0: the span deflected statically by every vehicle's weight, each vehicle
@@ -203,88 +201,100 @@ class CrossingProblem:
         x[: m.N] = T
         phi, _, wx = (np.array(a) for a in m.kinematics(0.0, x, base))
         wx = wx.ravel()
+        c = 0
         for j, p in enumerate(traffic.passages):
-            o = m.state_offsets[j]
             xi0, _ = traffic.road_kinematics(p, span.L)
             rC = -float(traffic.profile.height_at(xi0))
-            wC = float(phi[:, j] @ T)
-            veh = p.vehicle
-            if p.kind == "quarter-car":
-                x[o + 1] = (veh.m1 + veh.m2) * g / veh.k2 + wC + rC
-                x[o] = x[o + 1] + veh.m1 * g / veh.k1
-            elif p.kind == "sprung-mass":
-                x[o] = veh.m * g / veh.k + wC + rC
-            elif p.kind == "mass":
-                x[o], x[o + 1] = wC, p.kinematics(span.L)[1] * wx[j]
+            v = p.kinematics(span.L)[1]
+            deck = [StaticDeck(float(phi[:, i] @ T), rC, v * wx[i]) for i in range(c, c + len(p.vehicle.contact_points))]
+            c += len(deck)
+            o = m.state_offsets[j]
+            x[o : o + len(p.vehicle.crossing_states)] = p.vehicle.static_state(g, deck)
         return x
 
     # -- switches -------------------------------------------------------------------------------------
 
     def switching_contact(self, t: float, x: np.ndarray, P: np.ndarray) -> int:
-        """The vehicle that switches at (t, x): the one whose guard is least, as the steppers see
-        it (held inside the interval P starts at)."""
+        """The contact point that switches at (t, x): the one whose guard is least, as the
+        steppers see it (held inside the interval P starts at)."""
         guards = np.array(self._guards(t, x, P)).ravel()
         allowed = np.array(self.structure.switching)
         return int(np.argmin(np.where(allowed, guards, np.inf)))
 
+    def vehicle_of(self, contact: int) -> int:
+        """The vehicle a contact point belongs to."""
+        return self.model.contacts[contact][0]
+
     def reset(self, which: int, before: tuple[ContactState, ...], after: list[ContactState], t: float, x: np.ndarray, base: np.ndarray) -> np.ndarray:
-        """The state after a switch (masses only; the quarter car's tyre takes up any velocity).
+        """The state after a switch of contact point ``which`` (riding masses only; a tyre takes
+        up any velocity).
 
         A lift-off starts the flight from the deck's position and velocity. A touch-down is a
-        perfectly plastic impact of the masses in contact then: impulses J with (diag(1/m) +
-        load_factor / (mu L/2) Phi^T Phi) J = their approach velocities (zero for those already in
-        contact, which move with the deck), after which each moves with the deck; the landing
-        mass is put on the deck's surface."""
-        if self.structure.kinds[which] != "mass":
+        perfectly plastic impact of the riding masses in contact then: impulses J with
+        (diag(1/m) + load_factor / (mu L/2) Phi^T Phi) J = their approach velocities (zero for
+        those already in contact, which move with the deck), after which each moves with the
+        deck; the landing mass is put on the deck's surface."""
+        if self.model.contacts[which][1].riding is None:
             return x
         P = self._P(base, after, t)
         if after[which] is ContactState.FLIGHT:
             return self._on_deck(x, [which], P, t)
         m = self.model
-        active = [j for j, k in enumerate(self.structure.kinds) if k == "mass" and after[j] is ContactState.CONTACT]
+        active = [i for i in self._riding if after[i] is ContactState.CONTACT]
         phi, wt, wx = (np.array(a) for a in self._kinematics(t, x, P))
-        masses = np.array([base[m.vehicle_offsets[j]] for j in active])
+        masses = np.array([base[self._riding_index(i, 2)] for i in active])
         c = self._load_factor(base) / (0.5 * base[m.base_names.index("mu")] * base[m.base_names.index("L")])
         Phi = phi[:, active]
         approach = np.zeros(len(active))
-        i = active.index(which)
-        approach[i] = x[m.state_offsets[which] + 1] - (wt.ravel()[which] + self._speed(base, which) * wx.ravel()[which])
+        k = active.index(which)
+        approach[k] = x[self._riding_index(which, 1)] - (wt.ravel()[which] + self._speed(base, which) * wx.ravel()[which])
         J = np.linalg.solve(np.diag(1.0 / masses) + c * Phi.T @ Phi, approach)
         x = x.copy()
         x[m.N : 2 * m.N] += c * Phi @ J
         return self._on_deck(x, active, P, t)
 
     def at_stop(self, t: float, x: np.ndarray, states: tuple[ContactState, ...], base: np.ndarray) -> np.ndarray:
-        """The state just after a stop: a mass in contact takes the deck's position and velocity
-        there (crossing an edge of a deflected span changes its slope)."""
-        riding = [j for j, k in enumerate(self.structure.kinds) if k == "mass" and states[j] is ContactState.CONTACT]
+        """The state just after a stop: a riding mass in contact takes the deck's position and
+        velocity there (crossing an edge of a deflected span changes its slope)."""
+        riding = [i for i in self._riding if states[i] is ContactState.CONTACT]
         return self._on_deck(x, riding, self._P(base, states, t), t) if riding else x
 
-    def _on_deck(self, x: np.ndarray, vehicles: list[int], P: np.ndarray, t: float) -> np.ndarray:
-        """x with the masses ``vehicles`` at the deck's position and velocity under them."""
+    @functools.cached_property
+    def _riding(self) -> list[int]:
+        """The contact points whose mass rides the deck."""
+        return [i for i, (_, point) in enumerate(self.model.contacts) if point.riding is not None]
+
+    def _riding_index(self, contact: int, which: int) -> int:
+        """Where a riding point's position (0) or velocity (1) state is in x, or its mass (2) in base."""
+        m = self.model
+        j, point = m.contacts[contact]
+        cls = self.structure.classes[j]
+        name = point.riding[which]  # type: ignore[index]
+        if which == 2:
+            return m.vehicle_offsets[j] + cls.crossing_values.index(name)
+        return m.state_offsets[j] + cls.crossing_states.index(name)
+
+    def _on_deck(self, x: np.ndarray, contacts: list[int], P: np.ndarray, t: float) -> np.ndarray:
+        """x with the riding masses at ``contacts`` at the deck's position and velocity under them."""
         m = self.model
         phi, wt, wx = (np.array(a) for a in self._kinematics(t, x, P))
         x = x.copy()
         base = P[: m.base.numel()]
-        for j in vehicles:
-            o = m.state_offsets[j]
-            x[o], x[o + 1] = phi[:, j] @ x[: m.N], wt.ravel()[j] + self._speed(base, j) * wx.ravel()[j]
+        for i in contacts:
+            x[self._riding_index(i, 0)], x[self._riding_index(i, 1)] = phi[:, i] @ x[: m.N], wt.ravel()[i] + self._speed(base, i) * wx.ravel()[i]
         return x
 
     def _P(self, base: np.ndarray, states: Any, t: float) -> np.ndarray:
         return np.concatenate([base, [0.0], [float(s) for s in states], [t, math.inf]])
 
-    def _speed(self, base: np.ndarray, j: int) -> float:
-        kind = self.structure.kinds[j]
-        return float(base[self.model.vehicle_offsets[j] + len(VEHICLE_VALUES[kind]) + KINEMATICS.index("v")])
+    def _speed(self, base: np.ndarray, contact: int) -> float:
+        return float(base[self.model.kinematics_offsets[self.vehicle_of(contact)] + KINEMATICS.index("v")])
 
     def _load_factor(self, base: np.ndarray) -> float:
         return float(base[self.model.base_names.index("load_factor")])
 
-    def assemble(self, signals: Any, **parts: Any) -> Any:
+    def assemble(self, signals: Any, **parts: Any) -> CrossingResult:
         """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run."""
-        from wheelhop.model.solvers.crossing_result import assemble_crossing
-
         return assemble_crossing(self, signals, **parts)
 
 
@@ -305,7 +315,7 @@ def default_solver(structure: CrossingStructure, traffic: Traffic) -> tuple[Hybr
     mass in contact changes the modes' inertia (measured with a mass of half the span's: DAF
     +1.2 % off, a lift-off 1.7 ms late) - and at output steps above 1 ms, where its switch search
     on the output grid is too coarse. With the reason, for ``stats["scheme"]``."""
-    if "mass" in structure.kinds:
+    if structure.riding:
         return ADAMS, "CVODES, Adams (a moving mass couples the modes' inertia)"
     if traffic.dt > 1e-3:
         return ADAMS, "CVODES, Adams (output step above 1 ms)"
@@ -347,8 +357,6 @@ def simulate_crossing(
     -------
     CrossingResult
     """
-    from wheelhop.model.solvers.loop import HybridRun
-
     span = Span() if span is None else span
     traffic = Traffic() if traffic is None else traffic
     chosen = solver is None

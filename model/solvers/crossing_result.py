@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -9,9 +10,8 @@ from typing import Any
 import numpy as np
 
 from wheelhop.model.errors import SolverError
-from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, VEHICLE_SIGNALS
+from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, CROSSING_SIGNALS, VEHICLE_SIGNALS
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import weight
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.traffic import Traffic
 
@@ -121,7 +121,7 @@ class CrossingResult:
             "body_acc_rms": float(np.sqrt(np.mean(acc**2))) if acc.size else math.nan,
             "body_acc_peak": float(np.max(np.abs(acc))) if acc.size else math.nan,
             "min_contact_force": float(np.min(R)),
-            "weight": weight(self.traffic.passages[j].vehicle, self.g),
+            "weight": self.traffic.passages[j].vehicle.weight(self.g),
             "lift_offs": len(lifts),
             "first_lift_off": lifts[0] if lifts else None,
         }
@@ -149,9 +149,9 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     SolverError
         If any state or signal is not finite.
     """
-    from wheelhop.model.solvers.crossing import CROSSING_SIGNALS
-
     span, g = params
+    # A switch names its contact point's vehicle.
+    events = [dataclasses.replace(e, vehicle=problem.vehicle_of(e.vehicle)) if e.vehicle is not None else e for e in events]
     values = signals(t_road[None, :], X.T, s.T, u[None, :], base)
     named = {name: np.asarray(v).T for name, v in zip(CROSSING_SIGNALS, values)}
     out = {name: (named[name] if name in VEHICLE_SIGNALS or name == "Tdd" else named[name].ravel()) for name in CROSSING_SIGNALS}
