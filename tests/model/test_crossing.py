@@ -413,3 +413,53 @@ def test_a_bump_on_the_deck_lifts_the_quarter_car_and_names_it() -> None:
     for e in r.switches():
         i = int(np.searchsorted(r.t, e.t))
         assert abs(r.signals["R_if_contact"][i, e.vehicle]) < 1e-3 * Parameters().static_load or e.name == "touch-down"
+
+
+# -- a vehicle kind defined here -----------------------------------------------------------------
+
+
+from dataclasses import dataclass  # noqa: E402
+from typing import ClassVar  # noqa: E402
+
+import casadi as ca  # noqa: E402
+
+from wheelhop.model.fields import Checked, quantity  # noqa: E402
+from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, VehicleBlock  # noqa: E402
+from wheelhop.model.physics.vehicles import VEHICLES  # noqa: E402
+
+
+@dataclass(frozen=True)
+class TwinForce(Checked, CrossingVehicle):
+    """Two constant forces through two contact points (each its own contact state) at one position."""
+
+    P1: float = quantity(60e3, "N", "first force")
+    P2: float = quantity(40e3, "N", "second force")
+
+    crossing_values: ClassVar[tuple[str, ...]] = ("P1", "P2")
+    contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("front"), ContactPoint("rear"))
+
+    @classmethod
+    def crossing_block(cls, values, y, points, g):  # type: ignore[no-untyped-def]
+        contacts = [ContactOutput(R=values[n] + 0.0 * p.s, R_if=values[n] + 0.0 * p.s, psi=p.phi, guard=ca.SX(1.0), dz=ca.SX(0.0), road_power=ca.SX(0.0))
+                    for n, p in zip(cls.crossing_values, points)]  # fmt: skip
+        return VehicleBlock(ydot=ca.SX(0, 1), contacts=contacts, body=ca.SX(0.0), axle=ca.SX(0.0),
+                            energy=-sum(c.R * p.wC for c, p in zip(contacts, points)), dissipation=ca.SX(0.0))  # fmt: skip
+
+    def static_loads(self, g: float) -> list[tuple[float, float | None]]:
+        return [(self.P1, None), (self.P2, None)]
+
+
+def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_crossing(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A kind defined and registered here, with two contact points, crosses the span as Frýba's
+    series of the forces' sum predicts (8 modes, 8 terms); its kind is its registered name."""
+    monkeypatch.setitem(VEHICLES._items, "twin-force", TwinForce)
+    V = 0.5 * SPAN.critical_speed()
+    passage = Passage(TwinForce(), V=V)
+    assert passage.kind == "twin-force"
+    r = simulate_crossing(SPAN, Traffic(passages=(passage,), after=0.1), structure=CrossingStructure(N=8, kinds=("twin-force",)), solver=IDAS())
+    assert r.s.shape[1] == 2 and r.signals["R"].shape[1] == 2  # a contact state and a force per contact point
+    ref = fryba_deflection(SPAN.L / 2, r.t, 100e3, SPAN.L, SPAN.EI, SPAN.mu, V, terms=8)
+    assert np.max(np.abs(r.w_mid - ref)) / fryba_v0(100e3, SPAN.L, SPAN.EI) < 100 * RTOL
+    assert r.static_deflection == pytest.approx(fryba_static_sum(8) * static_midspan(100e3, SPAN.L, SPAN.EI), rel=1e-9)
+    with pytest.raises(ParameterError, match="vehicle = 'twin-forces': must be one of quarter-car, sprung-mass, force, mass, twin-force"):
+        CrossingStructure(kinds=("twin-forces",))
