@@ -76,8 +76,9 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
 def drive_by_figure(found: dict[str, Any]) -> Figure:
     """Body and axle acceleration spectra of each drive-by case, the marked frequencies drawn."""
     cases = list(found["spectra"])
-    fig = Figure(figsize=(12, 3.2 * len(cases)), layout="constrained")
+    fig = Figure(figsize=(12, 3.2 * len(cases)))  # a fixed layout: the constrained one took a third of the drawing time
     axes = np.atleast_2d(fig.subplots(len(cases), 2))
+    fig.subplots_adjust(left=0.06, right=0.99, top=1.0 - 0.13 / len(cases), bottom=0.18 / len(cases), hspace=0.38, wspace=0.16)
     marks = found["marks"]
     top = 3.0 * max(max(marks["bridge"][:2]), max(marks["vehicle"] or [0.0]))
     styles = {"bridge": ("C3", "-"), "shifted": ("C1", "--"), "driving": ("C2", ":"), "vehicle": ("C4", "-.")}
@@ -86,7 +87,10 @@ def drive_by_figure(found: dict[str, Any]) -> Figure:
             ax = axes[row, col]
             r = found["spectra"][label][name]
             keep = r["f"] <= top
-            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], 1e-12), color="C0", lw=1)
+            # Six decades below the peak: the marks' neighbourhood, not the rounding floor (and few ticks to lay out).
+            floor = max(float(np.max(r["X"][keep], initial=0.0)), 1e-300) * 1e-6
+            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], floor), color="C0", lw=1)
+            ax.set_ylim(floor, None)
             for kind, freqs in marks.items():
                 color, ls = styles[kind]
                 for i, f in enumerate(freqs):

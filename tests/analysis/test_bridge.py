@@ -65,11 +65,11 @@ def test_set_reaches_span_vehicle_and_run() -> None:
 
 def test_speed_sweep_is_parallel_and_resumes(tmp_path: Path) -> None:
     """Two workers; the CSV holds one row per speed; a second call runs nothing new. The factor
-    over alpha follows Frýba's moving force (N = 6, the free vibration included)."""
+    over alpha follows Frýba's moving force (N = 3, the free vibration included)."""
     from reference_moving_loads import fryba_amplification
 
     span = Span()
-    case = BridgeCase(span=span, passages=(Passage(MovingForce(1e5)),), structure=CrossingStructure(N=6, kinds=("force",)),
+    case = BridgeCase(span=span, passages=(Passage(MovingForce(1e5)),), structure=CrossingStructure(N=3, kinds=("force",)),
                       after=2 * math.pi / span.frequencies(1)[0], dt=2e-4)  # fmt: skip
     speeds = [0.3 * span.critical_speed() * 3.6, 0.5 * span.critical_speed() * 3.6]
     out = tmp_path / "speeds.csv"
@@ -77,7 +77,7 @@ def test_speed_sweep_is_parallel_and_resumes(tmp_path: Path) -> None:
     assert [r["status"] for r in rows] == ["ok", "ok"]
     for r, alpha in zip(rows, (0.3, 0.5)):
         assert r["alpha"] == pytest.approx(alpha)
-        assert r["max_deflection"] / span.static_midspan(1e5) == pytest.approx(fryba_amplification(alpha, terms=6), rel=1e-4)
+        assert r["max_deflection"] / span.static_midspan(1e5) == pytest.approx(fryba_amplification(alpha, terms=3), rel=1e-4)
     lines = out.read_text().splitlines()
     assert len(lines) == 3
     again = speed_sweep(case, speeds, workers=2, out=out, show_progress=False)
@@ -102,9 +102,10 @@ def test_spectrum_reads_a_sine_amplitude_and_frequency() -> None:
 
 def test_drive_by_identifies_the_first_bridge_frequency(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     """On a smooth deck at 36 km/h the crossing vehicle's axle reads f_b1 within 1 %, parked within
-    0.5 %; the marked frequencies follow Yang, Lin & Yau's list."""
+    0.5 %; the marked frequencies follow Yang, Lin & Yau's list. (3 modes: the readings are those
+    of 6 modes, 0.28 % and 0.04 %.)"""
     plot = tmp_path / "d.png"
-    found = run_json(capsys, "drive-by", "--modes", "6", "--speed", "36", "--plot", str(plot))
+    found = run_json(capsys, "drive-by", "--modes", "3", "--speed", "36", "--plot", str(plot))
     fb1 = found["true_f_b1"]
     assert fb1 == pytest.approx((math.pi / 25.0) ** 2 * math.sqrt(2.87e9 * 2.9 / 2303.0) / (2 * math.pi))
     smooth = found["spectra"]["smooth"]

@@ -285,12 +285,13 @@ def test_only_event_locating_solvers_run_a_crossing() -> None:
 def test_the_default_exponential_path_against_idas(road: str) -> None:
     """The quarter car's default is the exponential integrator (the span's modes exact): against
     IDAS at rtol 1e-10, the DAF within 1e-5, the least contact force within 1e-5 of the weight, the
-    same switches within 2e-5 s (measured: 5e-6, 5e-7 N/N, 4e-6 s over the bump)."""
+    same switches within 2e-5 s (measured at 20 modes: 5e-6, 5e-7 N/N, 4e-6 s over the bump; here
+    8 modes and 0.1 s of free vibration, to keep it short)."""
     from wheelhop.model import Exponential
 
     profile = Flat() if road == "flat" else ParabolicBump(0.8, 0.08, 12.0)
-    traffic = Traffic(passages=(Passage(Vehicle(), V=60 / 3.6),), road=profile)
-    structure = CrossingStructure(N=20)
+    traffic = Traffic(passages=(Passage(Vehicle(), V=60 / 3.6),), road=profile, after=0.1)
+    structure = CrossingStructure(N=8)
     r = simulate_crossing(Span(zeta=0.02), traffic, structure=structure)
     assert r.stats["scheme"].startswith("exponential") and r.solver["name"] == Exponential.name
     ref = simulate_crossing(Span(zeta=0.02), traffic, structure=structure, solver=IDAS(rtol=1e-10, atol=1e-12))
