@@ -59,7 +59,7 @@ def format_crossing(result: CrossingResult) -> str:
         lines.append(f"  least contact force {v['min_contact_force']:.1f} N (weight {v['weight']:.1f} N); lift-offs: {v['lift_offs']}")
     lines.append("events:" if s["events"] else "events: none")
     for e in s["events"]:
-        who = f" (vehicle {e['vehicle']})" if "vehicle" in e else ""
+        who = f" (vehicle {e['vehicle']}{', ' + e['contact'] if 'contact' in e else ''})" if "vehicle" in e else ""
         lines.append(f"  t = {e['t']:.6f} s  {e['kind']}{who}")
     return "\n".join(lines)
 

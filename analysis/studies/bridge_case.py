@@ -31,8 +31,8 @@ from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.solvers.crossing_result import CrossingResult
 from wheelhop.model.traffic import Traffic
 
-#: The run settings of [traffic], with their defaults.
-TRAFFIC_FIELDS = ("approach", "after", "duration", "dt")
+#: The run settings of [traffic]: Traffic's checked fields.
+TRAFFIC_FIELDS = tuple(f.name for f in checked_fields(Traffic))
 #: The speed [m/s] the deck's road is built for (the CLI's limit, 500 km/h): its length does not
 #: depend on the run's speed.
 FASTEST = 500.0 / 3.6

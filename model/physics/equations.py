@@ -382,7 +382,5 @@ def build_model(structure: Structure | None = None, cache: Cache | None = None) 
     (default :data:`wheelhop.model.cache.default_cache`)."""
     structure = structure or Structure()
     if not isinstance(structure, Structure):
-        from wheelhop.model.errors import ParameterError
-
         raise ParameterError("structure", type(structure).__name__, "must be a Structure")
     return (default_cache if cache is None else cache).get(("model", structure), lambda: QuarterCarModel(structure))

@@ -18,8 +18,8 @@ The functions here accept CasADi symbols (SX or MX) as well as numbers.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import casadi as ca
 import numpy as np

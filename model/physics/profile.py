@@ -29,6 +29,7 @@ import numpy as np
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
 
+
 class Source(enum.Enum):
     """What an unset road option defaults to (see :class:`RoadContext`)."""
 

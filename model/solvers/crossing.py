@@ -13,6 +13,7 @@ at the road's kinks under each vehicle.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from typing import Any
@@ -32,6 +33,7 @@ from wheelhop.model.physics.vehicle_kind import StaticDeck
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import HybridSolver, Progress
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
+from wheelhop.model.solvers.events import Event
 from wheelhop.model.solvers.exponential import Exponential
 from wheelhop.model.solvers.idas import CVODES, IDAS
 from wheelhop.model.solvers.loop import HybridRun
@@ -224,6 +226,15 @@ class CrossingProblem:
     def vehicle_of(self, contact: int) -> int:
         """The vehicle a contact point belongs to."""
         return self.model.contacts[contact][0]
+
+    def named(self, event: Event) -> Event:
+        """A switch of contact point ``event.vehicle`` (the loop's index) naming its vehicle, and
+        the point where the vehicle has several."""
+        if event.vehicle is None:
+            return event
+        j, point = self.model.contacts[event.vehicle]
+        several = len(self.structure.classes[j].contact_points) > 1
+        return dataclasses.replace(event, vehicle=j, contact=point.name if several else None)
 
     def reset(self, which: int, before: tuple[ContactState, ...], after: list[ContactState], t: float, x: np.ndarray, base: np.ndarray) -> np.ndarray:
         """The state after a switch of contact point ``which`` (riding masses only; a tyre takes

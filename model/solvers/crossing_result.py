@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -150,8 +149,8 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
         If any state or signal is not finite.
     """
     span, g = params
-    # A switch names its contact point's vehicle.
-    events = [dataclasses.replace(e, vehicle=problem.vehicle_of(e.vehicle)) if e.vehicle is not None else e for e in events]
+    # A switch names its contact point's vehicle (and the point, where the vehicle has several).
+    events = [problem.named(e) for e in events]
     values = signals(t_road[None, :], X.T, s.T, u[None, :], base)
     named = {name: np.asarray(v).T for name, v in zip(CROSSING_SIGNALS, values)}
     out = {name: (named[name] if name in VEHICLE_SIGNALS or name == "Tdd" else named[name].ravel()) for name in CROSSING_SIGNALS}

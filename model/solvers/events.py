@@ -35,12 +35,15 @@ class Event:
         ``"lift-off"``, ``"touch-down"`` or the discontinuity's name (e.g. ``"road kink"``).
     vehicle : int or None
         Which vehicle's contact switched, where a run has several (None otherwise).
+    contact : str or None
+        Which of the vehicle's contact points switched, where it has several (None otherwise).
     """
 
     t: float
     kind: EventKind
     name: str
     vehicle: int | None = None
+    contact: str | None = None
 
     def as_dict(self) -> dict[str, object]:
         """``{"t": ..., "kind": ...}`` with the switch name as the kind (and ``"vehicle"`` where a
@@ -48,4 +51,6 @@ class Event:
         out: dict[str, object] = {"t": float(self.t), "kind": self.name}
         if self.vehicle is not None:
             out["vehicle"] = self.vehicle
+        if self.contact is not None:
+            out["contact"] = self.contact
         return out

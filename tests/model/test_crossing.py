@@ -5,7 +5,10 @@ energy balance with its convective work, superposition, symmetry and the patch's
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
+import casadi as ca
 import numpy as np
 import pytest
 from reference_moving_loads import (
@@ -16,12 +19,14 @@ from scipy.integrate import solve_ivp
 
 from wheelhop.model import IDAS, Parameters, Scenario, Structure, simulate
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.crossing import CrossingStructure, build_crossing_model
 from wheelhop.model.physics.parameters import Vehicle
 from wheelhop.model.physics.pressure import pressure_law
 from wheelhop.model.physics.roads import Flat, ParabolicBump, Sine
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import MovingForce, MovingMass, Passage, SprungMass
+from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, VehicleBlock
+from wheelhop.model.physics.vehicles import VEHICLES, MovingForce, MovingMass, Passage, SprungMass
 from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.traffic import Traffic
 
@@ -417,16 +422,6 @@ def test_a_bump_on_the_deck_lifts_the_quarter_car_and_names_it() -> None:
 
 
 # -- a vehicle kind defined here -----------------------------------------------------------------
-
-
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-import casadi as ca  # noqa: E402
-
-from wheelhop.model.fields import Checked, quantity  # noqa: E402
-from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, VehicleBlock  # noqa: E402
-from wheelhop.model.physics.vehicles import VEHICLES  # noqa: E402
 
 
 @dataclass(frozen=True)
