@@ -29,8 +29,10 @@ def crossing_figure(result: CrossingResult) -> Figure:
     ax_w.set(xlabel=xlabel, ylabel="mid-span deflection [mm] (down)", title=f"DAF = {result.amplification:.3f}")
     ax_w.invert_yaxis()
     ax_w.legend(loc="best", fontsize=8)
+    several = len(result.contacts) > len(result.kinds)
+    for i, (j, point) in enumerate(result.contacts):
+        ax_R.plot(result.t, result.signals["R"][:, i] / 1e3, label=f"vehicle {j} ({result.kinds[j]}{', ' + point if several else ''})")
     for j, kind in enumerate(result.kinds):
-        ax_R.plot(result.t, result.signals["R"][:, j] / 1e3, label=f"vehicle {j} ({kind})")
         ax_a.plot(result.t, result.signals["body_acc"][:, j], label=f"vehicle {j} ({kind})")
     for e in result.switches():
         ax_R.axvline(e.t, color="C3", lw=0.8, ls=":")
@@ -43,9 +45,9 @@ def crossing_figure(result: CrossingResult) -> Figure:
     x, w = result.deflection_field(points=121)
     limit = float(np.max(np.abs(w))) or 1.0
     image = ax_field.pcolormesh(x, result.t, 1e3 * w.T, cmap="RdBu_r", vmin=-1e3 * limit, vmax=1e3 * limit, shading="auto", rasterized=True)
-    for j in range(len(result.kinds)):
-        on = result.on_span(j)
-        ax_field.plot(pos[on, j], result.t[on], color="k", lw=1.2)
+    for i in range(len(result.contacts)):
+        on = (pos[:, i] >= 0.0) & (pos[:, i] <= span.L)
+        ax_field.plot(pos[on, i], result.t[on], color="k", lw=1.2)
     ax_field.set(xlabel="x [m]", ylabel="time [s]", title="w(x, t) and the vehicles' paths", xlim=(0.0, span.L), ylim=(result.t[0], result.t[-1]))
     fig.colorbar(image, ax=ax_field, label="deflection [mm] (down)")
     return fig

@@ -62,8 +62,8 @@ KINEMATICS = ("x0", "v", "xi0", "w")
 #: Gauss-Legendre points over a patch partly on the span.
 PATCH_POINTS = 8
 
-#: Per-vehicle signals, each (nv,) per point (one contact point per vehicle: the signals of
-#: several contact points per vehicle come with the axles).
+#: The vehicles' signals at an output point: per contact point (nc,) ``position``, ``R``,
+#: ``R_if_contact``, ``wC``, ``dz``, ``rC``; per vehicle (nv,) ``body_acc``, ``axle_acc``.
 VEHICLE_SIGNALS = ("position", "R", "R_if_contact", "wC", "body_acc", "axle_acc", "dz", "rC")
 #: Span signals.
 SPAN_SIGNALS = ("w_mid", "acc_mid", "energy")

@@ -21,12 +21,13 @@ class CrossingResult:
 
     Attributes
     ----------
-    t : (n,) times [s]; x : (n, nx) states ([T; T'; vehicle states]); s : (n, nv) contact states.
+    t : (n,) times [s]; x : (n, nx) states ([T; T'; vehicle states]); s : (n, nc) contact states,
+        one per contact point (:attr:`contacts`; one per vehicle for the built-in kinds).
     signals : dict
-        Per-vehicle signals (n, nv): ``position`` of the contact point [m], ``R`` contact force [N],
-        ``R_if_contact`` [N], ``wC`` deck deflection under the vehicle [m], ``body_acc`` and
-        ``axle_acc`` [m/s^2] (down positive), ``dz`` tyre deflection (quarter car), spring
-        deflection (sprung mass) or z - w_C (mass) [m], ``rC`` road input [m]; span signals (n,):
+        Per contact point (n, nc): ``position`` [m], ``R`` contact force [N], ``R_if_contact`` [N],
+        ``wC`` deck deflection under it [m], ``dz`` tyre deflection (quarter car), spring
+        deflection (sprung mass) or z - w_C (mass) [m], ``rC`` road input [m]; per vehicle (n, nv):
+        ``body_acc`` and ``axle_acc`` [m/s^2] (down positive); span signals (n,):
         ``w_mid`` mid-span deflection [m], ``acc_mid`` mid-span acceleration [m/s^2], ``energy``
         [J]; ``Tdd`` (n, N) modal accelerations [m/s^2].
     static_mid : (n,)
@@ -77,10 +78,20 @@ class CrossingResult:
     def switches(self, vehicle: int | None = None) -> list[Event]:
         return [e for e in self.events if e.kind is EventKind.SWITCH and (vehicle is None or e.vehicle in (vehicle, None))]
 
+    @property
+    def contacts(self) -> list[tuple[int, str]]:
+        """Every contact point as (vehicle, name), in the order of ``s`` and of the per-contact
+        signals."""
+        return [(j, point.name) for j, p in enumerate(self.traffic.passages) for point in p.vehicle.contact_points]
+
+    def contact_columns(self, vehicle: int) -> list[int]:
+        """The columns of the vehicle's contact points in ``s`` and the per-contact signals."""
+        return [i for i, (j, _) in enumerate(self.contacts) if j == vehicle]
+
     def on_span(self, vehicle: int) -> np.ndarray:
-        """Mask of the output points with the vehicle's contact point on the span (every point
-        for a fixed vehicle)."""
-        xj = self.signals["position"][:, vehicle]
+        """Mask of the output points with the vehicle's (first) contact point on the span (every
+        point for a fixed vehicle)."""
+        xj = self.signals["position"][:, self.contact_columns(vehicle)[0]]
         return (xj >= 0.0) & (xj <= self.span.L)
 
     # -- summaries ------------------------------------------------------------------------------------
@@ -113,7 +124,7 @@ class CrossingResult:
         mask = self.on_span(j)
         acc = self.signals["body_acc"][mask, j]
         acc = acc - np.mean(acc) if acc.size else acc
-        R = self.signals["R"][:, j]
+        R = self.signals["R"][:, self.contact_columns(j)]
         lifts = [e.t for e in self.switches(j) if e.name == "lift-off"]
         return {
             "kind": self.kinds[j],

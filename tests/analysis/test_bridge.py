@@ -3,8 +3,10 @@ resumable) and drive-by frequencies against the span's true f_b1."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -13,9 +15,11 @@ import pytest
 from wheelhop.analysis.cli.main import main
 from wheelhop.analysis.studies.bridge import marked_frequencies, spectrum, speed_sweep
 from wheelhop.analysis.studies.bridge_case import BridgeCase
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.fields import quantity
 from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import MovingForce, Passage
+from wheelhop.model.physics.vehicles import VEHICLES, MovingForce, Passage
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "bridge"
 
@@ -55,6 +59,29 @@ def test_shipped_cases_load_and_run(capsys: pytest.CaptureFixture[str]) -> None:
     assert [v["kind"] for v in convoy["vehicles"]] == ["quarter-car", "quarter-car", "sprung-mass"]
     quarter = BridgeCase.load(EXAMPLES / "classic-25m-quarter-car.toml")
     assert quarter.structure.N == 20 and quarter.span.zeta == 0.02
+
+
+@dataclass(frozen=True)
+class Axle(MovingForce):
+    """A moving force of its own kind, with its own default (defined and registered here)."""
+
+    P: float = quantity(80e3, "N", "axle load")
+
+
+def test_a_registered_vehicle_kind_reads_from_a_bridge_file(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``kind = "axle"`` builds the registered class from the table's fields, checked by their
+    metadata; its crossing is the moving force's of the same load."""
+    monkeypatch.setitem(VEHICLES._items, "axle", Axle)
+    text = '[structure]\nN = 2\n[[vehicles]]\nkind = "axle"\nP = 1e5\nspeed = 90\n'
+    case = BridgeCase.from_toml(text)
+    assert case.passages[0].vehicle == Axle(P=1e5) and case.structure.kinds == ("axle",)
+    assert case.describe()["vehicles"][0]["kind"] == "axle"
+    force = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=MovingForce(1e5)),))
+    assert case.run().amplification == pytest.approx(force.run().amplification, rel=1e-12)
+    with pytest.raises(ParameterError, match="P = -1.0: must be > 0"):
+        BridgeCase.from_toml(text.replace("1e5", "-1.0"))
+    with pytest.raises(ParameterError, match="kind = 'axel': must be one of quarter-car, sprung-mass, force, mass, axle"):
+        BridgeCase.from_toml(text.replace('"axle"', '"axel"'))
 
 
 def test_set_reaches_span_vehicle_and_run() -> None:

@@ -454,6 +454,7 @@ def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_cro
     assert passage.kind == "twin-force"
     r = simulate_crossing(SPAN, Traffic(passages=(passage,), after=0.1), structure=CrossingStructure(N=8, kinds=("twin-force",)), solver=IDAS())
     assert r.s.shape[1] == 2 and r.signals["R"].shape[1] == 2  # a contact state and a force per contact point
+    assert r.contacts == [(0, "front"), (0, "rear")] and r.vehicle_summary(0)["min_contact_force"] == pytest.approx(40e3)
     ref = fryba_deflection(SPAN.L / 2, r.t, 100e3, SPAN.L, SPAN.EI, SPAN.mu, V, terms=8)
     assert np.max(np.abs(r.w_mid - ref)) / fryba_v0(100e3, SPAN.L, SPAN.EI) < 100 * RTOL
     assert r.static_deflection == pytest.approx(fryba_static_sum(8) * static_midspan(100e3, SPAN.L, SPAN.EI), rel=1e-9)
