@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, NullLocator
 
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing_result import CrossingResult
@@ -102,5 +102,6 @@ def drive_by_figure(found: dict[str, Any]) -> Figure:
             ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
                    title=f"{label}: {'body' if name == 'body_acc' else 'axle'} ({found['spectra'][label]['window_s']:.2f} s window)")  # fmt: skip
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.yaxis.set_minor_locator(NullLocator())  # a decade's minor ticks cost most of the drawing, and tell little here
             ax.legend(loc="upper right", fontsize=7)
     return fig
