@@ -11,6 +11,7 @@ from xi = 0; a vehicle ``fixed`` at mid-span reads it at xi = V t (the paper's r
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass, field
 
 from wheelhop.model.errors import ParameterError
@@ -62,12 +63,24 @@ class Traffic(Checked):
         return Flat() if self.road is None else self.road
 
     def tmax(self, L: float) -> float:
-        """End of the window [s] over a span of length L [m]."""
+        """End of the window [s] over a span of length L [m]: until the last contact point has
+        left it, plus ``after``."""
         if self.duration is not None:
             return self.duration
-        return max(p.entry + L / p.V for p in self.passages) + self.after
+        return max(p.entry + (L + max(p.vehicle.offsets())) / p.V for p in self.passages) + self.after
 
     def road_kinematics(self, passage: Passage, L: float) -> tuple[float, float]:
         """(xi0, w): the vehicle reads the road at xi0 + w t [m, m/s]."""
         x0, v = passage.kinematics(L)
         return (0.0, passage.V) if passage.path == "fixed" else (x0 + self.approach, v)
+
+    def contact_kinematics(self, L: float) -> list[tuple[float, float, float, float]]:
+        """(x0, v, xi0, w) of every contact point, vehicle by vehicle: it is at x0 + v t on the
+        span and reads the road at xi0 + w t, its offset behind its vehicle's reference point
+        [m, m/s, m, m/s]."""
+        out = []
+        for p in self.passages:
+            x0, v = p.kinematics(L)
+            xi0, w = self.road_kinematics(p, L)
+            out += [(x0 - math.copysign(d, v) * (v != 0.0), v, xi0 - math.copysign(d, w) * (w != 0.0), w) for d in p.vehicle.offsets()]
+        return out

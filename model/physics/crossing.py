@@ -229,14 +229,16 @@ class CrossingModel:
             o = self.vehicle_offsets[j]
             val = {n: self.base[o + i] for i, n in enumerate(cls.crossing_values + KINEMATICS)}
             own: list[DeckPoint] = []
-            for _ in cls.contact_points:
-                xj = val["x0"] + val["v"] * self.t
+            for d in cls.contact_offsets(val):
+                # A point d behind the reference point: as far back along its path on the span and on the road.
+                x0, xi0 = (val["x0"], val["xi0"]) if _is_zero(d) else (val["x0"] - ca.sign(val["v"]) * d, val["xi0"] - ca.sign(val["w"]) * d)
+                xj = x0 + val["v"] * self.t
                 on = ca.logic_and(xj >= 0.0, xj <= L)
                 sines, cosines = harmonics(math.pi * xj / L, N)
                 phi = on * sines
                 dphi = on * kappa * cosines
                 ddphi = -on * kappa**2 * sines
-                h, slope = road_fn(val["xi0"] + val["w"] * self.t, theta)
+                h, slope = road_fn(xi0 + val["w"] * self.t, theta)
                 own.append(DeckPoint(x=xj, v=val["v"], phi=phi, dphi=dphi, ddphi=ddphi, wC=ca.dot(phi, T), wt=ca.dot(phi, Td), wx=ca.dot(dphi, T),
                                      rC=-h, rCd=-val["w"] * slope, s=self.s[c], acc=acc[c], law=switching_law,
                                      patch=functools.partial(patch_shape, law, kappa, xj, L=L)))  # fmt: skip
@@ -322,6 +324,11 @@ class CrossingModel:
         xc, dC2, L = ca.SX.sym("xc"), ca.SX.sym("dC2"), ca.SX.sym("L")
         kappa = ca.DM(np.arange(1, self.N + 1) * math.pi) / L
         return ca.Function("loaded_shape", [xc, dC2, L], [patch_shape(self.law, kappa, xc, dC2, L)])
+
+
+def _is_zero(d: object) -> bool:
+    """Whether an offset is a structural zero (a number 0, or an SX constant 0)."""
+    return (isinstance(d, ca.SX) and d.is_zero()) or (not isinstance(d, ca.SX) and float(d) == 0.0)  # type: ignore[arg-type]
 
 
 def build_crossing_model(structure: CrossingStructure, road: RoadProfile, cache: Cache | None = None) -> CrossingModel:

@@ -7,7 +7,8 @@ It declares
 - :attr:`~CrossingVehicle.crossing_values`: the fields that enter the symbolic model (``base``);
 - :attr:`~CrossingVehicle.crossing_states`: its states, in order;
 - :attr:`~CrossingVehicle.contact_points`: one :class:`ContactPoint` or several (axles), each
-  with its own contact state;
+  with its own contact state, and :meth:`~CrossingVehicle.contact_offsets`, their distances
+  behind the vehicle's reference point (the passage's position) from its values;
 
 and gives
 
@@ -155,6 +156,17 @@ class CrossingVehicle:
         """The vehicle's symbolic block from its value symbols, its states ``y`` and its contact
         points on the deck."""
         raise NotImplementedError
+
+    @classmethod
+    def contact_offsets(cls, values: dict[str, Any]) -> list[Any]:
+        """Each contact point's distance behind the reference point [m], >= 0, from the values
+        (symbols in the model, numbers for the run's times and positions: plain arithmetic
+        serves both). Default: all at the reference point."""
+        return [0.0] * len(cls.contact_points)
+
+    def offsets(self) -> list[float]:
+        """:meth:`contact_offsets` of this vehicle's values [m]."""
+        return [float(d) for d in self.contact_offsets({n: getattr(self, n) for n in self.crossing_values})]
 
     def weight(self, g: float) -> float:
         """The static load the vehicle puts on the deck [N]."""

@@ -122,8 +122,7 @@ class CrossingProblem:
         road = traffic.profile
         if road.key != self.model.road_key or road.theta.size != self.model.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.model.road_key})")
-        for j, p in enumerate(traffic.passages):
-            xi0, w = traffic.road_kinematics(p, span.L)
+        for (j, _), (_, _, xi0, w) in zip(self.model.contacts, traffic.contact_kinematics(span.L)):
             ends = (xi0, xi0 + w * traffic.tmax(span.L))
             if min(ends) < -1e-9 and math.isfinite(road.extent):  # a formula profile is defined everywhere
                 raise ParameterError("approach", traffic.approach, f"must be >= {-min(ends) + traffic.approach:g} m: vehicle {j} reads the road before xi = 0")
@@ -150,17 +149,20 @@ class CrossingProblem:
         return traffic.dt, traffic.tmax(params[0].L)
 
     def stops(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
-        """Where a vehicle enters or leaves the span, and the road's kinks under each vehicle."""
+        """Where a contact point enters or leaves the span, and the road's kinks under each."""
         span, _ = params
         tmax = traffic.tmax(span.L)
         stops: dict[float, str] = {}
-        for j, p in enumerate(traffic.passages):
+        offsets = [d for p in traffic.passages for d in p.vehicle.offsets()]
+        for (j, point), (_, _, xi0, w), d in zip(self.model.contacts, traffic.contact_kinematics(span.L), offsets):
+            p = traffic.passages[j]
             times = p.span_times(span.L)
+            who = f"vehicle {j}" + (f" ({point.name})" if len(p.vehicle.contact_points) > 1 else "")
             if times is not None:
                 for t, what in zip(times, ("enters", "leaves")):
+                    t += d / p.V  # a point d behind the reference point, as much later
                     if 0.0 < t < tmax:
-                        stops.setdefault(round(t, 15), f"vehicle {j} {what} the span")
-            xi0, w = traffic.road_kinematics(p, span.L)
+                        stops.setdefault(round(t, 15), f"{who} {what} the span")
             for k in traffic.profile.kinks:
                 t = (k - xi0) / w if w else -1.0
                 if 0.0 < t < tmax:
@@ -189,7 +191,7 @@ class CrossingProblem:
     def positions(self, span: Span, traffic: Traffic, t: np.ndarray) -> np.ndarray:
         """Each contact point's position (nc, n) [m] at times t [s]."""
         t = np.asarray(t, dtype=float)
-        return np.array([x0 + v * t for p in traffic.passages for x0, v in [p.kinematics(span.L)] * len(p.vehicle.contact_points)])
+        return np.array([x0 + v * t for x0, v, _, _ in traffic.contact_kinematics(span.L)])
 
     def initial_state(self, params: tuple[Span, float], traffic: Traffic, base: np.ndarray) -> np.ndarray:
         """At rest at t = 0: the span deflected statically by every vehicle's weight, each vehicle
@@ -203,12 +205,11 @@ class CrossingProblem:
         x[: m.N] = T
         phi, _, wx = (np.array(a) for a in m.kinematics(0.0, x, base))
         wx = wx.ravel()
+        kin = traffic.contact_kinematics(span.L)
         c = 0
         for j, p in enumerate(traffic.passages):
-            xi0, _ = traffic.road_kinematics(p, span.L)
-            rC = -float(traffic.profile.height_at(xi0))
-            v = p.kinematics(span.L)[1]
-            deck = [StaticDeck(float(phi[:, i] @ T), rC, v * wx[i]) for i in range(c, c + len(p.vehicle.contact_points))]
+            deck = [StaticDeck(float(phi[:, i] @ T), -float(traffic.profile.height_at(kin[i][2])), kin[i][1] * wx[i])
+                    for i in range(c, c + len(p.vehicle.contact_points))]  # fmt: skip
             c += len(deck)
             o = m.state_offsets[j]
             x[o : o + len(p.vehicle.crossing_states)] = p.vehicle.static_state(g, deck)

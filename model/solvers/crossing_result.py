@@ -172,7 +172,7 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     mid = np.sin(span.wavenumbers(problem.model.N) * span.L / 2.0)
     static_mid = mid @ problem.static_modes(span, g, scenario.passages, problem.positions(span, scenario, t))
     # The static line's peak, also where a vehicle is at mid-span (between output points).
-    at_mid = [(0.5 * span.L - x0) / v for x0, v in (p.kinematics(span.L) for p in scenario.passages) if v]
+    at_mid = [(0.5 * span.L - x0) / v for x0, v, _, _ in scenario.contact_kinematics(span.L) if v]
     at_mid = np.array([tm for tm in at_mid if t[0] <= tm <= t[-1]])
     peak = float(np.max(static_mid))
     if at_mid.size:

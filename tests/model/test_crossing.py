@@ -19,7 +19,7 @@ from scipy.integrate import solve_ivp
 
 from wheelhop.model import IDAS, Parameters, Scenario, Structure, simulate
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.fields import Checked, quantity
+from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.crossing import CrossingStructure, build_crossing_model
 from wheelhop.model.physics.parameters import Vehicle
 from wheelhop.model.physics.pressure import pressure_law
@@ -426,18 +426,24 @@ def test_a_bump_on_the_deck_lifts_the_quarter_car_and_names_it() -> None:
 
 @dataclass(frozen=True)
 class TwinForce(Checked, CrossingVehicle):
-    """Two constant forces through two contact points (each its own contact state) at one position."""
+    """Two constant forces through two contact points (each its own contact state), the second
+    ``d`` behind the first."""
 
     P1: float = quantity(60e3, "N", "first force")
     P2: float = quantity(40e3, "N", "second force")
+    d: float = quantity(0.0, "m", "distance of the second force behind the first", NONNEGATIVE)
 
-    crossing_values: ClassVar[tuple[str, ...]] = ("P1", "P2")
+    crossing_values: ClassVar[tuple[str, ...]] = ("P1", "P2", "d")
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("front"), ContactPoint("rear"))
+
+    @classmethod
+    def contact_offsets(cls, values):  # type: ignore[no-untyped-def]
+        return [0.0, values["d"]]
 
     @classmethod
     def crossing_block(cls, values, y, points, g):  # type: ignore[no-untyped-def]
         contacts = [ContactOutput(R=values[n] + 0.0 * p.s, R_if=values[n] + 0.0 * p.s, psi=p.phi, guard=ca.SX(1.0), dz=ca.SX(0.0), road_power=ca.SX(0.0))
-                    for n, p in zip(cls.crossing_values, points)]  # fmt: skip
+                    for n, p in zip(("P1", "P2"), points)]  # fmt: skip
         return VehicleBlock(ydot=ca.SX(0, 1), contacts=contacts, body=ca.SX(0.0), axle=ca.SX(0.0),
                             energy=-sum(c.R * p.wC for c, p in zip(contacts, points)), dissipation=ca.SX(0.0))  # fmt: skip
 
@@ -445,18 +451,26 @@ class TwinForce(Checked, CrossingVehicle):
         return [(self.P1, None), (self.P2, None)]
 
 
-def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_crossing(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A kind defined and registered here, with two contact points, crosses the span as Frýba's
-    series of the forces' sum predicts (8 modes, 8 terms); its kind is its registered name."""
+@pytest.mark.parametrize("d", [0.0, 4.0])
+def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_crossing(monkeypatch: pytest.MonkeyPatch, d: float) -> None:
+    """A kind defined and registered here, with two contact points d apart, crosses the span as
+    Frýba's series of the two forces predicts, the second entering d / V later (8 modes, 8
+    terms, and the free vibration after the second leaves); its kind is its registered name."""
     monkeypatch.setitem(VEHICLES._items, "twin-force", TwinForce)
     V = 0.5 * SPAN.critical_speed()
-    passage = Passage(TwinForce(), V=V)
+    passage = Passage(TwinForce(d=d), V=V)
     assert passage.kind == "twin-force"
     r = simulate_crossing(SPAN, Traffic(passages=(passage,), after=0.1), structure=CrossingStructure(N=8, kinds=("twin-force",)), solver=IDAS())
     assert r.s.shape[1] == 2 and r.signals["R"].shape[1] == 2  # a contact state and a force per contact point
     assert r.contacts == [(0, "front"), (0, "rear")] and r.vehicle_summary(0)["min_contact_force"] == pytest.approx(40e3)
-    ref = fryba_deflection(SPAN.L / 2, r.t, 100e3, SPAN.L, SPAN.EI, SPAN.mu, V, terms=8)
+    assert r.t[-1] == pytest.approx((SPAN.L + d) / V + 0.1)  # the window ends after the rear point leaves
+    np.testing.assert_allclose(r.signals["position"][:, 0] - r.signals["position"][:, 1], d, atol=1e-9 * SPAN.L)
+    ref = fryba_deflection(SPAN.L / 2, r.t, 60e3, SPAN.L, SPAN.EI, SPAN.mu, V, terms=8)
+    ref += fryba_deflection(SPAN.L / 2, r.t - d / V, 40e3, SPAN.L, SPAN.EI, SPAN.mu, V, terms=8)
     assert np.max(np.abs(r.w_mid - ref)) / fryba_v0(100e3, SPAN.L, SPAN.EI) < 100 * RTOL
-    assert r.static_deflection == pytest.approx(fryba_static_sum(8) * static_midspan(100e3, SPAN.L, SPAN.EI), rel=1e-9)
+    if d == 0.0:
+        assert r.static_deflection == pytest.approx(fryba_static_sum(8) * static_midspan(100e3, SPAN.L, SPAN.EI), rel=1e-9)
+    else:
+        assert any(e.name == "vehicle 0 (rear) enters the span" for e in r.events)
     with pytest.raises(ParameterError, match="vehicle = 'twin-forces': must be one of quarter-car, sprung-mass, force, mass, twin-force"):
         CrossingStructure(kinds=("twin-forces",))
