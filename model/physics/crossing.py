@@ -1,9 +1,12 @@
 """The symbolic crossing model: vehicles moving over a simply supported span, with all its modes.
 
 The span (:mod:`wheelhop.model.physics.span`) carries N modes phi_k(x) = sin(k pi x / L), k = 1..N,
-and any number of vehicles (:mod:`wheelhop.model.physics.vehicles`), vehicle j with its contact
-point at x_j(t) = x0_j + v_j t and its own contact state s_j. Off the span (x < 0 or x > L) the deck
-is rigid: phi_k = 0 there. Vehicle j loads mode k with
+and any number of vehicles (:mod:`wheelhop.model.physics.vehicles`), each with one contact point
+or several, contact point j at x_j(t) = x0_j + v_j t (its offset behind its vehicle's reference
+point included) with its own contact state s_j. Each vehicle kind gives its own block
+(:mod:`wheelhop.model.physics.vehicle_kind`); the model loops over vehicles and contact points and
+never asks a kind. Off the span (x < 0 or x > L) the deck is rigid: phi_k = 0 there. Contact
+point j loads mode k with
 
     F_kj = load_factor * psi_kj R_j,
 
@@ -15,8 +18,9 @@ or leaves. The tyre sees the deck under the patch centre, w_C = sum T_k phi_k(x_
 
     dw_C/dt = sum T_k' phi_k(x_j) + v_j sum T_k phi_k'(x_j)         (the convective term),
 
-and a moving mass in contact has the acceleration a_j = w_tt + 2 v_j w_xt + v_j^2 w_xx at x_j, so
-its inertia couples the modes (a rank-one term per mass, solved in closed form by the
+and a mass riding the deck in contact (a contact point with ``riding``, e.g. a moving mass) has the
+acceleration a_j = w_tt + 2 v_j w_xt + v_j^2 w_xx at x_j: its force is affine in a_j, so its
+inertia couples the modes (a rank-one term per riding point, solved in closed form by the
 Woodbury identity).
 
 The model is symbolic in time t, the state x = [T; T'; vehicle states], the contact states s and
@@ -162,13 +166,13 @@ class CrossingModel:
     Attributes
     ----------
     t, x, s, base : casadi.SX
-        Time [s], state, contact states (one per vehicle), base values.
+        Time [s], state, contact states (one per contact point, :attr:`contacts`), base values.
     xdot : casadi.SX
         The first-order right-hand side.
     guards : casadi.SX
-        Each vehicle's guard [N], positive while its state holds (+1 for those that never switch).
+        Each contact point's guard [N], positive while its state holds (+1 for those that never switch).
     signals : dict of casadi.SX
-        :data:`VEHICLE_SIGNALS` (vectors over vehicles) and :data:`SPAN_SIGNALS`.
+        :data:`VEHICLE_SIGNALS` (vectors over contact points or vehicles) and :data:`SPAN_SIGNALS`.
     integrands : casadi.SX
         :data:`CROSSING_INTEGRANDS`.
     """

@@ -2,7 +2,7 @@
 
 :class:`CrossingProblem` gives the crossing model (:mod:`wheelhop.model.physics.crossing`) the
 interface of :class:`~wheelhop.model.solvers.problem.HybridProblem`, so the event-locating
-solvers (IDAS, CVODES, the exponential integrator) and the driver loop serve it unchanged: one contact state per vehicle, the
+solvers (IDAS, CVODES, the exponential integrator) and the driver loop serve it unchanged: one contact state per contact point, the
 guard the least of the contact points' guards (positive while every state holds), and at its zero
 the contact point whose guard vanished switches. A mass riding the deck lands in a perfectly
 plastic impact (:meth:`CrossingProblem.reset`). Nothing here depends on a vehicle's kind: each
@@ -62,7 +62,7 @@ class CrossingProblem:
         self.P = ca.vertcat(model.base, self._u, model.s, ca.SX.sym("t0"), ca.SX.sym("t1"))
         n = self.P.numel()
         inside = ca.fmin(ca.fmax(model.t, self.P[n - 2] + ROAD_INSET), self.P[n - 1] - ROAD_INSET)
-        # Each vehicle's guard and the deck's kinematics as the steppers see them: at the time held
+        # Each contact point's guard and the deck's kinematics as the steppers see them: at the time held
         # inside the call's interval (at a stop, its right limit).
         self._guards = ca.Function("guards", [model.t, model.x, self.P], [ca.substitute(model.guards, model.t, inside)])
         self._kinematics = ca.Function("kinematics", [model.t, model.x, self.P], ca.substitute(
