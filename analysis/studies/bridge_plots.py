@@ -38,7 +38,7 @@ def crossing_figure(result: CrossingResult) -> Figure:
         ax_R.axvline(e.t, color="C3", lw=0.8, ls=":")
     ax_R.axhline(0.0, color="k", lw=0.6)
     ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title="contact forces (dotted: switches)")
-    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$] (down)", title="vehicle accelerations")
+    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s²] (down)", title="vehicle accelerations")
     for ax in (ax_R, ax_a):
         ax.set_xlim(result.t[0], result.t[-1])
         ax.legend(loc="best", fontsize=8)
@@ -99,7 +99,7 @@ def drive_by_figure(found: dict[str, Any]) -> Figure:
                     if 0.0 < f <= top:
                         ax.axvline(f, color=color, ls=ls, lw=0.9, label=kind if i == 0 else None)
             ax.axvline(r["peak_hz"], color="k", lw=1.4, alpha=0.5, label=f"identified {r['peak_hz']:.3f} Hz")
-            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
+            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s²]",
                    title=f"{label}: {'body' if name == 'body_acc' else 'axle'} ({found['spectra'][label]['window_s']:.2f} s window)")  # fmt: skip
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
             ax.yaxis.set_minor_locator(NullLocator())  # a decade's minor ticks cost most of the drawing, and tell little here
