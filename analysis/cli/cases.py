@@ -54,8 +54,9 @@ class BridgeKind:
     (``speed`` in km/h, every vehicle's)."""
 
     def base(self, args: argparse.Namespace) -> Any:
-        from wheelhop.analysis.studies.bridge_case import VEHICLE_CLASSES, BridgeCase, passage_from
+        from wheelhop.analysis.studies.bridge_case import BridgeCase, passage_from
         from wheelhop.model.errors import ParameterError
+        from wheelhop.model.physics.vehicles import VEHICLES
         from wheelhop.model.fields import parse_toml
         from wheelhop.model.physics.parameters import read_text
 
@@ -69,7 +70,7 @@ class BridgeKind:
                 raise ParameterError("--vehicles", vehicles, "must hold [[vehicles]] tables and nothing else")
             case = dataclasses.replace(case, passages=tuple(passage_from(v, f"{vehicles}: vehicles[{i}]") for i, v in enumerate(data["vehicles"])))
         if vehicle:
-            case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLE_CLASSES[vehicle]()),))
+            case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLES[vehicle]()),))
         return case
 
     def canonical(self, name: str) -> str:
@@ -93,11 +94,12 @@ class BridgeKind:
         return getattr(case.passages[0].vehicle, name)
 
     def names(self) -> set[str]:
-        from wheelhop.analysis.studies.bridge_case import PASSAGE_FIELDS, TRAFFIC_FIELDS, VEHICLE_CLASSES
+        from wheelhop.analysis.studies.bridge_case import PASSAGE_FIELDS, TRAFFIC_FIELDS
         from wheelhop.model.physics.crossing import CrossingStructure
         from wheelhop.model.physics.span import Span
+        from wheelhop.model.physics.vehicles import VEHICLES
 
-        owners = (Span, CrossingStructure, *VEHICLE_CLASSES.values())
+        owners = (Span, CrossingStructure, *(cls for _, cls in VEHICLES.items()))
         return {f.name for cls in owners for f in dataclasses.fields(cls)} | set(TRAFFIC_FIELDS) | {"g", *PASSAGE_FIELDS}
 
     def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:

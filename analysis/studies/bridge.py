@@ -27,8 +27,8 @@ from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.analysis.studies.sweep import SweepFile
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.parameters import Vehicle, from_kmh, to_kmh
-from wheelhop.model.physics.vehicles import MovingForce, Passage, SprungMass
+from wheelhop.model.physics.parameters import from_kmh, to_kmh
+from wheelhop.model.physics.vehicles import MovingForce, Passage
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
 #: The figures each speed's row carries.
@@ -59,7 +59,7 @@ def format_crossing(result: CrossingResult) -> str:
         lines.append(f"  least contact force {v['min_contact_force']:.1f} N (weight {v['weight']:.1f} N); lift-offs: {v['lift_offs']}")
     lines.append("events:" if s["events"] else "events: none")
     for e in s["events"]:
-        who = f" (vehicle {e['vehicle']})" if "vehicle" in e else ""
+        who = f" (vehicle {e['vehicle']}{', ' + e['contact'] if 'contact' in e else ''})" if "vehicle" in e else ""
         lines.append(f"  t = {e['t']:.6f} s  {e['kind']}{who}")
     return "\n".join(lines)
 
@@ -173,14 +173,7 @@ def spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
 
 def vehicle_frequencies(passage: Passage) -> list[float]:
     """The vehicle's own frequencies on a rigid road [Hz]."""
-    v = passage.vehicle
-    if isinstance(v, SprungMass):
-        return [math.sqrt(v.k / v.m) / (2.0 * math.pi)]
-    if isinstance(v, Vehicle):
-        K = np.array([[v.k1, -v.k1], [-v.k1, v.k1 + v.k2]])
-        M = np.diag([v.m1, v.m2])
-        return sorted(float(math.sqrt(w2) / (2.0 * math.pi)) for w2 in np.linalg.eigvals(np.linalg.solve(M, K)).real)
-    return []
+    return passage.vehicle.natural_frequencies()
 
 
 def marked_frequencies(case: BridgeCase, V: float, modes: int = 3) -> dict[str, list[float]]:

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, NullLocator
 
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing_result import CrossingResult
@@ -29,23 +29,25 @@ def crossing_figure(result: CrossingResult) -> Figure:
     ax_w.set(xlabel=xlabel, ylabel="mid-span deflection [mm] (down)", title=f"DAF = {result.amplification:.3f}")
     ax_w.invert_yaxis()
     ax_w.legend(loc="best", fontsize=8)
+    several = len(result.contacts) > len(result.kinds)
+    for i, (j, point) in enumerate(result.contacts):
+        ax_R.plot(result.t, result.signals["R"][:, i] / 1e3, label=f"vehicle {j} ({result.kinds[j]}{', ' + point if several else ''})")
     for j, kind in enumerate(result.kinds):
-        ax_R.plot(result.t, result.signals["R"][:, j] / 1e3, label=f"vehicle {j} ({kind})")
         ax_a.plot(result.t, result.signals["body_acc"][:, j], label=f"vehicle {j} ({kind})")
     for e in result.switches():
         ax_R.axvline(e.t, color="C3", lw=0.8, ls=":")
     ax_R.axhline(0.0, color="k", lw=0.6)
     ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title="contact forces (dotted: switches)")
-    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$] (down)", title="vehicle accelerations")
+    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s²] (down)", title="vehicle accelerations")
     for ax in (ax_R, ax_a):
         ax.set_xlim(result.t[0], result.t[-1])
         ax.legend(loc="best", fontsize=8)
     x, w = result.deflection_field(points=121)
     limit = float(np.max(np.abs(w))) or 1.0
     image = ax_field.pcolormesh(x, result.t, 1e3 * w.T, cmap="RdBu_r", vmin=-1e3 * limit, vmax=1e3 * limit, shading="auto", rasterized=True)
-    for j in range(len(result.kinds)):
-        on = result.on_span(j)
-        ax_field.plot(pos[on, j], result.t[on], color="k", lw=1.2)
+    for i in range(len(result.contacts)):
+        on = (pos[:, i] >= 0.0) & (pos[:, i] <= span.L)
+        ax_field.plot(pos[on, i], result.t[on], color="k", lw=1.2)
     ax_field.set(xlabel="x [m]", ylabel="time [s]", title="w(x, t) and the vehicles' paths", xlim=(0.0, span.L), ylim=(result.t[0], result.t[-1]))
     fig.colorbar(image, ax=ax_field, label="deflection [mm] (down)")
     return fig
@@ -76,8 +78,9 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
 def drive_by_figure(found: dict[str, Any]) -> Figure:
     """Body and axle acceleration spectra of each drive-by case, the marked frequencies drawn."""
     cases = list(found["spectra"])
-    fig = Figure(figsize=(12, 3.2 * len(cases)), layout="constrained")
+    fig = Figure(figsize=(12, 3.2 * len(cases)))  # a fixed layout: the constrained one took a third of the drawing time
     axes = np.atleast_2d(fig.subplots(len(cases), 2))
+    fig.subplots_adjust(left=0.06, right=0.99, top=1.0 - 0.13 / len(cases), bottom=0.18 / len(cases), hspace=0.38, wspace=0.16)
     marks = found["marks"]
     top = 3.0 * max(max(marks["bridge"][:2]), max(marks["vehicle"] or [0.0]))
     styles = {"bridge": ("C3", "-"), "shifted": ("C1", "--"), "driving": ("C2", ":"), "vehicle": ("C4", "-.")}
@@ -86,15 +89,19 @@ def drive_by_figure(found: dict[str, Any]) -> Figure:
             ax = axes[row, col]
             r = found["spectra"][label][name]
             keep = r["f"] <= top
-            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], 1e-12), color="C0", lw=1)
+            # Six decades below the peak: the marks' neighbourhood, not the rounding floor (and few ticks to lay out).
+            floor = max(float(np.max(r["X"][keep], initial=0.0)), 1e-300) * 1e-6
+            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], floor), color="C0", lw=1)
+            ax.set_ylim(floor, None)
             for kind, freqs in marks.items():
                 color, ls = styles[kind]
                 for i, f in enumerate(freqs):
                     if 0.0 < f <= top:
                         ax.axvline(f, color=color, ls=ls, lw=0.9, label=kind if i == 0 else None)
             ax.axvline(r["peak_hz"], color="k", lw=1.4, alpha=0.5, label=f"identified {r['peak_hz']:.3f} Hz")
-            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
+            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s²]",
                    title=f"{label}: {'body' if name == 'body_acc' else 'axle'} ({found['spectra'][label]['window_s']:.2f} s window)")  # fmt: skip
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
+            ax.yaxis.set_minor_locator(NullLocator())  # a decade's minor ticks cost most of the drawing, and tell little here
             ax.legend(loc="upper right", fontsize=7)
     return fig

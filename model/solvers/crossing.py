@@ -2,15 +2,18 @@
 
 :class:`CrossingProblem` gives the crossing model (:mod:`wheelhop.model.physics.crossing`) the
 interface of :class:`~wheelhop.model.solvers.problem.HybridProblem`, so the event-locating
-solvers (IDAS, CVODES, the exponential integrator) and the driver loop serve it unchanged: one contact state per vehicle, the
-guard the least of the vehicles' guards (positive while every state holds), and at its zero the
-vehicle whose guard vanished switches. A moving mass lands in a perfectly plastic impact
-(:meth:`CrossingProblem.reset`). Integration restarts where a vehicle enters or leaves the span and
+solvers (IDAS, CVODES, the exponential integrator) and the driver loop serve it unchanged: one contact state per contact point, the
+guard the least of the contact points' guards (positive while every state holds), and at its zero
+the contact point whose guard vanished switches. A mass riding the deck lands in a perfectly
+plastic impact (:meth:`CrossingProblem.reset`). Nothing here depends on a vehicle's kind: each
+kind brings its values, states, static state and contact points
+(:mod:`wheelhop.model.physics.vehicle_kind`). Integration restarts where a vehicle enters or leaves the span and
 at the road's kinks under each vehicle.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from typing import Any
@@ -22,19 +25,18 @@ from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
-    CROSSING_INTEGRANDS, KINEMATICS, SPAN_SIGNALS, SPAN_VALUES, VEHICLE_SIGNALS, VEHICLE_VALUES, CrossingModel,
-    CrossingStructure, build_crossing_model,
+    CROSSING_INTEGRANDS, CROSSING_SIGNALS, KINEMATICS, SPAN_SIGNALS, SPAN_VALUES, VEHICLE_SIGNALS, CrossingModel, CrossingStructure,
+    build_crossing_model,
 )  # fmt: skip
-from wheelhop.model.physics.pressure import patch_length_squared
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import Passage, weight
+from wheelhop.model.physics.vehicle_kind import StaticDeck
+from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
 from wheelhop.model.solvers.choose import Auto
+from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
+from wheelhop.model.solvers.events import Event
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
-
-#: The signals at output points, in the order of :attr:`CrossingProblem.signal_function`.
-CROSSING_SIGNALS = VEHICLE_SIGNALS + SPAN_SIGNALS + ("Tdd",)
 
 
 class CrossingProblem:
@@ -49,7 +51,7 @@ class CrossingProblem:
         self.x, self.t = model.x, model.t
         self.nv = model.nv
         self.switching = any(model.structure.switching)
-        self.initial_contact = (ContactState.CONTACT,) * self.nv
+        self.initial_contact = (ContactState.CONTACT,) * model.nc
         self.n_integrands = len(CROSSING_INTEGRANDS)
         self.key = ("crossing", model.structure, model.road_key, model.n_theta)
         #: What it asks of a solver (only those with Capability.CROSSINGS run it).
@@ -60,7 +62,7 @@ class CrossingProblem:
         self.P = ca.vertcat(model.base, self._u, model.s, ca.SX.sym("t0"), ca.SX.sym("t1"))
         n = self.P.numel()
         inside = ca.fmin(ca.fmax(model.t, self.P[n - 2] + ROAD_INSET), self.P[n - 1] - ROAD_INSET)
-        # Each vehicle's guard and the deck's kinematics as the steppers see them: at the time held
+        # Each contact point's guard and the deck's kinematics as the steppers see them: at the time held
         # inside the call's interval (at a stop, its right limit).
         self._guards = ca.Function("guards", [model.t, model.x, self.P], [ca.substitute(model.guards, model.t, inside)])
         self._kinematics = ca.Function("kinematics", [model.t, model.x, self.P], ca.substitute(
@@ -92,7 +94,7 @@ class CrossingProblem:
     def linear_key(self, P: np.ndarray) -> Any:
         """What :meth:`linear_part` depends on: base (the span's and the vehicles' values) and s."""
         nb = self.model.base.numel()
-        return np.ascontiguousarray(P[: nb + 1 + self.nv]).tobytes()
+        return np.ascontiguousarray(P[: nb + 1 + self.model.nc]).tobytes()
 
     def linear_part(self, P: np.ndarray) -> np.ndarray:
         """The Jacobian of the right-hand side with every vehicle off the span: the span's modes as
@@ -101,9 +103,9 @@ class CrossingProblem:
         m = self.model
         nb = m.base.numel()
         base = np.array(P[:nb], dtype=float)
-        for j, kind in enumerate(self.structure.kinds):
-            base[m.vehicle_offsets[j] + len(VEHICLE_VALUES[kind]) + KINEMATICS.index("x0")] = -1e9
-        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + 1 : nb + 1 + self.nv], base))
+        for o in m.kinematics_offsets:
+            base[o + KINEMATICS.index("x0")] = -1e9
+        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + 1 : nb + 1 + m.nc], base))
 
     @functools.cached_property
     def _jacobian(self) -> ca.Function:
@@ -115,7 +117,7 @@ class CrossingProblem:
         the exponential integrator whatever their frequency (they count as fast), their coupling
         a remainder - but for a moving mass in contact, which changes the modes' inertia (measured
         with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late)."""
-        split = "a moving mass couples the modes' inertia" if "mass" in self.structure.kinds else None
+        split = "a moving mass couples the modes' inertia" if self.structure.riding else None
         return SchemeFacts(0.0, math.inf, "the span's modes exact", split)
 
     # -- numbers of a run ------------------------------------------------------------------------------
@@ -128,8 +130,7 @@ class CrossingProblem:
         road = traffic.profile
         if road.key != self.model.road_key or road.theta.size != self.model.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.model.road_key})")
-        for j, p in enumerate(traffic.passages):
-            xi0, w = traffic.road_kinematics(p, span.L)
+        for (j, _), (_, _, xi0, w) in zip(self.model.contacts, traffic.contact_kinematics(span.L)):
             ends = (xi0, xi0 + w * traffic.tmax(span.L))
             if min(ends) < -1e-9 and math.isfinite(road.extent):  # a formula profile is defined everywhere
                 raise ParameterError("approach", traffic.approach, f"must be >= {-min(ends) + traffic.approach:g} m: vehicle {j} reads the road before xi = 0")
@@ -144,29 +145,32 @@ class CrossingProblem:
         for p in traffic.passages:
             x0, v = p.kinematics(span.L)
             xi0, w = traffic.road_kinematics(p, span.L)
-            values += [getattr(p.vehicle, name) for name in VEHICLE_VALUES[p.kind]] + [x0, v, xi0, w]
+            values += [getattr(p.vehicle, name) for name in p.vehicle.crossing_values] + [x0, v, xi0, w]
         return np.array(values, dtype=float)
 
     def load_scale(self, params: tuple[Span, float], traffic: Traffic) -> float:
         """The heaviest vehicle's weight [N], the scale of the guards."""
-        return max(weight(p.vehicle, params[1]) for p in traffic.passages)
+        return max(p.vehicle.weight(params[1]) for p in traffic.passages)
 
     def window(self, params: tuple[Span, float], traffic: Traffic) -> tuple[float, float]:
         """(dt, tmax) of a run [s]."""
         return traffic.dt, traffic.tmax(params[0].L)
 
     def stops(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
-        """Where a vehicle enters or leaves the span, and the road's kinks under each vehicle."""
+        """Where a contact point enters or leaves the span, and the road's kinks under each."""
         span, _ = params
         tmax = traffic.tmax(span.L)
         stops: dict[float, str] = {}
-        for j, p in enumerate(traffic.passages):
+        offsets = [d for p in traffic.passages for d in p.vehicle.offsets()]
+        for (j, point), (_, _, xi0, w), d in zip(self.model.contacts, traffic.contact_kinematics(span.L), offsets):
+            p = traffic.passages[j]
             times = p.span_times(span.L)
+            who = f"vehicle {j}" + (f" ({point.name})" if len(p.vehicle.contact_points) > 1 else "")
             if times is not None:
                 for t, what in zip(times, ("enters", "leaves")):
+                    t += d / p.V  # a point d behind the reference point, as much later
                     if 0.0 < t < tmax:
-                        stops.setdefault(round(t, 15), f"vehicle {j} {what} the span")
-            xi0, w = traffic.road_kinematics(p, span.L)
+                        stops.setdefault(round(t, 15), f"{who} {what} the span")
             for k in traffic.profile.kinks:
                 t = (k - xi0) / w if w else -1.0
                 if 0.0 < t < tmax:
@@ -176,29 +180,26 @@ class CrossingProblem:
     # -- the static state ----------------------------------------------------------------------------
 
     def static_modes(self, span: Span, g: float, passages: tuple[Passage, ...], positions: np.ndarray) -> np.ndarray:
-        """Static modal amplitudes (N, n) [m] with each vehicle's weight at ``positions`` (nv, n)
-        [m]: K_k T_k = load_factor sum_j psi_kj W_j, with the quarter car's patch at its static
+        """Static modal amplitudes (N, n) [m] with each contact point's static load at ``positions``
+        (nc, n) [m]: K_k T_k = load_factor sum_i psi_ki W_i, with a tyre's patch at its static
         length (the same shapes as the dynamic model)."""
         N = self.model.N
         kappa = span.wavenumbers(N)[:, None]
         positions = np.atleast_2d(positions)
         load = np.zeros((N, positions.shape[1]))
-        for j, p in enumerate(passages):
-            W = weight(p.vehicle, g)
-            xj = positions[j]
-            if p.kind == "quarter-car":
-                dz0 = W / p.vehicle.k2
-                dC2 = float(patch_length_squared(dz0, p.vehicle.r0))
-                psi = np.array(self.model.loaded_shape.map(xj.size)(xj[None, :], dC2, span.L))
-            else:
+        loads = [item for p in passages for item in p.vehicle.static_loads(g)]
+        for xj, (W, dC2) in zip(positions, loads):
+            if dC2 is None:
                 psi = np.where((xj >= 0.0) & (xj <= span.L), np.sin(kappa * xj), 0.0)
+            else:
+                psi = np.array(self.model.loaded_shape.map(xj.size)(xj[None, :], dC2, span.L))
             load += span.load_factor * psi * W
         return load / (span.modal_mass * span.frequencies(N)[:, None] ** 2)
 
     def positions(self, span: Span, traffic: Traffic, t: np.ndarray) -> np.ndarray:
-        """Each vehicle's contact point (nv, n) [m] at times t [s]."""
-        kin = [p.kinematics(span.L) for p in traffic.passages]
-        return np.array([x0 + v * np.asarray(t, dtype=float) for x0, v in kin])
+        """Each contact point's position (nc, n) [m] at times t [s]."""
+        t = np.asarray(t, dtype=float)
+        return np.array([x0 + v * t for x0, v, _, _ in traffic.contact_kinematics(span.L)])
 
     def initial_state(self, params: tuple[Span, float], traffic: Traffic, base: np.ndarray) -> np.ndarray:
         """At rest at t = 0: the span deflected statically by every vehicle's weight, each vehicle
@@ -212,88 +213,108 @@ class CrossingProblem:
         x[: m.N] = T
         phi, _, wx = (np.array(a) for a in m.kinematics(0.0, x, base))
         wx = wx.ravel()
+        kin = traffic.contact_kinematics(span.L)
+        c = 0
         for j, p in enumerate(traffic.passages):
+            deck = [StaticDeck(float(phi[:, i] @ T), -float(traffic.profile.height_at(kin[i][2])), kin[i][1] * wx[i])
+                    for i in range(c, c + len(p.vehicle.contact_points))]  # fmt: skip
+            c += len(deck)
             o = m.state_offsets[j]
-            xi0, _ = traffic.road_kinematics(p, span.L)
-            rC = -float(traffic.profile.height_at(xi0))
-            wC = float(phi[:, j] @ T)
-            veh = p.vehicle
-            if p.kind == "quarter-car":
-                x[o + 1] = (veh.m1 + veh.m2) * g / veh.k2 + wC + rC
-                x[o] = x[o + 1] + veh.m1 * g / veh.k1
-            elif p.kind == "sprung-mass":
-                x[o] = veh.m * g / veh.k + wC + rC
-            elif p.kind == "mass":
-                x[o], x[o + 1] = wC, p.kinematics(span.L)[1] * wx[j]
+            x[o : o + len(p.vehicle.crossing_states)] = p.vehicle.static_state(g, deck)
         return x
 
     # -- switches -------------------------------------------------------------------------------------
 
     def switching_contact(self, t: float, x: np.ndarray, P: np.ndarray) -> int:
-        """The vehicle that switches at (t, x): the one whose guard is least, as the steppers see
-        it (held inside the interval P starts at)."""
+        """The contact point that switches at (t, x): the one whose guard is least, as the
+        steppers see it (held inside the interval P starts at)."""
         guards = np.array(self._guards(t, x, P)).ravel()
         allowed = np.array(self.structure.switching)
         return int(np.argmin(np.where(allowed, guards, np.inf)))
 
+    def vehicle_of(self, contact: int) -> int:
+        """The vehicle a contact point belongs to."""
+        return self.model.contacts[contact][0]
+
+    def named(self, event: Event) -> Event:
+        """A switch of contact point ``event.vehicle`` (the loop's index) naming its vehicle, and
+        the point where the vehicle has several."""
+        if event.vehicle is None:
+            return event
+        j, point = self.model.contacts[event.vehicle]
+        several = len(self.structure.classes[j].contact_points) > 1
+        return dataclasses.replace(event, vehicle=j, contact=point.name if several else None)
+
     def reset(self, which: int, before: tuple[ContactState, ...], after: list[ContactState], t: float, x: np.ndarray, base: np.ndarray) -> np.ndarray:
-        """The state after a switch (masses only; the quarter car's tyre takes up any velocity).
+        """The state after a switch of contact point ``which`` (riding masses only; a tyre takes
+        up any velocity).
 
         A lift-off starts the flight from the deck's position and velocity. A touch-down is a
-        perfectly plastic impact of the masses in contact then: impulses J with (diag(1/m) +
-        load_factor / (mu L/2) Phi^T Phi) J = their approach velocities (zero for those already in
-        contact, which move with the deck), after which each moves with the deck; the landing
-        mass is put on the deck's surface."""
-        if self.structure.kinds[which] != "mass":
+        perfectly plastic impact of the riding masses in contact then: impulses J with
+        (diag(1/m) + load_factor / (mu L/2) Phi^T Phi) J = their approach velocities (zero for
+        those already in contact, which move with the deck), after which each moves with the
+        deck; the landing mass is put on the deck's surface."""
+        if self.model.contacts[which][1].riding is None:
             return x
         P = self._P(base, after, t)
         if after[which] is ContactState.FLIGHT:
             return self._on_deck(x, [which], P, t)
         m = self.model
-        active = [j for j, k in enumerate(self.structure.kinds) if k == "mass" and after[j] is ContactState.CONTACT]
+        active = [i for i in self._riding if after[i] is ContactState.CONTACT]
         phi, wt, wx = (np.array(a) for a in self._kinematics(t, x, P))
-        masses = np.array([base[m.vehicle_offsets[j]] for j in active])
+        masses = np.array([base[self._riding_index(i, 2)] for i in active])
         c = self._load_factor(base) / (0.5 * base[m.base_names.index("mu")] * base[m.base_names.index("L")])
         Phi = phi[:, active]
         approach = np.zeros(len(active))
-        i = active.index(which)
-        approach[i] = x[m.state_offsets[which] + 1] - (wt.ravel()[which] + self._speed(base, which) * wx.ravel()[which])
+        k = active.index(which)
+        approach[k] = x[self._riding_index(which, 1)] - (wt.ravel()[which] + self._speed(base, which) * wx.ravel()[which])
         J = np.linalg.solve(np.diag(1.0 / masses) + c * Phi.T @ Phi, approach)
         x = x.copy()
         x[m.N : 2 * m.N] += c * Phi @ J
         return self._on_deck(x, active, P, t)
 
     def at_stop(self, t: float, x: np.ndarray, states: tuple[ContactState, ...], base: np.ndarray) -> np.ndarray:
-        """The state just after a stop: a mass in contact takes the deck's position and velocity
-        there (crossing an edge of a deflected span changes its slope)."""
-        riding = [j for j, k in enumerate(self.structure.kinds) if k == "mass" and states[j] is ContactState.CONTACT]
+        """The state just after a stop: a riding mass in contact takes the deck's position and
+        velocity there (crossing an edge of a deflected span changes its slope)."""
+        riding = [i for i in self._riding if states[i] is ContactState.CONTACT]
         return self._on_deck(x, riding, self._P(base, states, t), t) if riding else x
 
-    def _on_deck(self, x: np.ndarray, vehicles: list[int], P: np.ndarray, t: float) -> np.ndarray:
-        """x with the masses ``vehicles`` at the deck's position and velocity under them."""
+    @functools.cached_property
+    def _riding(self) -> list[int]:
+        """The contact points whose mass rides the deck."""
+        return [i for i, (_, point) in enumerate(self.model.contacts) if point.riding is not None]
+
+    def _riding_index(self, contact: int, which: int) -> int:
+        """Where a riding point's position (0) or velocity (1) state is in x, or its mass (2) in base."""
+        m = self.model
+        j, point = m.contacts[contact]
+        cls = self.structure.classes[j]
+        name = point.riding[which]  # type: ignore[index]
+        if which == 2:
+            return m.vehicle_offsets[j] + cls.crossing_values.index(name)
+        return m.state_offsets[j] + cls.crossing_states.index(name)
+
+    def _on_deck(self, x: np.ndarray, contacts: list[int], P: np.ndarray, t: float) -> np.ndarray:
+        """x with the riding masses at ``contacts`` at the deck's position and velocity under them."""
         m = self.model
         phi, wt, wx = (np.array(a) for a in self._kinematics(t, x, P))
         x = x.copy()
         base = P[: m.base.numel()]
-        for j in vehicles:
-            o = m.state_offsets[j]
-            x[o], x[o + 1] = phi[:, j] @ x[: m.N], wt.ravel()[j] + self._speed(base, j) * wx.ravel()[j]
+        for i in contacts:
+            x[self._riding_index(i, 0)], x[self._riding_index(i, 1)] = phi[:, i] @ x[: m.N], wt.ravel()[i] + self._speed(base, i) * wx.ravel()[i]
         return x
 
     def _P(self, base: np.ndarray, states: Any, t: float) -> np.ndarray:
         return np.concatenate([base, [0.0], [float(s) for s in states], [t, math.inf]])
 
-    def _speed(self, base: np.ndarray, j: int) -> float:
-        kind = self.structure.kinds[j]
-        return float(base[self.model.vehicle_offsets[j] + len(VEHICLE_VALUES[kind]) + KINEMATICS.index("v")])
+    def _speed(self, base: np.ndarray, contact: int) -> float:
+        return float(base[self.model.kinematics_offsets[self.vehicle_of(contact)] + KINEMATICS.index("v")])
 
     def _load_factor(self, base: np.ndarray) -> float:
         return float(base[self.model.base_names.index("load_factor")])
 
-    def assemble(self, signals: Any, **parts: Any) -> Any:
+    def assemble(self, signals: Any, **parts: Any) -> CrossingResult:
         """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run."""
-        from wheelhop.model.solvers.crossing_result import assemble_crossing
-
         return assemble_crossing(self, signals, **parts)
 
 

@@ -9,9 +9,8 @@ from typing import Any
 import numpy as np
 
 from wheelhop.model.errors import SolverError
-from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, VEHICLE_SIGNALS
+from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, CROSSING_SIGNALS, VEHICLE_SIGNALS
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import weight
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.traffic import Traffic
 
@@ -22,12 +21,13 @@ class CrossingResult:
 
     Attributes
     ----------
-    t : (n,) times [s]; x : (n, nx) states ([T; T'; vehicle states]); s : (n, nv) contact states.
+    t : (n,) times [s]; x : (n, nx) states ([T; T'; vehicle states]); s : (n, nc) contact states,
+        one per contact point (:attr:`contacts`; one per vehicle for the built-in kinds).
     signals : dict
-        Per-vehicle signals (n, nv): ``position`` of the contact point [m], ``R`` contact force [N],
-        ``R_if_contact`` [N], ``wC`` deck deflection under the vehicle [m], ``body_acc`` and
-        ``axle_acc`` [m/s^2] (down positive), ``dz`` tyre deflection (quarter car), spring
-        deflection (sprung mass) or z - w_C (mass) [m], ``rC`` road input [m]; span signals (n,):
+        Per contact point (n, nc): ``position`` [m], ``R`` contact force [N], ``R_if_contact`` [N],
+        ``wC`` deck deflection under it [m], ``dz`` tyre deflection (quarter car), spring
+        deflection (sprung mass) or z - w_C (mass) [m], ``rC`` road input [m]; per vehicle (n, nv):
+        ``body_acc`` and ``axle_acc`` [m/s^2] (down positive); span signals (n,):
         ``w_mid`` mid-span deflection [m], ``acc_mid`` mid-span acceleration [m/s^2], ``energy``
         [J]; ``Tdd`` (n, N) modal accelerations [m/s^2].
     static_mid : (n,)
@@ -78,10 +78,20 @@ class CrossingResult:
     def switches(self, vehicle: int | None = None) -> list[Event]:
         return [e for e in self.events if e.kind is EventKind.SWITCH and (vehicle is None or e.vehicle in (vehicle, None))]
 
+    @property
+    def contacts(self) -> list[tuple[int, str]]:
+        """Every contact point as (vehicle, name), in the order of ``s`` and of the per-contact
+        signals."""
+        return [(j, point.name) for j, p in enumerate(self.traffic.passages) for point in p.vehicle.contact_points]
+
+    def contact_columns(self, vehicle: int) -> list[int]:
+        """The columns of the vehicle's contact points in ``s`` and the per-contact signals."""
+        return [i for i, (j, _) in enumerate(self.contacts) if j == vehicle]
+
     def on_span(self, vehicle: int) -> np.ndarray:
-        """Mask of the output points with the vehicle's contact point on the span (every point
-        for a fixed vehicle)."""
-        xj = self.signals["position"][:, vehicle]
+        """Mask of the output points with the vehicle's (first) contact point on the span (every
+        point for a fixed vehicle)."""
+        xj = self.signals["position"][:, self.contact_columns(vehicle)[0]]
         return (xj >= 0.0) & (xj <= self.span.L)
 
     # -- summaries ------------------------------------------------------------------------------------
@@ -114,14 +124,14 @@ class CrossingResult:
         mask = self.on_span(j)
         acc = self.signals["body_acc"][mask, j]
         acc = acc - np.mean(acc) if acc.size else acc
-        R = self.signals["R"][:, j]
+        R = self.signals["R"][:, self.contact_columns(j)]
         lifts = [e.t for e in self.switches(j) if e.name == "lift-off"]
         return {
             "kind": self.kinds[j],
             "body_acc_rms": float(np.sqrt(np.mean(acc**2))) if acc.size else math.nan,
             "body_acc_peak": float(np.max(np.abs(acc))) if acc.size else math.nan,
             "min_contact_force": float(np.min(R)),
-            "weight": weight(self.traffic.passages[j].vehicle, self.g),
+            "weight": self.traffic.passages[j].vehicle.weight(self.g),
             "lift_offs": len(lifts),
             "first_lift_off": lifts[0] if lifts else None,
         }
@@ -149,9 +159,9 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     SolverError
         If any state or signal is not finite.
     """
-    from wheelhop.model.solvers.crossing import CROSSING_SIGNALS
-
     span, g = params
+    # A switch names its contact point's vehicle (and the point, where the vehicle has several).
+    events = [problem.named(e) for e in events]
     values = signals(t_road[None, :], X.T, s.T, u[None, :], base)
     named = {name: np.asarray(v).T for name, v in zip(CROSSING_SIGNALS, values)}
     out = {name: (named[name] if name in VEHICLE_SIGNALS or name == "Tdd" else named[name].ravel()) for name in CROSSING_SIGNALS}
@@ -162,7 +172,7 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     mid = np.sin(span.wavenumbers(problem.model.N) * span.L / 2.0)
     static_mid = mid @ problem.static_modes(span, g, scenario.passages, problem.positions(span, scenario, t))
     # The static line's peak, also where a vehicle is at mid-span (between output points).
-    at_mid = [(0.5 * span.L - x0) / v for x0, v in (p.kinematics(span.L) for p in scenario.passages) if v]
+    at_mid = [(0.5 * span.L - x0) / v for x0, v, _, _ in scenario.contact_kinematics(span.L) if v]
     at_mid = np.array([tm for tm in at_mid if t[0] <= tm <= t[-1]])
     peak = float(np.max(static_mid))
     if at_mid.size:

@@ -3,8 +3,10 @@ resumable) and drive-by frequencies against the span's true f_b1."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -13,9 +15,11 @@ import pytest
 from wheelhop.analysis.cli.main import main
 from wheelhop.analysis.studies.bridge import marked_frequencies, spectrum, speed_sweep
 from wheelhop.analysis.studies.bridge_case import BridgeCase
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.fields import quantity
 from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import MovingForce, Passage
+from wheelhop.model.physics.vehicles import VEHICLES, MovingForce, Passage
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "bridge"
 
@@ -57,6 +61,29 @@ def test_shipped_cases_load_and_run(capsys: pytest.CaptureFixture[str]) -> None:
     assert quarter.structure.N == 20 and quarter.span.zeta == 0.02
 
 
+@dataclass(frozen=True)
+class Axle(MovingForce):
+    """A moving force of its own kind, with its own default (defined and registered here)."""
+
+    P: float = quantity(80e3, "N", "axle load")
+
+
+def test_a_registered_vehicle_kind_reads_from_a_bridge_file(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``kind = "axle"`` builds the registered class from the table's fields, checked by their
+    metadata; its crossing is the moving force's of the same load."""
+    monkeypatch.setitem(VEHICLES._items, "axle", Axle)
+    text = '[structure]\nN = 2\n[[vehicles]]\nkind = "axle"\nP = 1e5\nspeed = 90\n'
+    case = BridgeCase.from_toml(text)
+    assert case.passages[0].vehicle == Axle(P=1e5) and case.structure.kinds == ("axle",)
+    assert case.describe()["vehicles"][0]["kind"] == "axle"
+    force = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=MovingForce(1e5)),))
+    assert case.run().amplification == pytest.approx(force.run().amplification, rel=1e-12)
+    with pytest.raises(ParameterError, match="P = -1.0: must be > 0"):
+        BridgeCase.from_toml(text.replace("1e5", "-1.0"))
+    with pytest.raises(ParameterError, match="kind = 'axel': must be one of quarter-car, sprung-mass, force, mass, axle"):
+        BridgeCase.from_toml(text.replace('"axle"', '"axel"'))
+
+
 def test_set_reaches_span_vehicle_and_run() -> None:
     case = BridgeCase().with_assignments(["zeta=0.03", "m1=1000", "N=7", "after=0.2", "speed=72"])
     assert case.span.zeta == 0.03 and case.passages[0].vehicle.m1 == 1000.0 and case.structure.N == 7
@@ -65,11 +92,11 @@ def test_set_reaches_span_vehicle_and_run() -> None:
 
 def test_speed_sweep_is_parallel_and_resumes(tmp_path: Path) -> None:
     """Two workers; the CSV holds one row per speed; a second call runs nothing new. The factor
-    over alpha follows Frýba's moving force (N = 6, the free vibration included)."""
+    over alpha follows Frýba's moving force (N = 3, the free vibration included)."""
     from reference_moving_loads import fryba_amplification
 
     span = Span()
-    case = BridgeCase(span=span, passages=(Passage(MovingForce(1e5)),), structure=CrossingStructure(N=6, kinds=("force",)),
+    case = BridgeCase(span=span, passages=(Passage(MovingForce(1e5)),), structure=CrossingStructure(N=3, kinds=("force",)),
                       after=2 * math.pi / span.frequencies(1)[0], dt=2e-4)  # fmt: skip
     speeds = [0.3 * span.critical_speed() * 3.6, 0.5 * span.critical_speed() * 3.6]
     out = tmp_path / "speeds.csv"
@@ -77,7 +104,7 @@ def test_speed_sweep_is_parallel_and_resumes(tmp_path: Path) -> None:
     assert [r["status"] for r in rows] == ["ok", "ok"]
     for r, alpha in zip(rows, (0.3, 0.5)):
         assert r["alpha"] == pytest.approx(alpha)
-        assert r["max_deflection"] / span.static_midspan(1e5) == pytest.approx(fryba_amplification(alpha, terms=6), rel=1e-4)
+        assert r["max_deflection"] / span.static_midspan(1e5) == pytest.approx(fryba_amplification(alpha, terms=3), rel=1e-4)
     lines = out.read_text().splitlines()
     assert len(lines) == 3
     again = speed_sweep(case, speeds, workers=2, out=out, show_progress=False)
@@ -102,9 +129,10 @@ def test_spectrum_reads_a_sine_amplitude_and_frequency() -> None:
 
 def test_drive_by_identifies_the_first_bridge_frequency(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     """On a smooth deck at 36 km/h the crossing vehicle's axle reads f_b1 within 1 %, parked within
-    0.5 %; the marked frequencies follow Yang, Lin & Yau's list."""
+    0.5 %; the marked frequencies follow Yang, Lin & Yau's list. (3 modes: the readings are those
+    of 6 modes, 0.28 % and 0.04 %.)"""
     plot = tmp_path / "d.png"
-    found = run_json(capsys, "drive-by", "--modes", "6", "--speed", "36", "--plot", str(plot))
+    found = run_json(capsys, "drive-by", "--modes", "3", "--speed", "36", "--plot", str(plot))
     fb1 = found["true_f_b1"]
     assert fb1 == pytest.approx((math.pi / 25.0) ** 2 * math.sqrt(2.87e9 * 2.9 / 2303.0) / (2 * math.pi))
     smooth = found["spectra"]["smooth"]

@@ -11,10 +11,10 @@ from wheelhop.analysis.cli.options import CONTACT_LAWS, add_law, add_modes, chec
 def add_bridge_case(p: argparse.ArgumentParser) -> None:
     """--speed, --vehicle, --vehicles, --modes, --law, --contact (the fields of the case, but for
     the vehicles' files and kinds)."""
-    from wheelhop.analysis.studies.bridge_case import VEHICLE_CLASSES
+    from wheelhop.model.physics.vehicles import VEHICLES
 
     field_flag(p, "--speed", "speed", check=check_speed, type=float, metavar="KMH", help="every vehicle's speed [km/h] (default: the file's, or 100)")
-    p.add_argument("--vehicle", choices=tuple(VEHICLE_CLASSES), help="one vehicle of this kind, with its default values (see --set)")
+    p.add_argument("--vehicle", choices=VEHICLES.names(), help="one vehicle of this kind, with its default values (see --set)")
     p.add_argument("--vehicles", metavar="FILE", help="the vehicles from a TOML file of [[vehicles]] tables (a convoy, opposing traffic)")
     add_modes(p, "number of span modes, all of them (default 20)")
     add_law(p, "the quarter car's pressure law (default uniform)")
