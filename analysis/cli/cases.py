@@ -56,9 +56,9 @@ class BridgeKind:
     def base(self, args: argparse.Namespace) -> Any:
         from wheelhop.analysis.studies.bridge_case import BridgeCase, passage_from
         from wheelhop.model.errors import ParameterError
-        from wheelhop.model.physics.vehicles import VEHICLES
         from wheelhop.model.fields import parse_toml
         from wheelhop.model.physics.parameters import read_text
+        from wheelhop.model.physics.vehicles import VEHICLES
 
         case = BridgeCase.load(args.params) if getattr(args, "params", None) else BridgeCase()
         vehicles, vehicle = getattr(args, "vehicles", None), getattr(args, "vehicle", None)

@@ -9,19 +9,27 @@ CasADi at module level, so ``wheelhop --help`` starts fast.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 from typing import Any
 
 from wheelhop.analysis.cli.flags import CaseKind, field_flag
 from wheelhop.analysis.cli.limits import check_size
 
-#: The choices of the options (checked against the library's own tables in the tests).
-CONTACT_LAWS = ("unilateral", "paper", "bonded")
-PRESSURE_LAWS = ("uniform", "parabola", "cosine", "cosine2")
-METHODS = ("auto", "idas", "cvodes", "exponential", "paper-rk4")
-EVENT_MODES = ("auto", "casadi", "chunked")
-ROADS = ("bump", "cosine-bump", "step", "pothole", "sine", "iso8608", "csv", "flat")
-ROAD_CLASSES = tuple("ABCDEFGH")
+
+def contact_laws(switching_only: bool = False) -> tuple[str, ...]:
+    """The registered contact laws' names (``switching_only``: those under which the wheel can
+    leave the road)."""
+    from wheelhop.model.physics.contact import CONTACT_LAWS
+
+    return tuple(name for name, law in CONTACT_LAWS.items() if law.switching or not switching_only)
+
+
+def road_classes() -> tuple[str, ...]:
+    """The ISO 8608 classes."""
+    from wheelhop.model.physics.iso8608 import CLASSES
+
+    return CLASSES
 
 
 def add_common(parser: argparse.ArgumentParser, kind: CaseKind) -> None:
@@ -65,7 +73,9 @@ def add_modes(parser: argparse.ArgumentParser, what: str = "number of beam modes
 
 def add_law(parser: argparse.ArgumentParser, what: str = "pressure law over the contact patch (default uniform)") -> None:
     """``--law NAME``: the field pressure_law."""
-    field_flag(parser, "--law", "pressure_law", choices=PRESSURE_LAWS, help=what)
+    from wheelhop.model.physics.pressure import PRESSURE_LAWS
+
+    field_flag(parser, "--law", "pressure_law", choices=PRESSURE_LAWS.names(), help=what)
 
 
 def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
@@ -76,91 +86,127 @@ def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
     field_flag(parser, "--tmax", "tmax", type=float, metavar="S", help="end of the window [s] (default 5)")
     field_flag(parser, "--dt", "dt", type=float, metavar="S", help="output step [s]; the step of --method paper-rk4 (default 0.001)")
     if solver:
-        add_method(
-            parser,
-            "auto (default: cvodes for an oscillatory model, idas for a stiff one), idas, cvodes, exponential (ETDRK4 on the linear model's modes), or the paper's paper-rk4",
-        )
-        parser.add_argument("--events", choices=EVENT_MODES, help="switch detection of idas: auto (default), casadi or chunked")
-        parser.add_argument(
-            "--compiled",
-            action="store_true",
-            help="the compiled fast path (RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)",
-        )
+        add_method(parser)
+        events = _setting_field("events")
+        takes = ", ".join(name for name, cls in _solvers().items() if _has_setting(cls, "events"))
+        parser.add_argument("--events", choices=events.metadata["choices"], help=f"switch detection of {takes}: {', '.join(events.metadata['choices'])} (default {events.default})")
+        parser.add_argument("--compiled", action="store_true", help="the compiled fast path (--method compiled: RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")  # fmt: skip
 
 
-def add_method(parser: argparse.ArgumentParser, what: str = "auto (default), idas, cvodes, exponential or paper-rk4") -> None:
-    parser.add_argument("--method", choices=METHODS, default="auto", help=what)
+def _solvers() -> Any:
+    """The solver registry, with the built-ins registered."""
+    import wheelhop.model.solvers  # noqa: F401 - registers the built-in solvers
+    from wheelhop.model.solvers.base import SOLVERS
+
+    return SOLVERS
 
 
-def add_contact(parser: argparse.ArgumentParser, laws: tuple[str, ...] = CONTACT_LAWS) -> None:
-    """``--contact``: an option of the run (the quarter-car commands; default unilateral)."""
-    parser.add_argument("--contact", choices=laws, default="unilateral", help="contact law (default unilateral)")
+def _has_setting(cls: type, name: str) -> bool:
+    import dataclasses
+
+    return any(f.name == name for f in dataclasses.fields(cls))
+
+
+def _setting_field(name: str) -> Any:
+    """The field ``name`` of the first registered solver that has it (its choices and default)."""
+    import dataclasses
+
+    for _, cls in _solvers().items():
+        for f in dataclasses.fields(cls):
+            if f.name == name:
+                return f
+    raise LookupError(name)  # pragma: no cover - a built-in solver has it
+
+
+def add_method(parser: argparse.ArgumentParser) -> None:
+    """``--method NAME``: a registered solver (a user's own included), built with its defaults."""
+    solvers = _solvers()
+    described = "; ".join(f"{name}: {_summary(cls)}" for name, cls in solvers.items())
+    parser.add_argument("--method", choices=solvers.names(), default="auto", help=f"the solver (default auto). {described}")
+
+
+def _summary(cls: type) -> str:
+    """The first sentence of a class's docstring, for help texts."""
+    text = " ".join((cls.__doc__ or cls.__name__).split())
+    return text.split(". ")[0].rstrip(".")
+
+
+def add_contact(parser: argparse.ArgumentParser, switching_only: bool = False) -> None:
+    """``--contact``: an option of the run (the quarter-car commands; default unilateral), one of
+    the registered contact laws (``switching_only``: those under which the wheel can leave)."""
+    parser.add_argument("--contact", choices=contact_laws(switching_only), default="unilateral", help="contact law (default unilateral)")
+
+
+def road_options() -> dict[str, Any]:
+    """Every registered road's options, by name: {option: (its RoadOption, the roads that read it)}."""
+    from wheelhop.model.physics.roads import ROADS
+
+    found: dict[str, Any] = {}
+    for road, cls in ROADS.items():
+        for option in cls.road_options():
+            found.setdefault(option.name, (option, []))[1].append(road)
+    return found
 
 
 def add_road(parser: argparse.ArgumentParser, default: str | None = "bump") -> None:
-    """``--road`` and the shape options of each profile (``default`` None: the command's own, e.g.
-    a bridge file's deck)."""
+    """``--road`` (a registered road, a user's own included) and a flag for each option of the
+    registered roads, typed, described and defaulted by the option's field (``default`` None: the
+    command's own road, e.g. a bridge file's deck)."""
+    from wheelhop.model.physics.roads import ROADS
+
     group = parser.add_argument_group("road profile")
     what = {"bump": "the paper's parabolic bump", None: "the bridge file's, else flat"}.get(default, default)
-    group.add_argument("--road", choices=ROADS, default=default, help=f"the road (default: {what})")
-    group.add_argument("--height", type=float, help="bump or step height, pothole depth [m] (default hE)")
-    group.add_argument("--length", type=float, help="bump, pothole or ramp length [m] (default LE)")
-    group.add_argument("--start", type=float, help="distance before the feature [m] (default V t0)")
-    group.add_argument("--edge", type=float, help="length of a pothole's sloped edges [m] (default 0.05)")
-    group.add_argument("--amplitude", type=float, help="sine amplitude [m] (default 0.01)")
-    group.add_argument("--wavelength", type=float, help="sine wavelength [m] (default 5)")
-    group.add_argument("--class", dest="road_class", choices=ROAD_CLASSES, help="ISO 8608 class (iso8608; default C)")
-    group.add_argument("--seed", type=int, help="seed of the random road (iso8608; default 0)")
-    group.add_argument("--profile", metavar="CSV", help="measured profile, columns distance_m,height_m (csv)")
+    group.add_argument("--road", choices=ROADS.names(), default=default, help=f"the road (default: {what})")
+    for name, (option, roads) in road_options().items():
+        meta = option.meta
+        flags = [f"--{name.replace('_', '-')}"] + ([f"--{name.removeprefix('road_')}"] if name.startswith("road_") else [])
+        kind = {"float": float, "int": int}.get(meta["kind"], str)
+        unit = f" [{meta['unit']}]" if meta.get("unit") not in (None, "-") else ""
+        if option.source is not None:
+            default_text = f"; default: the scenario's {option.source.name.lower().replace('_', ' ')}"
+        elif option.default is not dataclasses.MISSING:
+            default_text = f"; default {option.default}"
+        else:
+            default_text = "; required"
+        group.add_argument(*flags, dest=name, type=kind, choices=meta.get("choices"), metavar=None if meta.get("choices") else name.upper(),
+                           help=f"{meta.get('doc', name)}{unit} ({', '.join(roads)}{default_text})")  # fmt: skip
 
 
 def road_from(args: argparse.Namespace, base: Any = None) -> Any:
     """The road options as a :class:`RoadSpec`. Over ``base`` (a case file's road), the options
     given replace its own and leave the rest; a ``--road`` of another name starts afresh."""
-    import dataclasses
-
     from wheelhop.analysis.studies.roads import RoadSpec
 
-    given = {k: getattr(args, k) for k in ROAD_OPTIONS if getattr(args, k, None) is not None}
+    given = given_road_options(args)
     if base is not None and args.road in (None, base.name):
-        return dataclasses.replace(base, **given)
+        return RoadSpec(base.name, **{**dict(base.options), **given})
     return RoadSpec(args.road, **given)
 
 
-#: The shape options of ``--road`` (the fields of a RoadSpec).
-ROAD_OPTIONS = ("height", "length", "start", "edge", "amplitude", "wavelength", "road_class", "seed", "profile")
+def given_road_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The road options given on the command line."""
+    return {name: getattr(args, name) for name in road_options() if getattr(args, name, None) is not None}
 
 
 def solver_from(args: argparse.Namespace) -> Any:
     """The solver the options name (``--method``, ``--compiled``, ``--events``; a command without
-    one of them has its default): auto (CVODES or IDAS by the model's eigenvalues), IDAS,
-    CVODES, the compiled path (RK4 or the implicit step, by the fastest eigenvalue) or the paper's
-    procedure."""
+    one of them has its default), looked up in the solver registry and built with its defaults and
+    the settings the options give."""
     from wheelhop.model.errors import ParameterError
-    from wheelhop.model.solvers.choose import Auto, Compiled
-    from wheelhop.model.solvers.idas import CVODES, IDAS
-    from wheelhop.model.solvers.paper import PaperRK4
 
     method, compiled, events = getattr(args, "method", "auto"), getattr(args, "compiled", False), getattr(args, "events", None)
-    if method == "paper-rk4":
-        if compiled:
-            raise ParameterError("--compiled", True, "picks its own scheme: give no --method (paper-rk4 is the paper's own procedure)")
-        if events is not None:
-            raise ParameterError("--events", events, "applies to the adaptive methods only (paper-rk4 checks the guard after each step)")
-        return PaperRK4()
     if compiled:
-        if method not in ("auto", "idas"):
-            raise ParameterError("--compiled", True, f"picks its own scheme: give no --method (got {method})")
-        if events == "casadi":
-            raise ParameterError("--events", events, "the compiled path locates switches itself: use auto or chunked")
-        return Compiled()
-    if method == "exponential":
-        from wheelhop.model.solvers.exponential import Exponential
-
-        if events is not None:
-            raise ParameterError("--events", events, "applies to idas and cvodes (exponential locates switches on its output grid)")
-        return Exponential()
-    return {"auto": Auto, "idas": IDAS, "cvodes": CVODES}[method](events=events or "auto")
+        if method != "auto":
+            raise ParameterError("--compiled", True, f"picks its own scheme: give no --method (got {method}; --compiled is --method compiled)")
+        method = "compiled"
+    cls = _solvers().get(method)
+    settings = {}
+    if events is not None:
+        if not _has_setting(cls, "events"):
+            takes = ", ".join(name for name, c in _solvers().items() if _has_setting(c, "events"))
+            raise ParameterError("--events", events, f"applies to {takes}; {'--compiled' if compiled else method} locates switches its own way")
+        settings["events"] = events
+    return cls(**settings)
 
 
 def check_plot(args: argparse.Namespace) -> None:

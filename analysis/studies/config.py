@@ -33,6 +33,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from wheelhop.analysis.studies.iri import GoldenCar
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Composite, parse_assignments, parse_toml
 from wheelhop.model.files import write_text_atomic
@@ -40,8 +41,7 @@ from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.iso8608 import ISO8608
 from wheelhop.model.physics.parameters import Parameters, read_text
 from wheelhop.model.scenario import Scenario
-from wheelhop.analysis.studies.iri import GoldenCar
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 
 #: Old field names and the names they have now.
 LEGACY_NAMES = {"law": "pressure_law"}

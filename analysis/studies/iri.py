@@ -20,7 +20,6 @@ from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.roads import check_samples, read_profile_csv
 
-
 #: The largest sample interval [m] below which the IRI is computed without a warning.
 MAX_INTERVAL = 0.3
 #: An IRI above this [m/km] is beyond any road: rough unpaved roads reach about 20 m/km.

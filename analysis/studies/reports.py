@@ -7,7 +7,6 @@ from wheelhop.model.physics.parameters import to_kmh
 from wheelhop.model.physics.statics import StaticState
 from wheelhop.model.solvers.result import SimulationResult
 
-
 #: The figures of a run as printed: name, unit, decimals (forces to 0.1 N, times to 0.1 ms).
 FIGURES = (("acc_rms", "m/s^2", 4), ("Q_rms", "N", 1), ("t_lc", "s", 4), ("acc_peak", "m/s^2", 4), ("Q_peak", "N", 1),
            ("Q_min", "N", 1), ("travel_max", "m", 4), ("lift_offs", "", 0))  # fmt: skip

@@ -9,7 +9,7 @@ from wheelhop.analysis.cli.cases import BRIDGE, case_from
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
 from wheelhop.analysis.cli.exits import EXIT_FAILED
 from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import ROAD_OPTIONS, add_road, check_plot, road_from
+from wheelhop.analysis.cli.options import add_road, check_plot, given_road_options, road_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "vehicles crossing a bridge: deflection, amplification factor (over speeds), accelerations, lift-off"
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
     resolved = case_from(args)
     case = resolved.case
-    if args.road is not None or any(getattr(args, k, None) is not None for k in ROAD_OPTIONS):
+    if args.road is not None or given_road_options(args):
         case = dataclasses.replace(case, road=road_from(args, case.road))  # shape options alone change the case's own road
     if args.speeds is None and (args.out is not None):
         raise ParameterError("--out", args.out, "applies to --speeds only")

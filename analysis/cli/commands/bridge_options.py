@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from wheelhop.analysis.cli.flags import field_flag
-from wheelhop.analysis.cli.options import CONTACT_LAWS, add_law, add_modes, check_speed
+from wheelhop.analysis.cli.options import add_law, add_modes, check_speed, contact_laws
 
 
 def add_bridge_case(p: argparse.ArgumentParser) -> None:
@@ -18,4 +18,4 @@ def add_bridge_case(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vehicles", metavar="FILE", help="the vehicles from a TOML file of [[vehicles]] tables (a convoy, opposing traffic)")
     add_modes(p, "number of span modes, all of them (default 20)")
     add_law(p, "the quarter car's pressure law (default uniform)")
-    field_flag(p, "--contact", "contact", choices=CONTACT_LAWS, help="contact law (default: the file's, or unilateral)")
+    field_flag(p, "--contact", "contact", choices=contact_laws(), help="contact law (default: the file's, or unilateral)")

@@ -6,7 +6,7 @@ import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import CONTACT_LAWS, add_contact, add_speed, check_plot
+from wheelhop.analysis.cli.options import add_contact, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
 HELP = "T_LC and RMS values for N = 1..20 beam modes"
@@ -18,7 +18,7 @@ PAPER_N = 5
 def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--max-modes", type=int, default=20, metavar="N", help="largest N (default 20)")
     add_speed(p)
-    add_contact(p, tuple(law for law in CONTACT_LAWS if law != "bonded"))
+    add_contact(p, switching_only=True)
     p.add_argument("--static-correction", action="store_true", help="also run each N with the modes above it kept quasi-statically")
 
 

@@ -7,7 +7,7 @@ import math
 
 from wheelhop.analysis.cli.cases import BRIDGE, case_from
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
-from wheelhop.analysis.cli.options import ROAD_CLASSES, check_plot
+from wheelhop.analysis.cli.options import check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
 HELP = "drive-by bridge frequencies: spectra of the crossing vehicle's accelerations"
@@ -16,7 +16,7 @@ KIND = BRIDGE
 
 def setup(p: argparse.ArgumentParser) -> None:
     add_bridge_case(p)
-    p.add_argument("--class", dest="road_class", choices=ROAD_CLASSES, default="A", help="ISO 8608 class of the rough road (default A)")
+    p.add_argument("--class", dest="road_class", choices=road_classes(), default="A", help="ISO 8608 class of the rough road (default A)")
     p.add_argument("--seed", type=int, default=0, help="seed of the rough road (default 0)")
     p.add_argument("--truck", type=float, default=300e3, metavar="N", help="the force crossing while the vehicle is parked [N] (default 300 kN)")
 

@@ -8,7 +8,7 @@ from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.exits import EXIT_FAILED
 from wheelhop.analysis.cli.flags import named, refuse_given
 from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import CONTACT_LAWS, add_contact, add_modes, check_plot, solver_from
+from wheelhop.analysis.cli.options import add_contact, add_modes, check_plot, solver_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "where the wheel leaves the road over speed and bump height (or another field)"
@@ -21,7 +21,7 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--range", dest="values", metavar="START:STOP:STEP", help="values of --param (default 0.01:0.20:0.01 for hE)")
     p.add_argument("--tol", type=float, default=1e-3, help="bisection tolerance of the onset (default 0.001, i.e. 1 mm for hE)")
     add_modes(p, "number of beam modes")
-    add_contact(p, tuple(law for law in CONTACT_LAWS if law != "bonded"))
+    add_contact(p, switching_only=True)
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster")
     p.add_argument("--compiled", action="store_true", help="use the compiled fast path")

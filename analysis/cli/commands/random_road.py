@@ -7,7 +7,7 @@ import math
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import ROAD_CLASSES, add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
 HELP = "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo"
@@ -15,7 +15,7 @@ KIND = CONFIG
 
 
 def setup(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--class", dest="road_class", choices=ROAD_CLASSES, default="C", help="ISO 8608 class (default C)")
+    p.add_argument("--class", dest="road_class", choices=road_classes(), default="C", help="ISO 8608 class (default C)")
     add_speed(p, "speed [km/h] (default 15)")
     add_modes(p, "number of beam modes")
     p.add_argument("--runs", type=int, default=4, help="Monte Carlo runs (default 4)")
