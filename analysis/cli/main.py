@@ -77,6 +77,11 @@ def command_parser(name: str) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``wheelhop`` command; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    try:
+        _load_plugins()
+    except ValueError as exc:  # a plugin that fails to import (a ParameterError naming it): one line
+        _error("", str(exc))
+        return EXIT_BAD_INPUT
     parser = build_parser(argv)
     try:
         args, extra = parser.parse_known_args(argv)
@@ -162,7 +167,19 @@ def _error(command: str, message: str, prefix: bool = True) -> None:
     line = " ".join(message.split())  # one line, whatever the message holds
     if sys.stderr is None:  # started with stderr closed: the exit code still tells
         return
-    print(f"wheelhop {command}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+    print(f"wheelhop{' ' + command if command else ''}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+
+
+def _load_plugins() -> None:
+    """Import the modules that installed packages declare as ``wheelhop.plugins`` entry points, so
+    that the roads, solvers, vehicles and controllers they register are choices of the commands
+    (nothing heavy is imported when no plugin is installed)."""
+    from importlib.metadata import entry_points
+
+    if entry_points(group="wheelhop.plugins"):
+        from wheelhop.model.registry import load_plugins
+
+        load_plugins()
 
 
 def _main_thread() -> bool:

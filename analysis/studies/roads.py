@@ -11,6 +11,7 @@ generated as long as the run needs.
 from __future__ import annotations
 
 import dataclasses
+import importlib
 from dataclasses import dataclass
 from typing import Any
 
@@ -55,6 +56,11 @@ class RoadSpec:
         object.__setattr__(self, "name", name)
         object.__setattr__(self, "options", tuple(given.items()))
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        """Pickled with the module that registered the road, which the receiving process (a
+        sweep's worker) imports first: a road registered in a user's module works there too."""
+        return (_rebuild, (ROADS[self.name].__module__, self.name, dict(self.options)))
+
     def __getattr__(self, option: str) -> Any:
         """An option's value as given (None where unset)."""
         if option.startswith("_") or option in ("name", "options"):
@@ -75,6 +81,11 @@ class RoadSpec:
         """``scenario`` driving this road (unchanged if that is the road it drives already)."""
         road = self.profile_for(scenario, iso)
         return scenario if road == scenario.profile else dataclasses.replace(scenario, road=road)
+
+
+def _rebuild(module: str, name: str, options: dict[str, Any]) -> RoadSpec:
+    importlib.import_module(module)  # registers the road, where that module is not wheelhop's own
+    return RoadSpec(name, **options)
 
 
 __all__ = ["CLASSES", "RoadSpec"]
