@@ -1,0 +1,93 @@
+"""The structured QP of a linearised optimal control problem, solved by HPIPM (a Riccati-based
+interior point method).
+
+The QP is in the step dw of the variables, ordered x_0 w_0 x_1 w_1 ... x_K (w_k: the controls,
+the scheme's added variables and the slacks, so HPIPM sees them all as stage controls):
+
+    minimise   1/2 dw' H dw + g' dw
+    subject to lba <= A dw <= uba,  lbx <= dw <= ubx,
+
+with H block-diagonal by stage and A stage by stage: the gap rows [A_k B_k -I] first, then the
+stage's other rows [C_k D_k]. The structure (N, nx, nu, ng) is handed to CasADi's HPIPM interface
+explicitly, its infinite bounds replaced by ``inf`` (1e4, in the scaled units: the default 1e8
+bounding every state made the first QP run 100 iterations), mode ``speed_abs``. The stage blocks
+computed by the mapped stage Function are placed into the QP's sparse H and A by one precomputed
+nonzero permutation each (a numpy gather).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.native import native_stderr_silenced
+from wheelhop.ocp.structured.stages import StageLayout
+
+#: Options of HPIPM: speed mode, absolute tolerances 1e-10 (its defaults there stopped the OCP 3e-6 off the optimum), at most 100 iterations.
+HPIPM_OPTIONS: dict[str, Any] = {"mode": "speed_abs", "iter_max": 100, "res_g_max": 1e-10, "res_b_max": 1e-10, "res_d_max": 1e-10, "res_m_max": 1e-10}
+#: What replaces an infinite bound, in the QP's scaled units.
+INF = 1e4
+
+
+def _placement(blocks: list[tuple[ca.Sparsity, int, int]], shape: tuple[int, int]) -> tuple[ca.Sparsity, np.ndarray]:
+    """The sparsity of a matrix made of the given blocks (pattern, row offset, column offset) and
+    the permutation taking the blocks' nonzeros, concatenated in order, to its nonzeros."""
+    rows, cols = [], []
+    for sp, r0, c0 in blocks:
+        r, c = sp.get_triplet()
+        rows.append(np.asarray(r, dtype=np.int64) + r0)
+        cols.append(np.asarray(c, dtype=np.int64) + c0)
+    row, col = np.concatenate(rows), np.concatenate(cols)
+    marker = ca.DM.triplet(row.tolist(), col.tolist(), ca.DM(np.arange(1.0, row.size + 1)), *shape)
+    return marker.sparsity(), np.asarray(marker.nonzeros(), dtype=np.int64) - 1
+
+
+class StructuredQP:
+    """HPIPM on the QP of ``K`` stages of ``layout`` (see the module docstring).
+
+    Parameters
+    ----------
+    layout : StageLayout
+        One stage's sizes and patterns.
+    K : int
+        Number of stages (intervals).
+    """
+
+    def __init__(self, layout: StageLayout, K: int) -> None:
+        nx, nw, ng = layout.nx, layout.nw, layout.ng
+        ns, nr = nx + nw, nx + ng
+        self.K, self.nv, self.nc = K, ns * K + nx, nr * K
+        hess = [(layout.hess, k * ns, k * ns) for k in range(K)] + [(layout.terminal_hess, K * ns, K * ns)]
+        self.H_sparsity, self._h_order = _placement(hess, (self.nv, self.nv))
+        jac = [(layout.jac, k * nr, k * ns) for k in range(K)]
+        self.A_sparsity, self._a_order = _placement(jac, (self.nc, self.nv))
+        self.lba = np.tile(layout.lower, K)
+        self.uba = np.tile(layout.upper, K)
+        options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": dict(HPIPM_OPTIONS),
+                   "error_on_fail": False, "print_problem": False}  # fmt: skip
+        with native_stderr_silenced(stdout=True):
+            self.solver = ca.conic("structured_qp", "hpipm", {"h": self.H_sparsity, "a": self.A_sparsity}, options)
+
+    def solve(self, hess: np.ndarray, grad: np.ndarray, jac: np.ndarray, g: np.ndarray, lbx: np.ndarray, ubx: np.ndarray) -> dict[str, Any]:
+        """The step dw.
+
+        Parameters
+        ----------
+        hess, jac : ndarray
+            The blocks' nonzeros, stage after stage (the terminal Hessian last).
+        grad : ndarray (nv,)
+            Gradient of the objective.
+        g : ndarray (nc,)
+            The rows' values at the linearisation point (the QP's rows are bounded by their
+            bounds minus these).
+        lbx, ubx : ndarray (nv,)
+            Bounds of the step.
+        """
+        H = ca.DM(self.H_sparsity, hess[self._h_order])
+        A = ca.DM(self.A_sparsity, jac[self._a_order])
+        sol = self.solver(h=H, g=grad, a=A, lba=self.lba - g, uba=self.uba - g, lbx=lbx, ubx=ubx)
+        stats = self.solver.stats()
+        return {"dw": np.array(sol["x"]).ravel(), "lam_a": np.array(sol["lam_a"]).ravel(), "success": bool(stats.get("success")),
+                "status": str(stats.get("return_status", "")), "iterations": int(stats.get("iter_count", -1))}  # fmt: skip
