@@ -1,24 +1,23 @@
-"""Nonlinear model-predictive control on the simulator's own symbolic problem.
+"""Nonlinear model-predictive control on the simulator's own symbolic problem, by the real-time
+iteration.
 
-:class:`RecedingHorizon` re-solves an :class:`~wheelhop.ocp.optimal.optimal_control.OptimalControl`
-problem at every sample from the measured state, warm started from the previous solution shifted
-by one interval. With ``iterations=1`` this is the real-time iteration: one Gauss-Newton SQP step
-(one structured QP) per sample, on the NLP built once (the initial state, the time offset and the
-parameters are its inputs).
-
-:class:`NMPC` is the active-suspension controller built on it: the plant is the simulator's problem
+:class:`NMPC` is the active-suspension controller: the plant is the simulator's problem
 (:class:`~wheelhop.ocp.optimal.plant.Plant`, contact law "bonded": the patch-length nonlinearity
 and the beam modes included), the road is previewed over the horizon (the plant's dynamics carry
 the road at absolute time), multiple shooting with RK4, the OCP's cost, and the LQR cost-to-go of
 the linear road-relative model as terminal cost. The force is hard-bounded; the travel and
 Q >= Q_min are soft (exact L1 penalty plus a quadratic term), so that a sample never fails, and
 how much and how often they were relaxed is recorded.
+
+Each sample is one Gauss-Newton SQP iteration (:class:`~wheelhop.ocp.structured.rti.RecedingHorizon`):
+the compiled stage linearisation mapped over the horizon before the measurement (preparation), one
+structured HPIPM QP after it (feedback); ``ControllerSettings.nmpc_iterations > 1`` runs more SQP
+iterations per sample. :attr:`NMPC.stats` reports the method and the phases' CPU times.
 """
 
 from __future__ import annotations
 
-import time
-from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -31,103 +30,13 @@ from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
 from wheelhop.ocp.controllers.base import SampledController
 from wheelhop.ocp.controllers.baselines import output_cost
-from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
-from wheelhop.ocp.optimal.optimal_control import OptimalControl
+from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.preview import build_problem
-from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
+from wheelhop.ocp.structured.rti import HorizonStats, RecedingHorizon
 
-
-@dataclass
-class HorizonStats:
-    """Per-sample statistics: step times [s], SQP iterations, largest slack of the soft constraints
-    (relative to each constraint's scale) and the samples where a soft constraint was relaxed."""
-
-    step_times: list[float] = field(default_factory=list)
-    iterations: list[int] = field(default_factory=list)
-    max_slack: list[float] = field(default_factory=list)
-
-    def summary(self, tolerance: float = 1e-6) -> dict[str, float | int]:
-        times = np.array(self.step_times) if self.step_times else np.zeros(1)
-        slack = np.array(self.max_slack) if self.max_slack else np.zeros(1)
-        return {
-            "steps": len(self.step_times),
-            "step_median_s": float(np.median(times)),
-            "step_p95_s": float(np.percentile(times, 95)),
-            "step_max_s": float(np.max(times)),
-            "soft_violation_max": float(slack.max()),
-            "soft_violation_samples": int(np.sum(slack > tolerance)),
-        }
-
-
-class RecedingHorizon:
-    """An optimal control problem re-solved at every sample (see the module docstring).
-
-    Parameters
-    ----------
-    ocp : OptimalControl
-        The problem over one horizon, its grid relative to the sample time.
-    discretisation : Discretisation, optional
-        Default ``MultipleShooting()``.
-    iterations : int
-        SQP iterations per sample (1: the real-time iteration).
-    compiled : bool
-        Compile the interval Function and its Jacobian (cached on disk).
-    qpsol : str
-        CasADi's QP solver for the SQP step: ``"piqp"`` (default, measured fastest on this
-        problem), ``"hpipm"``, ``"qrqp"``, ...
-    """
-
-    def __init__(self, ocp: OptimalControl, discretisation: Discretisation | None = None, iterations: int = 1, compiled: bool = False,
-                 qpsol: str = "piqp") -> None:  # fmt: skip
-        if isinstance(iterations, bool) or not isinstance(iterations, int) or iterations < 1:
-            raise ParameterError("iterations", iterations, "must be an integer >= 1")
-        self.ocp = ocp
-        qp_options: dict[str, object] = {"error_on_fail": False}
-        if qpsol == "hpipm":
-            qp_options["hpipm"] = {"mode": "speed", "iter_max": 50}
-        options = {"qpsol": qpsol, "qpsol_options": qp_options}
-        self.nlp = ocp.transcribe(discretisation, max_iter=iterations, compiled=compiled, options=options)
-        self.stats = HorizonStats()
-        self._w: np.ndarray | None = None
-
-    def reset(self) -> None:
-        """Forget the previous solution (the next step starts cold)."""
-        self._w = None
-
-    def step(self, x: np.ndarray, t: float) -> np.ndarray:
-        """The first control of the horizon starting at time ``t`` from state ``x``."""
-        nlp = self.nlp
-        if self._w is None:
-            w0 = nlp.initial(np.repeat(np.asarray(x, dtype=float)[:, None], nlp.K + 1, axis=1))
-        else:
-            w0 = self._shifted(self._w)
-        started = time.perf_counter()
-        raw = nlp.run(w0, x0=x, t_offset=t)
-        self.stats.step_times.append(time.perf_counter() - started)
-        self.stats.iterations.append(int(raw["stats"].get("iter_count", 0)))
-        self.stats.max_slack.append(self._largest_slack(raw["w"]))
-        self._w = raw["w"]
-        return nlp.unpack(raw["w"])[1][:, 0]
-
-    def _shifted(self, w: np.ndarray) -> np.ndarray:
-        """The previous solution one interval on: stage k takes stage k + 1; the last stage
-        repeats, its end state is the previous end state."""
-        nlp = self.nlp
-        ns, K = nlp.ns, nlp.K
-        stages = w[: ns * K].reshape(K, ns)
-        tail = w[ns * K :]
-        shifted = np.vstack([stages[1:], stages[-1:]])
-        shifted[-1, : self.ocp.nx] = tail[: self.ocp.nx]
-        return np.concatenate([shifted.ravel(), tail])
-
-    def _largest_slack(self, w: np.ndarray) -> float:
-        nlp = self.nlp
-        if not nlp.n_soft:
-            return 0.0
-        ns, K = nlp.ns, nlp.K
-        start = self.ocp.nx + self.ocp.nu + nlp.nz
-        return float(w[: ns * K].reshape(K, ns)[:, start : start + nlp.n_soft].max(initial=0.0))
+__all__ = ["NMPC", "HorizonStats", "RecedingHorizon", "SOFT_PENALTY", "plant_spectral_radius"]
 
 
 #: Penalties of the soft constraints (L1, quadratic) on the violation in units of the limit.
@@ -151,10 +60,9 @@ class NMPC(SampledController):
         The objective's weights (the OCP's).
     settings : ControllerSettings, optional
         Sample time, ``nmpc_horizon``, ``nmpc_iterations``.
-    compiled : bool
-        Compile the interval Function and its Jacobian (cached on disk).
-    qpsol : str
-        CasADi's QP solver of the SQP step (default ``"piqp"``).
+    compiled : bool or None
+        Compile the stage Functions (cached on disk, built once per structure); ``None`` (default):
+        where a C compiler exists, else the plain path with a warning.
     x_scale : array, optional
         State scaling of the NLP (see :class:`OptimalControl`).
     """
@@ -169,8 +77,7 @@ class NMPC(SampledController):
         limits: ControlLimits | None = None,
         weights: ControlWeights | None = None,
         settings: ControllerSettings | None = None,
-        compiled: bool = False,
-        qpsol: str = "piqp",
+        compiled: bool | None = None,
         x_scale: np.ndarray | None = None,
     ) -> None:
         settings = settings or ControllerSettings()
@@ -187,8 +94,18 @@ class NMPC(SampledController):
         ocp = build_problem(plant, grid, limits, weights, keep_contact=True, soft=SOFT_PENALTY, terminal=self._cost_to_go(plant, weights),
                             p=plant.q, x_scale=x_scale)  # fmt: skip
         substeps = max(2, int(np.ceil(self.Ts * plant_spectral_radius(self) / 1.5)))
-        self.horizon = RecedingHorizon(ocp, MultipleShooting(substeps), settings.nmpc_iterations, compiled, qpsol)
+        self.horizon = RecedingHorizon(ocp, MultipleShooting(substeps), settings.nmpc_iterations, compiled)
         self.substeps = substeps
+
+    @property
+    def stats(self) -> dict[str, Any]:
+        """The method ("rti" or "sqp"), its iterations per sample, the phases' times
+        ``{"prep", "feedback", "step"}`` each {"median", "p95", "max"} [s] in CPU time
+        (``time.process_time``; ``"wall"`` the same in wall time), whether the stage Functions are
+        compiled, and the soft constraints' relaxation."""
+        h = self.horizon
+        return {"method": h.method, "iterations_per_sample": h.iterations, "clock": "process_time", "timings": h.stats.timings("cpu"),
+                "wall": h.stats.timings("wall"), "compiled": h.problem.compiled, **h.stats.summary()}  # fmt: skip
 
     def _cost_to_go(self, plant: Plant, weights: ControlWeights) -> ca.Function:
         """(x - x_ref(t))' P (x - x_ref(t)): the discrete LQR cost-to-go of the road-relative linear

@@ -25,8 +25,11 @@ import numpy as np
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.ocp.structured.stages import StageLayout
 
-#: Options of HPIPM: speed mode, absolute tolerances 1e-10 (its defaults there stopped the OCP 3e-6 off the optimum), at most 100 iterations.
-HPIPM_OPTIONS: dict[str, Any] = {"mode": "speed_abs", "iter_max": 100, "res_g_max": 1e-10, "res_b_max": 1e-10, "res_d_max": 1e-10, "res_m_max": 1e-10}
+#: HPIPM's mode and iteration bound.
+HPIPM_OPTIONS: dict[str, Any] = {"mode": "speed_abs", "iter_max": 100}
+#: HPIPM's residual tolerances for an SQP run to convergence (its defaults in mode speed_abs
+#: stopped the full-preview OCP's SQP 3e-6 (relative) off the optimum).
+CONVERGED = 1e-10
 #: What replaces an infinite bound, in the QP's scaled units.
 INF = 1e4
 
@@ -53,9 +56,12 @@ class StructuredQP:
         One stage's sizes and patterns.
     K : int
         Number of stages (intervals).
+    tolerance : float or None
+        HPIPM's absolute tolerances of the residuals (stationarity, equalities, inequalities,
+        complementarity); ``None``: its defaults in mode ``speed_abs``.
     """
 
-    def __init__(self, layout: StageLayout, K: int) -> None:
+    def __init__(self, layout: StageLayout, K: int, tolerance: float | None = CONVERGED) -> None:
         nx, nw, ng = layout.nx, layout.nw, layout.ng
         ns, nr = nx + nw, nx + ng
         self.K, self.nv, self.nc = K, ns * K + nx, nr * K
@@ -65,29 +71,23 @@ class StructuredQP:
         self.A_sparsity, self._a_order = _placement(jac, (self.nc, self.nv))
         self.lba = np.tile(layout.lower, K)
         self.uba = np.tile(layout.upper, K)
-        options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": dict(HPIPM_OPTIONS),
+        hpipm = dict(HPIPM_OPTIONS)
+        if tolerance is not None:
+            hpipm.update({f"res_{r}_max": tolerance for r in "gbdm"})
+        options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": hpipm,
                    "error_on_fail": False, "print_problem": False}  # fmt: skip
         with native_stderr_silenced(stdout=True):
             self.solver = ca.conic("structured_qp", "hpipm", {"h": self.H_sparsity, "a": self.A_sparsity}, options)
 
-    def solve(self, hess: np.ndarray, grad: np.ndarray, jac: np.ndarray, g: np.ndarray, lbx: np.ndarray, ubx: np.ndarray) -> dict[str, Any]:
-        """The step dw.
+    def assemble(self, hess: ca.MX, jac: ca.MX) -> tuple[ca.MX, ca.MX]:
+        """The QP's sparse H and A from the blocks' nonzeros, stage after stage (the terminal
+        Hessian last), by the precomputed permutations (symbolic, for the linearisation Function)."""
+        return ca.MX(self.H_sparsity, hess[self._h_order.tolist()]), ca.MX(self.A_sparsity, jac[self._a_order.tolist()])
 
-        Parameters
-        ----------
-        hess, jac : ndarray
-            The blocks' nonzeros, stage after stage (the terminal Hessian last).
-        grad : ndarray (nv,)
-            Gradient of the objective.
-        g : ndarray (nc,)
-            The rows' values at the linearisation point (the QP's rows are bounded by their
-            bounds minus these).
-        lbx, ubx : ndarray (nv,)
-            Bounds of the step.
-        """
-        H = ca.DM(self.H_sparsity, hess[self._h_order])
-        A = ca.DM(self.A_sparsity, jac[self._a_order])
-        sol = self.solver(h=H, g=grad, a=A, lba=self.lba - g, uba=self.uba - g, lbx=lbx, ubx=ubx)
+    def solve(self, H: ca.DM, grad: ca.DM, A: ca.DM, lba: ca.DM, uba: ca.DM, lbx: np.ndarray, ubx: np.ndarray) -> dict[str, Any]:
+        """The step dw: H and A with the QP's sparsity (see :meth:`assemble`), the gradient, the
+        rows' bounds (their bounds less their values at the linearisation point) and the step's."""
+        sol = self.solver(h=H, g=grad, a=A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         stats = self.solver.stats()
-        return {"dw": np.array(sol["x"]).ravel(), "lam_a": np.array(sol["lam_a"]).ravel(), "success": bool(stats.get("success")),
-                "status": str(stats.get("return_status", "")), "iterations": int(stats.get("iter_count", -1))}  # fmt: skip
+        return {"dw": np.array(sol["x"]).ravel(), "success": bool(stats.get("success")), "status": str(stats.get("return_status", "")),
+                "iterations": int(stats.get("iter_count", -1))}  # fmt: skip

@@ -25,7 +25,7 @@ from wheelhop.model.errors import CompilerError, InfeasibleError, WheelhopWarnin
 from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl
-from wheelhop.ocp.structured.qp import StructuredQP
+from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
 from wheelhop.ocp.structured.stages import StageLayout, stage_functions
 
 
@@ -61,9 +61,12 @@ class StructuredProblem:
         Default ``MultipleShooting()``.
     compiled : bool or None
         See :func:`build_stage_functions` (default: compiled where a C compiler exists).
+    qp_tolerance : float or None
+        HPIPM's residual tolerances (see :class:`~wheelhop.ocp.structured.qp.StructuredQP`).
     """
 
-    def __init__(self, ocp: OptimalControl, discretisation: Discretisation | None = None, compiled: bool | None = None) -> None:
+    def __init__(self, ocp: OptimalControl, discretisation: Discretisation | None = None, compiled: bool | None = None,
+                 qp_tolerance: float | None = CONVERGED) -> None:  # fmt: skip
         self.ocp = ocp
         self.disc = discretisation or MultipleShooting()
         started = time.perf_counter()
@@ -73,29 +76,35 @@ class StructuredProblem:
         self.nz, self.n_soft = layout.nz, layout.n_soft
         self.ns = layout.nx + layout.nw
         self.nw = self.ns * self.K + ocp.nx
-        self.stages = stage.map(self.K)
         self.h = np.diff(ocp.grid)[None, :]
-        self.qp = StructuredQP(layout, self.K)
+        self.qp = StructuredQP(layout, self.K, qp_tolerance)
+        self.linearisation = self._linearisation(stage)
         self.build_time = time.perf_counter() - started
         self._lo, self._hi = self._variable_bounds()
 
     # -- the two halves of an iteration -----------------------------------------------------------
 
+    def _linearisation(self, stage: ca.Function) -> ca.Function:
+        """``(H, grad, A, lba, uba, objective, cost) = L(w, t_offset, p)``: the stage Function mapped
+        over the grid, its blocks placed in the QP's H and A, in one Function call."""
+        ocp, nx, ns, K = self.ocp, self.ocp.nx, self.ns, self.K
+        w, t_off, p = ca.MX.sym("w", self.nw), ca.MX.sym("t_offset"), ca.MX.sym("p", ocp.p.size)
+        stages = ca.reshape(w[: ns * K], ns, K)
+        x_last = w[ns * K :]
+        x_next = ca.horzcat(stages[:nx, 1:], x_last)
+        t = ca.DM(ocp.grid[None, :-1]) + t_off
+        hess, grad, jac, g, obj, cost = stage.map(K)(stages[:nx, :], stages[nx:, :], x_next, t, ca.DM(self.h), ca.repmat(p, 1, K))
+        E, gE, HE = self.terminal(x_last, ocp.grid[-1] + t_off, p)
+        H, A = self.qp.assemble(ca.vertcat(ca.vec(hess), HE), ca.vec(jac))
+        g = ca.vec(g)
+        outputs = [H, ca.vertcat(ca.vec(grad), gE), A, ca.DM(self.qp.lba) - g, ca.DM(self.qp.uba) - g, ca.sum2(obj) + E, ca.sum2(cost) + E]
+        return ca.Function("structured_linearisation", [w, t_off, p], outputs, ["w", "t_offset", "p"],
+                           ["H", "grad", "A", "lba", "uba", "objective", "cost"])  # fmt: skip
+
     def linearise(self, w: np.ndarray, p: np.ndarray | None = None, t_offset: float = 0.0) -> dict[str, Any]:
         """The QP's blocks at the point ``w`` (the preparation: it needs no initial state)."""
-        ocp, nx, ns, K = self.ocp, self.ocp.nx, self.ns, self.K
-        p = ocp.p if p is None else np.asarray(p, dtype=float)
-        stages = w[: ns * K].reshape(K, ns).T
-        x_last = w[ns * K :]
-        x_next = np.column_stack([stages[:nx, 1:], x_last])
-        t = ocp.grid[None, :-1] + t_offset
-        hess, grad, jac, g, obj, cost = self.stages(stages[:nx], stages[nx:], x_next, t, self.h, p)
-        E, gE, HE = self.terminal(x_last, ocp.grid[-1] + t_offset, p)
-        F = lambda m: np.array(m).ravel(order="F")  # noqa: E731 - stage after stage
-        return {
-            "w": w, "hess": np.concatenate([F(hess), F(HE)]), "grad": np.concatenate([F(grad), F(gE)]), "jac": F(jac), "g": F(g),
-            "objective": float(np.sum(F(obj)) + float(E)), "cost": float(np.sum(F(cost)) + float(E)),
-        }  # fmt: skip
+        out = self.linearisation(w=w, t_offset=t_offset, p=self.ocp.p if p is None else p)
+        return {"w": w, **out}
 
     def qp_step(self, lin: dict[str, Any], x0: np.ndarray) -> dict[str, Any]:
         """The QP at ``lin`` for the initial state ``x0`` (the feedback)."""
@@ -103,7 +112,7 @@ class StructuredProblem:
         nx = self.ocp.nx
         lbx, ubx = self._lo - w, self._hi - w
         lbx[:nx] = ubx[:nx] = np.asarray(x0, dtype=float) / self.ocp.x_scale - w[:nx]
-        return self.qp.solve(lin["hess"], lin["grad"], lin["jac"], lin["g"], lbx, ubx)
+        return self.qp.solve(lin["H"], lin["grad"], lin["A"], lin["lba"], lin["uba"], lbx, ubx)
 
     def _variable_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         ocp, nx, nu, ns, K = self.ocp, self.ocp.nx, self.ocp.nu, self.ns, self.K
@@ -142,7 +151,8 @@ class StructuredProblem:
         started, cpu = time.perf_counter(), time.process_time()
         t_lin = t_qp = 0.0
         status, qp_iterations, iterations = "Maximum_Iterations_Exceeded", 0, 0
-        for iterations in range(1, max_iter + 1):
+        for iteration in range(1, max_iter + 1):
+            iterations = iteration
             a = time.perf_counter()
             lin = self.linearise(w, p, t_offset)
             b = time.perf_counter()
@@ -190,7 +200,7 @@ class StructuredProblem:
         timing = {"functions": stats["t_linearise"], "qp": stats["t_qp"], "solver": max(raw["elapsed"] - stats["t_linearise"] - stats["t_qp"], 0.0),
                   "total": raw["elapsed"], "cpu": stats["cpu_s"]}  # fmt: skip
         solution = OCPSolution(
-            t=ocp.grid + raw["t_offset"], X=X, U=U, cost=lin["cost"], status=stats["return_status"], iterations=stats["iter_count"],
+            t=ocp.grid + raw["t_offset"], X=X, U=U, cost=float(lin["cost"]), status=stats["return_status"], iterations=stats["iter_count"],
             solve_time=raw["elapsed"], max_violation=max(checked.values(), default=0.0), discretisation=self.disc.name,
             violations=violations, timing=timing, Z=Z,
         )  # fmt: skip
