@@ -87,15 +87,17 @@ class RecedingHorizon:
         Gauss-Newton SQP iterations per sample (1: the real-time iteration).
     compiled : bool or None
         Compile the stage Functions (cached on disk); ``None``: where a C compiler exists.
+    qp_tolerance : float or None
+        HPIPM's residual tolerances (default :data:`QP_TOLERANCE`).
     """
 
     def __init__(self, ocp: OptimalControl, discretisation: Discretisation | None = None, iterations: int = 1,
-                 compiled: bool | None = None) -> None:  # fmt: skip
+                 compiled: bool | None = None, qp_tolerance: float | None = QP_TOLERANCE) -> None:  # fmt: skip
         if isinstance(iterations, bool) or not isinstance(iterations, int) or iterations < 1:
             raise ParameterError("iterations", iterations, "must be an integer >= 1")
         self.ocp = ocp
         self.iterations = iterations
-        self.problem = StructuredProblem(ocp, discretisation, compiled, QP_TOLERANCE)
+        self.problem = StructuredProblem(ocp, discretisation, compiled, qp_tolerance)
         self.interval = float(ocp.grid[1] - ocp.grid[0])
         self.stats = HorizonStats()
         self.reset()

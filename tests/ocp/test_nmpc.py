@@ -31,8 +31,9 @@ def cost(result) -> float:
 
 def test_real_time_iteration_on_a_linear_model_is_the_lqr() -> None:
     """On a linear model with the cost-to-go of the discrete Riccati equation as terminal cost,
-    every horizon length gives the infinite-horizon LQR: one SQP step (one QP) per sample returns
-    -K x, with K from scipy's DARE of the scheme's own discrete map and quadrature."""
+    every horizon length gives the infinite-horizon LQR: one SQP step (one QP, solved to HPIPM's
+    residual tolerance 1e-10) per sample returns -K x, with K from scipy's DARE of the scheme's own
+    discrete map and quadrature."""
     h, H = 0.01, 30
     Q, R = np.diag([10.0, 1.0, 50.0, 0.1]), 1e-6
     x, u, t, p = ca.SX.sym("x", 4), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("p")
@@ -46,7 +47,7 @@ def test_real_time_iteration_on_a_linear_model_is_the_lqr() -> None:
     residual = ca.Function("r", [x, u, t, p], [ca.vertcat(ca.DM(np.sqrt(np.diag(Q))) * x, math.sqrt(R) * u)])
     terminal = ca.Function("E", [x, t, p], [ca.bilin(ca.DM(P), x, x)])
     ocp = OptimalControl(f, h * np.arange(H + 1), residual, np.zeros(4), terminal=terminal, p=np.zeros(1))
-    mpc = RecedingHorizon(ocp, disc, iterations=1)
+    mpc = RecedingHorizon(ocp, disc, iterations=1, compiled=False, qp_tolerance=1e-10)
     for x0 in (np.array([0.05, 0.0, -0.02, 0.3]), np.array([-0.01, 0.2, 0.004, -0.1])):
         mpc.reset()
         assert float(mpc.step(x0, 0.0)[0]) == pytest.approx(-float(K @ x0), rel=1e-6, abs=1e-6 * abs(float(K @ x0)))
