@@ -46,6 +46,7 @@ from wheelhop.ocp.optimal.multiphase import phases_of, solve_multiphase
 from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.structured.sqp import StructuredProblem
 
 #: Tolerances of the replay check: switch times [s] and displacements [m].
 REPLAY_TIME_TOL = 1e-3
@@ -237,6 +238,22 @@ def least_violation(
     return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess), p=p))
 
 
+def solve_structured(ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, compiled: bool | None) -> dict[str, Any]:
+    """The contact-keeping OCP by the Gauss-Newton SQP on the structured QP, from ``X_guess``: its
+    report, with the checked ``"solution"`` where it returned one (else the reason)."""
+    problem = StructuredProblem(ocp, disc, compiled)
+    try:
+        sol = problem.solution(problem.solve(problem.initial(X_guess), max_iter=STRUCTURED_MAX_ITER))
+    except InfeasibleError as exc:
+        return {"contact": "bonded", "problem": "structured", "status": str(exc)}
+    return {"contact": "bonded", "problem": "structured", "compiled": problem.compiled, **sol.report(), "solution": sol}
+
+
+#: Gauss-Newton SQP iterations of the structured OCP before the least-violation path decides
+#: (3-5 where it converges, measured).
+STRUCTURED_MAX_ITER = 30
+
+
 def solve_full_preview(
     params: Parameters,
     scenario: Scenario | None = None,
@@ -246,7 +263,8 @@ def solve_full_preview(
     settings: ControllerSettings | None = None,
     discretisation: Discretisation | None = None,
     hybrid: str = "auto",
-    compiled: bool = False,
+    compiled: bool | None = False,
+    method: str = "structured",
 ) -> PreviewResult:
     """Solve the full-preview OCP over the bump and replay it on the hybrid simulator.
 
@@ -266,8 +284,13 @@ def solve_full_preview(
     hybrid : {"auto", "never", "always"}
         ``"auto"``: solve the hybrid OCP where keeping contact is infeasible; ``"never"``: report
         the least violation there; ``"always"``: solve the hybrid OCP directly.
-    compiled : bool
-        Compile the interval Function and its Jacobian (cached on disk).
+    compiled : bool or None
+        Compile the stage Functions (cached on disk); ``None``: the structured method's where a C
+        compiler exists (the transcription's are compiled only with ``True``).
+    method : {"structured", "transcription"}
+        The contact-keeping OCP by the Gauss-Newton SQP on the structured QP
+        (:mod:`wheelhop.ocp.structured`; where it does not return a verified solution, the
+        transcription's least-violation path below decides), or CasADi's SQP on the whole NLP.
 
     Raises
     ------
@@ -276,6 +299,8 @@ def solve_full_preview(
     """
     if hybrid not in ("auto", "never", "always"):
         raise ParameterError("hybrid", hybrid, "must be 'auto', 'never' or 'always'")
+    if method not in ("structured", "transcription"):
+        raise ParameterError("method", method, "must be 'structured' or 'transcription'")
     scenario = scenario or Scenario()
     limits = (limits or ControlLimits()).resolved(params, scenario)
     weights = weights or ControlWeights()
@@ -289,6 +314,12 @@ def solve_full_preview(
     if hybrid != "always":
         plant = Plant(params, scenario, structure, "bonded")
         ocp = build_problem(plant, grid, limits, weights, keep_contact=True)
+        if method == "structured":
+            found = solve_structured(ocp, disc, X_guess, compiled)
+            solves.append(found)
+            if isinstance(found.get("solution"), OCPSolution):
+                return _finish(plant, found.pop("solution"), structure, limits, solves, None, 1.0)
+        compiled = bool(compiled)
         nlp = ocp.transcribe(disc, compiled=compiled)
         relaxed = least_violation(ocp, disc, X_guess, None, plant.q, compiled)
         solves.append({"contact": "bonded", "problem": "least violation", "tau": relaxed.relaxation, **relaxed.report()})

@@ -25,8 +25,8 @@ import numpy as np
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.ocp.structured.stages import StageLayout
 
-#: HPIPM's mode and iteration bound.
-HPIPM_OPTIONS: dict[str, Any] = {"mode": "speed_abs", "iter_max": 100}
+#: HPIPM's iteration bound.
+HPIPM_OPTIONS: dict[str, Any] = {"iter_max": 100}
 #: HPIPM's residual tolerances for an SQP run to convergence (its defaults in mode speed_abs
 #: stopped the full-preview OCP's SQP 3e-6 (relative) off the optimum).
 CONVERGED = 1e-10
@@ -58,10 +58,15 @@ class StructuredQP:
         Number of stages (intervals).
     tolerance : float or None
         HPIPM's absolute tolerances of the residuals (stationarity, equalities, inequalities,
-        complementarity); ``None``: its defaults in mode ``speed_abs``.
+        complementarity); ``None``: its mode's defaults.
+    mode : str, optional
+        HPIPM's mode; default ``"speed_abs"``, and ``"robust"`` where the stages carry a scheme's
+        variables (collocation states, which have no Hessian of their own: in mode ``speed_abs``
+        the first QP of the full-preview OCP ran 100 iterations without converging; ``robust``
+        took 19).
     """
 
-    def __init__(self, layout: StageLayout, K: int, tolerance: float | None = CONVERGED) -> None:
+    def __init__(self, layout: StageLayout, K: int, tolerance: float | None = CONVERGED, mode: str | None = None) -> None:
         nx, nw, ng = layout.nx, layout.nw, layout.ng
         ns, nr = nx + nw, nx + ng
         self.K, self.nv, self.nc = K, ns * K + nx, nr * K
@@ -71,7 +76,7 @@ class StructuredQP:
         self.A_sparsity, self._a_order = _placement(jac, (self.nc, self.nv))
         self.lba = np.tile(layout.lower, K)
         self.uba = np.tile(layout.upper, K)
-        hpipm = dict(HPIPM_OPTIONS)
+        hpipm = {**HPIPM_OPTIONS, "mode": mode or ("robust" if layout.nz else "speed_abs")}
         if tolerance is not None:
             hpipm.update({f"res_{r}_max": tolerance for r in "gbdm"})
         options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": hpipm,
