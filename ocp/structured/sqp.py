@@ -29,7 +29,9 @@ from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
 from wheelhop.ocp.structured.stages import StageLayout, stage_functions
 
 
-def build_stage_functions(ocp: OptimalControl, disc: Discretisation, compiled: bool | None = None) -> tuple[ca.Function, ca.Function, StageLayout, bool]:
+def build_stage_functions(
+    ocp: OptimalControl, disc: Discretisation, compiled: bool | None = None
+) -> tuple[ca.Function, ca.Function, StageLayout, bool]:
     """The stage and terminal Functions, compiled (cached on disk, built once per structure) or
     plain, and whether they are compiled.
 
@@ -209,4 +211,3 @@ class StructuredProblem:
             raise InfeasibleError(f"Gauss-Newton SQP + HPIPM: {solution.status} after {solution.iterations} iterations; largest violation "
                                   f"{solution.max_violation:.3g} ({worst})")  # fmt: skip
         return solution
-
