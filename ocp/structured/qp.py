@@ -30,6 +30,8 @@ HPIPM_OPTIONS: dict[str, Any] = {"iter_max": 100}
 #: HPIPM's residual tolerances for an SQP run to convergence (its defaults in mode speed_abs
 #: stopped the full-preview OCP's SQP 3e-6 (relative) off the optimum).
 CONVERGED = 1e-10
+#: The tightest residual tolerances HPIPM met on the collocation QPs (see :class:`StructuredQP`).
+COLLOCATION_TOLERANCE = 1e-8
 #: What replaces an infinite bound, in the QP's scaled units.
 INF = 1e4
 
@@ -61,9 +63,11 @@ class StructuredQP:
         complementarity); ``None``: its mode's defaults.
     mode : str, optional
         HPIPM's mode; default ``"speed_abs"``, and ``"robust"`` where the stages carry a scheme's
-        variables (collocation states, which have no Hessian of their own: in mode ``speed_abs``
-        the first QP of the full-preview OCP ran 100 iterations without converging; ``robust``
-        took 19).
+        variables (collocation states, which have no Hessian of their own), whose tolerances are
+        then at least :data:`COLLOCATION_TOLERANCE`. Measured on the full-preview OCP with
+        collocation (N = 0 and N = 5): at 1e-10 ``speed_abs`` ran 100 iterations on the first QP
+        without converging, ``robust`` 300 at N = 5, ``balance`` failed on the second QP at N = 0;
+        ``robust`` at 1e-8 converged every QP (19 iterations on the first).
     """
 
     def __init__(self, layout: StageLayout, K: int, tolerance: float | None = CONVERGED, mode: str | None = None) -> None:
@@ -77,6 +81,8 @@ class StructuredQP:
         self.lba = np.tile(layout.lower, K)
         self.uba = np.tile(layout.upper, K)
         hpipm = {**HPIPM_OPTIONS, "mode": mode or ("robust" if layout.nz else "speed_abs")}
+        if tolerance is not None and layout.nz:
+            tolerance = max(tolerance, COLLOCATION_TOLERANCE)
         if tolerance is not None:
             hpipm.update({f"res_{r}_max": tolerance for r in "gbdm"})
         options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": hpipm,
