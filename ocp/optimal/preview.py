@@ -263,7 +263,7 @@ def solve_full_preview(
     settings: ControllerSettings | None = None,
     discretisation: Discretisation | None = None,
     hybrid: str = "auto",
-    compiled: bool | None = False,
+    compiled: bool | None = None,
     method: str = "structured",
 ) -> PreviewResult:
     """Solve the full-preview OCP over the bump and replay it on the hybrid simulator.

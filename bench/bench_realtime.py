@@ -1,0 +1,200 @@
+"""Benchmark of issue 19: the structured OCP, rockit on the same problem, and the real-time NMPC.
+
+Prints, in one run, on this machine (CPU time by ``time.process_time`` and wall time; the machine
+may be shared, so compare ratios within one run):
+
+1. the full-preview OCP (paper's case, N = 5, 1.5 s at 5 ms: 301 intervals, multiple shooting with
+   3 RK4 steps, passive guess): wheelhop's Gauss-Newton SQP on the structured HPIPM QP (plain and
+   compiled, with the first build's time), CasADi's SQP with PIQP on the whole NLP (the previous
+   default), IPOPT with the exact Hessian (the reference); each with its objective relative to
+   IPOPT's and its measured largest violation;
+2. rockit (``pip install 'wheelhop[bench]'``) with IPOPT and with FATROP on the same problem (the
+   same grid, dynamics, cost, constraints at the RK4 points and guess): transcription and solve
+   times, the objective evaluated by wheelhop's objective at rockit's solution, and its violations
+   measured by wheelhop. One difference remains: rockit's RK4 evaluates the road at a kink of the
+   profile (a node) from the same side at both ends of the neighbouring intervals, where wheelhop
+   takes each interval's own side (1e-9 s inside), so rockit's dynamics differ there by O(h) in
+   those two intervals (measured on a uniform grid with no kink node: objectives equal to 3e-9);
+3. the NMPC at N = 5 over the paper's 5 s run: prep / feedback / step (median, p95, max; CPU and
+   wall), its closed-loop cost and acc RMS against the full-preview OCP's replay, the travel.
+
+Targets: NMPC step median <= 5 ms, max <= 15 ms, feedback <= 4 ms; OCP <= 0.25 s compiled, <= 1 s
+plain, >= 50x rockit + IPOPT; first build of the compiled Functions <= 30 s.
+
+Run: ``python bench/bench_realtime.py [--no-rockit]`` (a few minutes; rockit's transcription alone
+takes about a minute).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any
+
+import casadi as ca
+import numpy as np
+from common import machine
+
+from wheelhop.analysis.studies.preview import control_cost, run_controller
+from wheelhop.model import Parameters, Scenario, Structure, simulate
+from wheelhop.ocp.controllers.nmpc import NMPC
+from wheelhop.ocp.optimal.discretisation import MultipleShooting
+from wheelhop.ocp.optimal.plant import Plant
+from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample
+from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
+from wheelhop.ocp.structured.sqp import StructuredProblem
+
+PAPER = Parameters()
+WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
+STRUCTURE = Structure(N=5)
+SUBSTEPS = 3
+
+
+class Clock:
+    """CPU and wall time of a block."""
+
+    def __enter__(self) -> Clock:
+        self.cpu, self.wall = time.process_time(), time.perf_counter()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.cpu, self.wall = time.process_time() - self.cpu, time.perf_counter() - self.wall
+
+
+def the_problem() -> tuple[Any, Plant, np.ndarray, np.ndarray]:
+    scenario = Scenario()
+    limits = ControlLimits().resolved(PAPER, scenario)
+    plant = Plant(PAPER, scenario, STRUCTURE, "bonded")
+    grid = horizon_grid(scenario, SETTINGS)
+    ocp = build_problem(plant, grid, limits, WEIGHTS, keep_contact=True)
+    X0 = sample(simulate(PAPER, scenario, structure=STRUCTURE, contact="bonded"), grid)
+    return ocp, plant, grid, X0
+
+
+def row(label: str, build: float | None, clock: Clock, iterations: int | str, cost: float, reference: float, violation: float) -> None:
+    b = f"{build:6.1f}" if build is not None else "     -"
+    print(f"  {label:<40} {b} {clock.cpu:8.3f} {clock.wall:8.3f} {iterations!s:>5}  {(cost - reference) / reference:+.1e}  {violation:.1e}")
+
+
+def full_preview(ocp: Any, X0: np.ndarray) -> tuple[float, dict[str, float], StructuredProblem]:
+    disc = MultipleShooting()
+    print(f"\nFull-preview OCP, N = {STRUCTURE.N}: {ocp.grid.size - 1} intervals, {disc.substeps} RK4 steps each, passive guess")
+    print(f"  {'solver':<40} {'build':>6} {'CPU s':>8} {'wall s':>8} {'iter':>5}  {'obj - IPOPT':>8}  violation")
+    with Clock() as c:
+        nlp = ocp.transcribe(disc, solver="ipopt")
+        raw = nlp.run(nlp.initial(X0))
+    ref = nlp.solution(raw)
+    row("IPOPT, exact Hessian (reference)", None, c, ref.iterations, ref.cost, ref.cost, ref.max_violation)
+    times: dict[str, float] = {"ipopt": c.cpu}
+    with Clock() as b:
+        nlp = ocp.transcribe(disc, solver="sqp")
+    with Clock() as c:
+        sol = nlp.solution(nlp.run(nlp.initial(X0)))
+    row("SQP + PIQP on the whole NLP (before)", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+    compiled = None
+    for label, flag in (("GN-SQP + HPIPM, structured, plain", False), ("GN-SQP + HPIPM, structured, compiled", True)):
+        with Clock() as b:
+            problem = StructuredProblem(ocp, disc, compiled=flag)
+        best = None
+        for _ in range(3):
+            with Clock() as c:
+                sol = problem.solution(problem.solve(problem.initial(X0)))
+            best = c if best is None or c.cpu < best.cpu else best
+        row(label + ("" if flag else ""), b.wall, best, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+        times[label] = best.cpu
+        compiled = problem if flag else compiled
+    print(f"  (structured, compiled: first build {compiled.build_time:.1f} s wall, this run's build from the cache above; best of 3 solves)")
+    return ref.cost, times, compiled
+
+
+def grid_of(FunctionGrid: type, normalized: np.ndarray) -> Any:
+    """rockit's grid of the given normalised node times (its FunctionGrid returns a row, which its
+    integral over the control grid does not take: a column here)."""
+
+    class Nodes(FunctionGrid):  # type: ignore[misc, valid-type]
+        def __call__(self, t0, T, N):  # type: ignore[no-untyped-def]
+            return t0 + ca.DM(normalized) * T
+
+    return Nodes(lambda N: normalized.tolist())
+
+
+def rockit_runs(ocp: Any, X0: np.ndarray, ref_cost: float, problem: StructuredProblem, ipopt_cpu: float, compiled_cpu: float) -> None:
+    try:
+        import rockit
+        from rockit.sampling_method import FunctionGrid
+    except ImportError:
+        print("\nrockit: not installed (pip install 'wheelhop[bench]'); skipped")
+        return
+    grid = ocp.grid
+    K, T = grid.size - 1, float(grid[-1] - grid[0])
+    for solver, options in (("ipopt", {"ipopt": {"print_level": 0, "tol": 1e-8, "sb": "yes"}, "print_time": False}),
+                            ("fatrop", {"structure_detection": "auto", "fatrop": {"print_level": 0, "tol": 1e-8}, "print_time": False})):  # fmt: skip
+        with Clock() as build:
+            r = rockit.Ocp(t0=float(grid[0]), T=T)
+            x, u = r.state(ocp.nx), r.control(ocp.nu)
+            p = ca.DM(ocp.p)
+            r.set_der(x, ocp.f(x, u, r.t, p))
+            res = ca.DM(ocp.residual_weights) * ocp.residual(x, u, r.t, p)
+            r.add_objective(r.integral(ca.sumsqr(res), grid="control"))
+            r.add_objective(r.at_tf(ocp.terminal(x, r.t, p)))
+            for c in ocp.constraints:
+                g = c.g(x, u, r.t, p) / c.scale
+                lo, hi = float(c.lower) / c.scale, float(c.upper) / c.scale
+                r.subject_to((lo <= g) if not np.isfinite(hi) else (lo <= (g <= hi)), grid="integrator", include_last=True)
+            lo_u, hi_u = (float(np.ravel(b)[0]) for b in ocp.u_bounds)
+            r.subject_to(lo_u <= (u <= hi_u))
+            r.subject_to(r.at_t0(x) == ca.DM(ocp.x0))
+            r.set_initial(x, X0)
+            r.method(rockit.MultipleShooting(N=K, M=SUBSTEPS, intg="rk", grid=grid_of(FunctionGrid, (grid - grid[0]) / T)))
+            r.solver(solver, options)
+        try:
+            with Clock() as run:
+                sol = r.solve()
+        except Exception as exc:  # noqa: BLE001 - a failing solver is a result here
+            print(f"  rockit + {solver}: failed ({str(exc).splitlines()[-1][:120]}); transcription {build.wall:.1f} s wall")
+            continue
+        _, X = sol.sample(x, grid="control")
+        _, U = sol.sample(u, grid="control")
+        w = problem.initial(np.array(X).T.reshape(ocp.nx, K + 1), np.array(U)[:K].reshape(ocp.nu, K))
+        cost = float(problem.linearise(w)["cost"])
+        Xr, Ur, _ = problem.unpack(w)
+        measured = ocp.violations(MultipleShooting(SUBSTEPS), Xr, Ur)
+        print(f"  rockit + {solver:<7} transcription {build.cpu:6.1f} s CPU ({build.wall:6.1f} wall), solve {run.cpu:6.2f} s CPU "
+              f"({run.wall:6.2f} wall); objective {(cost - ref_cost) / ref_cost:+.1e} rel. to IPOPT; "
+              f"solve {run.cpu / compiled_cpu:5.0f}x the structured compiled OCP's; its solution's violations measured by wheelhop: "
+              + ", ".join(f"{k} {v:.1e}" for k, v in measured.items()))  # fmt: skip
+
+
+def nmpc_run(ocp_cost: float, ocp_acc: float) -> None:
+    scenario = Scenario()
+    with Clock() as build:
+        controller = NMPC(PAPER, scenario, STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS)
+    with Clock() as run:
+        result = simulate(PAPER, scenario, structure=STRUCTURE, actuator=controller)
+    s = controller.stats
+    cost = control_cost(result, WEIGHTS)
+    print(f"\nNMPC, N = {STRUCTURE.N}, {s['method']} ({s['iterations_per_sample']} iteration per sample), horizon {SETTINGS.nmpc_horizon} s, "
+          f"{s['steps']} samples, compiled {s['compiled']}; build {build.wall:.1f} s, 5 s run {run.cpu:.1f} s CPU ({run.wall:.1f} wall)")  # fmt: skip
+    for clock, figures in (("CPU", s["timings"]), ("wall", s["wall"])):
+        print(f"  {clock:<4} " + "; ".join(f"{phase} median {1e3 * f['median']:5.2f} ms, p95 {1e3 * f['p95']:5.2f}, max {1e3 * f['max']:5.2f}"
+                                         for phase, f in figures.items()))  # fmt: skip
+    print(f"  cost {cost:.3f} ({100 * (cost / ocp_cost - 1):+.1f} % vs the OCP), acc RMS {result.acc_rms:.3f} "
+          f"({100 * (result.acc_rms / ocp_acc - 1):+.1f} %), travel {100 * result.travel_max:.1f} cm, T_LC {1e3 * result.t_lc:.1f} ms, "
+          f"soft violations {s['soft_violation_samples']} (max {s['soft_violation_max']:.1e}), QP failures {s['qp_failures']}")  # fmt: skip
+
+
+def main() -> None:
+    print(machine())
+    ocp, _, _, X0 = the_problem()
+    ref_cost, times, compiled = full_preview(ocp, X0)
+    if "--no-rockit" not in sys.argv:
+        print("\nrockit on the same problem (IPOPT in", f"{times['ipopt']:.1f} s CPU through wheelhop's own transcription)")
+        rockit_runs(ocp, X0, ref_cost, compiled, times["ipopt"], times["GN-SQP + HPIPM, structured, compiled"])
+    with Clock() as c:
+        _, r = run_controller("ocp", PAPER, Scenario(), STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS)
+    print(f"\nsolve_full_preview (paper's case, N = 5, default method, replay included): {c.cpu:.2f} s CPU ({c.wall:.2f} wall)")
+    nmpc_run(r["cost"], r["acc_rms"])
+
+
+if __name__ == "__main__":
+    main()
