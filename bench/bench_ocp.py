@@ -1,7 +1,8 @@
 """Benchmarks and targets of the optimal preview control (issue 10).
 
 Targets: the full-preview OCP (1.5 s at 5 ms, N = 5) solved in <= 0.5 s at the same optimum as the
-exact-Hessian IPOPT (objective within 1e-6 relative); the NMPC's median step <= 10 ms with N = 5,
+exact-Hessian IPOPT (objective within 1e-6 relative); the NMPC's median step <= 10 ms with N = 5
+(issue 19's targets and the structured OCP: bench/bench_realtime.py),
 its 5 s closed loop <= 15 s, its cost within 10 % and its acc RMS within 15 % of the OCP's;
 ``wheelhop preview --speed 15`` <= 20 s; at each of Table 1's six speeds a contact-keeping OCP, a
 hybrid OCP whose replay passes (1 ms, 1 mm) or the least-violation report.
@@ -25,7 +26,7 @@ from wheelhop.ocp.controllers.nmpc import NMPC
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample
-from wheelhop.ocp.settings import TIGHT_LIMITS, ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.ocp.settings import TIGHT_LIMITS, ControllerSettings, ControlLimits, ControlWeights
 
 PAPER = Parameters()
 WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
@@ -76,12 +77,9 @@ def nmpc_runs(structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
     scenario = Scenario()
     limits = ControlLimits()
     default = SETTINGS.nmpc_horizon
+    candidates = [("RTI, compiled", {"compiled": True}, default), ("RTI, compiled", {"compiled": True}, 0.5)]
     if structure.N == 0:
-        candidates = [("PIQP", {}, default), ("PIQP, compiled", {"compiled": True}, default), ("HPIPM", {"qpsol": "hpipm"}, default),
-                      ("qrqp", {"qpsol": "qrqp"}, default), ("PIQP, compiled", {"compiled": True}, 0.5),
-                      ("PIQP, compiled", {"compiled": True}, 0.8)]  # fmt: skip
-    else:
-        candidates = [("PIQP, compiled", {"compiled": True}, default), ("PIQP, compiled", {"compiled": True}, 0.5)]
+        candidates += [("RTI, plain", {"compiled": False}, default), ("RTI, compiled", {"compiled": True}, 0.8)]
     for label, kwargs, horizon in candidates:
         settings = dataclasses.replace(SETTINGS, nmpc_horizon=horizon)
         controller = NMPC(PAPER, scenario, structure, limits, WEIGHTS, settings, **kwargs)

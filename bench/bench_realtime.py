@@ -8,13 +8,15 @@ may be shared, so compare ratios within one run):
    compiled, with the first build's time), CasADi's SQP with PIQP on the whole NLP (the previous
    default), IPOPT with the exact Hessian (the reference); each with its objective relative to
    IPOPT's and its measured largest violation;
-2. rockit (``pip install 'wheelhop[bench]'``) with IPOPT and with FATROP on the same problem (the
-   same grid, dynamics, cost, constraints at the RK4 points and guess): transcription and solve
-   times, the objective evaluated by wheelhop's objective at rockit's solution, and its violations
-   measured by wheelhop. One difference remains: rockit's RK4 evaluates the road at a kink of the
-   profile (a node) from the same side at both ends of the neighbouring intervals, where wheelhop
-   takes each interval's own side (1e-9 s inside), so rockit's dynamics differ there by O(h) in
-   those two intervals (measured on a uniform grid with no kink node: objectives equal to 3e-9);
+2. rockit (``pip install 'wheelhop[bench]'``) with IPOPT and with FATROP against wheelhop on one
+   problem: the same grid, dynamics, cost, constraints at the RK4 points and guess, on a cosine
+   bump of the paper's bump's length and height. (On the paper's parabolic bump, whose slope jumps
+   at its ends, rockit's RK4 evaluates the road at those nodes from the same side for both
+   neighbouring intervals, where wheelhop takes each interval's own side 1e-9 s inside: there the
+   tyre damper's force differs by c2 times the slope jump, and rockit's optimum was 19 % off with a
+   6 % dynamics mismatch, measured; the cosine bump's slope is continuous.) Times of rockit's
+   transcription and solve together (it transcribes on its first solve), its objective evaluated by
+   wheelhop's objective at rockit's solution, and its violations measured by wheelhop;
 3. the NMPC at N = 5 over the paper's 5 s run: prep / feedback / step (median, p95, max; CPU and
    wall), its closed-loop cost and acc RMS against the full-preview OCP's replay, the travel.
 
@@ -27,7 +29,9 @@ takes about a minute).
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 import time
 from typing import Any
 
@@ -37,6 +41,7 @@ from common import machine
 
 from wheelhop.analysis.studies.preview import control_cost, run_controller
 from wheelhop.model import Parameters, Scenario, Structure, simulate
+from wheelhop.model.physics.roads import CosineBump
 from wheelhop.ocp.controllers.nmpc import NMPC
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
@@ -61,8 +66,8 @@ class Clock:
         self.cpu, self.wall = time.process_time() - self.cpu, time.perf_counter() - self.wall
 
 
-def the_problem() -> tuple[Any, Plant, np.ndarray, np.ndarray]:
-    scenario = Scenario()
+def the_problem(scenario: Scenario | None = None) -> tuple[Any, Plant, np.ndarray, np.ndarray]:
+    scenario = scenario or Scenario()
     limits = ControlLimits().resolved(PAPER, scenario)
     plant = Plant(PAPER, scenario, STRUCTURE, "bonded")
     grid = horizon_grid(scenario, SETTINGS)
@@ -76,7 +81,23 @@ def row(label: str, build: float | None, clock: Clock, iterations: int | str, co
     print(f"  {label:<40} {b} {clock.cpu:8.3f} {clock.wall:8.3f} {iterations!s:>5}  {(cost - reference) / reference:+.1e}  {violation:.1e}")
 
 
-def full_preview(ocp: Any, X0: np.ndarray) -> tuple[float, dict[str, float], StructuredProblem]:
+def first_builds(ocp: Any, disc: MultipleShooting) -> None:
+    """The first build of the compiled OCP's and the NMPC's stage Functions, into an empty cache."""
+    with tempfile.TemporaryDirectory() as empty:
+        previous = os.environ.get("WHEELHOP_CACHE")
+        os.environ["WHEELHOP_CACHE"] = empty
+        try:
+            with Clock() as first_ocp:
+                StructuredProblem(ocp, disc, compiled=True)
+            with Clock() as first_nmpc:
+                NMPC(PAPER, Scenario(), STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS, compiled=True)
+        finally:
+            os.environ.pop("WHEELHOP_CACHE") if previous is None else os.environ.update(WHEELHOP_CACHE=previous)
+    print(f"  first build of the compiled Functions into an empty cache (wall, gcc included): OCP {first_ocp.wall:.1f} s, "
+          f"NMPC {first_nmpc.wall:.1f} s")  # fmt: skip
+
+
+def full_preview(ocp: Any, X0: np.ndarray, first_build: bool = True) -> tuple[float, dict[str, float], StructuredProblem]:
     disc = MultipleShooting()
     print(f"\nFull-preview OCP, N = {STRUCTURE.N}: {ocp.grid.size - 1} intervals, {disc.substeps} RK4 steps each, passive guess")
     print(f"  {'solver':<40} {'build':>6} {'CPU s':>8} {'wall s':>8} {'iter':>5}  {'obj - IPOPT':>8}  violation")
@@ -91,6 +112,8 @@ def full_preview(ocp: Any, X0: np.ndarray) -> tuple[float, dict[str, float], Str
     with Clock() as c:
         sol = nlp.solution(nlp.run(nlp.initial(X0)))
     row("SQP + PIQP on the whole NLP (before)", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+    if first_build:
+        first_builds(ocp, disc)
     compiled = None
     for label, flag in (("GN-SQP + HPIPM, structured, plain", False), ("GN-SQP + HPIPM, structured, compiled", True)):
         with Clock() as b:
@@ -100,10 +123,10 @@ def full_preview(ocp: Any, X0: np.ndarray) -> tuple[float, dict[str, float], Str
             with Clock() as c:
                 sol = problem.solution(problem.solve(problem.initial(X0)))
             best = c if best is None or c.cpu < best.cpu else best
-        row(label + ("" if flag else ""), b.wall, best, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+        row(label, b.wall, best, sol.iterations, sol.cost, ref.cost, sol.max_violation)
         times[label] = best.cpu
         compiled = problem if flag else compiled
-    print(f"  (structured, compiled: first build {compiled.build_time:.1f} s wall, this run's build from the cache above; best of 3 solves)")
+    print("  (best of 3 solves; builds from the disk cache)")
     return ref.cost, times, compiled
 
 
@@ -159,9 +182,9 @@ def rockit_runs(ocp: Any, X0: np.ndarray, ref_cost: float, problem: StructuredPr
         cost = float(problem.linearise(w)["cost"])
         Xr, Ur, _ = problem.unpack(w)
         measured = ocp.violations(MultipleShooting(SUBSTEPS), Xr, Ur)
-        print(f"  rockit + {solver:<7} transcription {build.cpu:6.1f} s CPU ({build.wall:6.1f} wall), solve {run.cpu:6.2f} s CPU "
-              f"({run.wall:6.2f} wall); objective {(cost - ref_cost) / ref_cost:+.1e} rel. to IPOPT; "
-              f"solve {run.cpu / compiled_cpu:5.0f}x the structured compiled OCP's; its solution's violations measured by wheelhop: "
+        print(f"  rockit + {solver:<7} transcription and solve {build.cpu + run.cpu:6.1f} s CPU ({build.wall + run.wall:6.1f} wall); "
+              f"objective {(cost - ref_cost) / ref_cost:+.1e} rel. to IPOPT; "
+              f"{(build.cpu + run.cpu) / compiled_cpu:5.0f}x the structured compiled OCP's CPU time; its violations measured by wheelhop: "
               + ", ".join(f"{k} {v:.1e}" for k, v in measured.items()))  # fmt: skip
 
 
@@ -188,8 +211,11 @@ def main() -> None:
     ocp, _, _, X0 = the_problem()
     ref_cost, times, compiled = full_preview(ocp, X0)
     if "--no-rockit" not in sys.argv:
-        print("\nrockit on the same problem (IPOPT in", f"{times['ipopt']:.1f} s CPU through wheelhop's own transcription)")
-        rockit_runs(ocp, X0, ref_cost, compiled, times["ipopt"], times["GN-SQP + HPIPM, structured, compiled"])
+        smooth = Scenario(road=CosineBump(0.8, 0.15, start=Scenario().profile.start))
+        print("\nThe same on a cosine bump (0.8 m, 0.15 m), and rockit on it:")
+        ocp_s, _, _, X0_s = the_problem(smooth)
+        ref_s, times_s, compiled_s = full_preview(ocp_s, X0_s, first_build=False)
+        rockit_runs(ocp_s, X0_s, ref_s, compiled_s, times_s["ipopt"], times_s["GN-SQP + HPIPM, structured, compiled"])
     with Clock() as c:
         _, r = run_controller("ocp", PAPER, Scenario(), STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS)
     print(f"\nsolve_full_preview (paper's case, N = 5, default method, replay included): {c.cpu:.2f} s CPU ({c.wall:.2f} wall)")
