@@ -87,14 +87,23 @@ def first_builds(ocp: Any, disc: MultipleShooting) -> None:
         previous = os.environ.get("WHEELHOP_CACHE")
         os.environ["WHEELHOP_CACHE"] = empty
         try:
+            gcc0 = _children_cpu()
             with Clock() as first_ocp:
                 StructuredProblem(ocp, disc, compiled=True)
+            gcc1 = _children_cpu()
             with Clock() as first_nmpc:
                 NMPC(PAPER, Scenario(), STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS, compiled=True)
+            gcc2 = _children_cpu()
         finally:
             os.environ.pop("WHEELHOP_CACHE") if previous is None else os.environ.update(WHEELHOP_CACHE=previous)
-    print(f"  first build of the compiled Functions into an empty cache (wall, gcc included): OCP {first_ocp.wall:.1f} s, "
-          f"NMPC {first_nmpc.wall:.1f} s")  # fmt: skip
+    print(f"  first build of the compiled Functions into an empty cache: OCP {first_ocp.wall:.1f} s wall ({first_ocp.cpu + gcc1 - gcc0:.1f} s CPU, "
+          f"gcc's included), NMPC {first_nmpc.wall:.1f} s wall ({first_nmpc.cpu + gcc2 - gcc1:.1f} s CPU)")  # fmt: skip
+
+
+def _children_cpu() -> float:
+    """CPU time of the finished child processes (gcc) [s]."""
+    t = os.times()
+    return t.children_user + t.children_system
 
 
 def full_preview(ocp: Any, X0: np.ndarray, first_build: bool = True) -> tuple[float, dict[str, float], StructuredProblem]:
