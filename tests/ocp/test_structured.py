@@ -14,7 +14,7 @@ from wheelhop.model.errors import InfeasibleError, WheelhopWarning
 from wheelhop.ocp.controllers.nmpc import NMPC, RecedingHorizon
 from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
 from wheelhop.ocp.optimal.plant import Plant
-from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample
+from wheelhop.ocp.optimal.preview import build_problem, horizon_grid, sample, solve_full_preview
 from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 from wheelhop.ocp.structured.sqp import StructuredProblem
 
@@ -127,3 +127,12 @@ def test_without_a_compiler_the_plain_path_is_taken_with_a_warning(preview_ocp, 
     assert [w.category for w in caught] == [WheelhopWarning] and "plain" in str(caught[0].message)
     assert not problem.compiled
     assert problem.solution(problem.solve(problem.initial(X0))).max_violation < 1e-8
+
+
+def test_full_preview_takes_the_structured_path_and_verifies_it(paper: Parameters) -> None:
+    """solve_full_preview's default method solves the contact-keeping OCP by the structured SQP
+    (no least-violation solve before it), and what it returns is measured and replayed."""
+    result = solve_full_preview(paper, Scenario(), RIGID, settings=ControllerSettings(ocp_horizon=1.0), compiled=False)
+    assert [s["problem"] for s in result.solves] == ["structured"] and result.solves[0]["status"] == "Solve_Succeeded"
+    assert set(result.solution.violations) >= {"dynamics", "travel", "tyre force", "control bounds"}
+    assert result.solution.max_violation <= 1e-8 and result.check.passed and result.replay.t_lc == 0.0
