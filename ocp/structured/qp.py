@@ -10,9 +10,13 @@ the scheme's added variables and the slacks, so HPIPM sees them all as stage con
 with H block-diagonal by stage and A stage by stage: the gap rows [A_k B_k -I] first, then the
 stage's other rows [C_k D_k]. The structure (N, nx, nu, ng) is handed to CasADi's HPIPM interface
 explicitly, its infinite bounds replaced by ``inf`` (1e4, in the scaled units: the default 1e8
-bounding every state made the first QP run 100 iterations), mode ``speed_abs``. The stage blocks
-computed by the mapped stage Function are placed into the QP's sparse H and A by one precomputed
-nonzero permutation each (a numpy gather).
+bounding every state made the first QP run 100 iterations), mode ``speed_abs`` (``robust`` with
+collocation, see :class:`StructuredQP`). The stage blocks computed by the mapped stage Function are
+placed into the QP's sparse H and A by one precomputed nonzero permutation each (a nonzero gather
+inside the linearisation Function, so the matrices reach HPIPM with no conversion in Python).
+
+Also measured and not kept: FATROP's conic interface on the same QP with the same structure
+(CasADi 3.8.2) fails on the first QP (return -1).
 """
 
 from __future__ import annotations
