@@ -17,7 +17,7 @@ from common import machine, report, timeit
 
 from wheelhop.analysis.studies.parallel import RunSetup
 from wheelhop.analysis.studies.sweep import Axis, plan_sweep, sweep
-from wheelhop.model import CompiledRK4, IDAS, Parameters, simulate
+from wheelhop.model import IDAS, CompiledRK4, Parameters, simulate
 
 
 def timed_sweep(runs: int, compiled: bool, scheduler: str | None = None) -> float:

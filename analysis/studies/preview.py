@@ -13,22 +13,10 @@ from wheelhop.model.physics.parameters import to_kmh
 from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, Controller  # the package's import registers the built-in controllers
-from wheelhop.ocp.controllers.nmpc import NMPC
 from wheelhop.ocp.settings import ControlLimits, ControlWeights
 
-#: Those the study compares by default (the NMPC takes about 50 s over 5 s at N = 5: asked for by name).
-DEFAULT_CONTROLLERS = ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "ocp")
-
-
-def _nmpc(case: ControlCase, *, cache: Cache | None = None) -> NMPC:
-    """Shim until the NMPC takes the controllers' constructor shape (issue 19): the lead removes it."""
-    controller = NMPC(case.params, case.scenario, case.structure, case.limits, case.weights, case.settings, compiled=case.compiled)
-    controller.report = lambda: {"nmpc": controller.horizon.stats.summary()}  # type: ignore[method-assign]
-    return controller
-
-
-if "nmpc" not in CONTROLLERS:
-    CONTROLLERS.add("nmpc", _nmpc)
+#: Those the study compares by default: every built-in controller.
+DEFAULT_CONTROLLERS = ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "nmpc", "ocp")
 
 
 def control_cost(result: SimulationResult, weights: ControlWeights) -> float:

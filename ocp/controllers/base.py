@@ -28,6 +28,7 @@ protocol: a force held between samples, computed from the state at each sample a
 from __future__ import annotations
 
 import math
+import types
 from typing import Any
 
 import numpy as np
@@ -63,14 +64,15 @@ class Controller:
     """
 
     name = "controller"
+    #: Figures of the run (``"timings"``, ``"method"``: see the module docstring); none by default
+    #: (read-only: a controller that keeps figures sets its own, or defines a property).
+    stats: Any = types.MappingProxyType({})
 
     def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
         if not isinstance(case, ControlCase):
             raise ParameterError("case", type(case).__name__, "must be a ControlCase (ControlCase.build(params, ...))")
         self.case = case
         self.cache = default_cache if cache is None else cache
-        #: Figures of the run (``"timings"``, ``"method"``: see the module docstring).
-        self.stats: Any = {}
 
     @property
     def limits(self) -> ControlLimits:

@@ -46,6 +46,7 @@ from wheelhop.ocp.optimal.optimal_control import CONTROL_BOUNDS, OCPSolution, Op
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import ControllerSettings, ControlLimits
+from wheelhop.ocp.structured.sqp import StructuredProblem
 
 #: Tolerances of the replay check: switch times [s] and displacements [m].
 REPLAY_TIME_TOL = 1e-3
@@ -202,8 +203,29 @@ def least_violation(
     return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess), p=p))
 
 
+def solve_structured(ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, compiled: bool | None) -> dict[str, Any]:
+    """The contact-keeping OCP by the Gauss-Newton SQP on the structured QP, from ``X_guess``: its
+    report, with the checked ``"solution"`` where it returned one (else the reason)."""
+    problem = StructuredProblem(ocp, disc, compiled)
+    try:
+        sol = problem.solution(problem.solve(problem.initial(X_guess), max_iter=STRUCTURED_MAX_ITER))
+    except InfeasibleError as exc:
+        return {"contact": "bonded", "problem": "structured", "status": str(exc)}
+    return {"contact": "bonded", "problem": "structured", "compiled": problem.compiled, **sol.report(), "solution": sol}
+
+
+#: Gauss-Newton SQP iterations of the structured OCP before the least-violation path decides
+#: (3-5 where it converges, measured).
+STRUCTURED_MAX_ITER = 30
+
+
 def solve_full_preview(
-    case: ControlCase, discretisation: Discretisation | None = None, hybrid: str = "auto", cache: Cache | None = None
+    case: ControlCase,
+    discretisation: Discretisation | None = None,
+    hybrid: str = "auto",
+    cache: Cache | None = None,
+    method: str = "structured",
+    compiled: bool | None = None,
 ) -> PreviewResult:
     """Solve the full-preview OCP over the bump and replay it on the hybrid simulator.
 
@@ -220,6 +242,14 @@ def solve_full_preview(
         the least violation there; ``"always"``: solve the hybrid OCP directly.
     cache : Cache, optional
         Where built models are kept (default :data:`wheelhop.model.cache.default_cache`).
+    method : {"structured", "transcription"}
+        The contact-keeping OCP by the Gauss-Newton SQP on the structured QP
+        (:mod:`wheelhop.ocp.structured`; where it does not return a verified solution, the
+        transcription's least-violation path below decides), or CasADi's SQP on the whole NLP.
+    compiled : bool or None
+        Compile the stage Functions (cached on disk); ``None``: the case's ``compiled`` where it is
+        True, else the structured method's stage Functions where a C compiler exists (the
+        transcription's are compiled only with ``True``).
 
     Raises
     ------
@@ -228,9 +258,11 @@ def solve_full_preview(
     """
     if hybrid not in ("auto", "never", "always"):
         raise ParameterError("hybrid", hybrid, "must be 'auto', 'never' or 'always'")
+    if method not in ("structured", "transcription"):
+        raise ParameterError("method", method, "must be 'structured' or 'transcription'")
     cache = default_cache if cache is None else cache
     params, scenario, structure, limits, weights, settings = case.params, case.scenario, case.structure, case.limits, case.weights, case.settings
-    compiled = case.compiled
+    compiled = (case.compiled or None) if compiled is None else compiled
     disc = discretisation or MultipleShooting()
     grid = horizon_grid(scenario, settings)
     passive = simulate(params, scenario, structure=structure, contact="bonded", cache=cache)
@@ -240,6 +272,12 @@ def solve_full_preview(
     if hybrid != "always":
         plant = Plant(params, scenario, structure, "bonded", cache, case.static)
         ocp = build_problem(plant, grid, limits, weights, keep_contact=True)
+        if method == "structured":
+            found = solve_structured(ocp, disc, X_guess, compiled)
+            solves.append(found)
+            if isinstance(found.get("solution"), OCPSolution):
+                return _finish(case, plant, found.pop("solution"), solves, None, 1.0, cache)
+        compiled = bool(compiled)
         nlp = ocp.transcribe(disc, compiled=compiled)
         relaxed = least_violation(ocp, disc, X_guess, None, plant.q, compiled)
         solves.append({"contact": "bonded", "problem": "least violation", "tau": relaxed.relaxation, **relaxed.report()})

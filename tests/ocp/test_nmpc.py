@@ -32,8 +32,9 @@ def cost(result) -> float:
 
 def test_real_time_iteration_on_a_linear_model_is_the_lqr() -> None:
     """On a linear model with the cost-to-go of the discrete Riccati equation as terminal cost,
-    every horizon length gives the infinite-horizon LQR: one SQP step (one QP) per sample returns
-    -K x, with K from scipy's DARE of the scheme's own discrete map and quadrature."""
+    every horizon length gives the infinite-horizon LQR: one SQP step (one QP, solved to HPIPM's
+    residual tolerance 1e-10) per sample returns -K x, with K from scipy's DARE of the scheme's own
+    discrete map and quadrature."""
     h, H = 0.01, 30
     Q, R = np.diag([10.0, 1.0, 50.0, 0.1]), 1e-6
     x, u, t, p = ca.SX.sym("x", 4), ca.SX.sym("u"), ca.SX.sym("t"), ca.SX.sym("p")
@@ -47,7 +48,7 @@ def test_real_time_iteration_on_a_linear_model_is_the_lqr() -> None:
     residual = ca.Function("r", [x, u, t, p], [ca.vertcat(ca.DM(np.sqrt(np.diag(Q))) * x, math.sqrt(R) * u)])
     terminal = ca.Function("E", [x, t, p], [ca.bilin(ca.DM(P), x, x)])
     ocp = OptimalControl(f, h * np.arange(H + 1), residual, np.zeros(4), terminal=terminal, p=np.zeros(1))
-    mpc = RecedingHorizon(ocp, disc, iterations=1)
+    mpc = RecedingHorizon(ocp, disc, iterations=1, compiled=False, qp_tolerance=1e-10)
     for x0 in (np.array([0.05, 0.0, -0.02, 0.3]), np.array([-0.01, 0.2, 0.004, -0.1])):
         mpc.reset()
         assert float(mpc.step(x0, 0.0)[0]) == pytest.approx(-float(K @ x0), rel=1e-6, abs=1e-6 * abs(float(K @ x0)))
@@ -62,7 +63,7 @@ def test_nmpc_with_no_active_constraint_is_not_worse_than_preview_lqr(paper: Par
     """A 3 cm bump on the rigid road with wide limits: no constraint is active, and the NMPC (the
     nonlinear model, the same preview and cost) is at least as good as the preview LQR."""
     wide = ControlLimits(u_max=1e5, travel_max=1.0, Q_min=0.0)
-    nmpc = NMPC(paper, small_bump, RIGID, wide)
+    nmpc = NMPC(ControlCase.build(paper, small_bump, RIGID, wide))
     with_nmpc = simulate(paper, small_bump, structure=RIGID, actuator=nmpc)
     with_lqr = simulate(paper, small_bump, structure=RIGID, actuator=PreviewLQR(ControlCase.build(paper, small_bump, RIGID, wide)))
     assert nmpc.horizon.stats.summary()["soft_violation_samples"] == 0
@@ -79,7 +80,7 @@ def test_nmpc_holds_the_limits_where_the_ocp_shows_they_can_be(paper: Parameters
     assert ocp.replay.t_lc == 0.0
     unconstrained = simulate(paper, scenario, structure=RIGID, actuator=PreviewLQR(ControlCase.build(paper, scenario, RIGID, limits)))
     assert unconstrained.travel_max > 1.1 * limits.travel_max  # the limits bind
-    nmpc = NMPC(paper, scenario, RIGID, limits)
+    nmpc = NMPC(ControlCase.build(paper, scenario, RIGID, limits))
     result = simulate(paper, scenario, structure=RIGID, actuator=nmpc)
     assert result.t_lc == 0.0 and result.Q_min >= limits.Q_min * 0.99
     assert result.travel_max <= limits.travel_max * 1.01
