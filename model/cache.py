@@ -19,6 +19,7 @@ from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from typing import Any, TypeVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 
 T = TypeVar("T")
@@ -75,6 +76,7 @@ class Cache:
 default_cache = Cache(maxsize=128)
 
 
+@checked()
 def resolve_cache(cache: Cache | None) -> Cache:
     """The cache a public entry point was given, or :data:`default_cache` for None."""
     if cache is None:

@@ -27,6 +27,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.files import write_bytes_atomic, write_text_atomic, write_with_atomic
@@ -38,11 +39,13 @@ EXPORT_FORMATS = ("casadi", "c", "npz", "mat", "json", "txt")
 C_BASENAME = "wheelhop_model"
 
 
+@checked()
 def model_functions(model: QuarterCarModel) -> dict[str, ca.Function]:
     """The Functions that are exported, by name: M, C, K, F, rhs, outputs."""
     return {**model.matrices, "rhs": model.rhs, "outputs": model.outputs}
 
 
+@checked()
 def static_matrices(
     params: Parameters, structure: Structure | QuarterCarModel | None = None, cache: Cache | None = None
 ) -> dict[str, np.ndarray]:
@@ -70,6 +73,7 @@ def static_matrices(
     }
 
 
+@checked()
 def render_text(model: QuarterCarModel) -> str:
     """The symbolic M, C, K, F in the paper's notation, entry by entry, with mu_k and H_k defined."""
     M, C, K, F, mu, H = model.display_matrices()
@@ -104,6 +108,7 @@ def render_text(model: QuarterCarModel) -> str:
     return "\n".join(lines) + "\n"
 
 
+@checked()
 def export_model(
     params: Parameters, fmt: str, out_dir: str | os.PathLike[str], structure: Structure | None = None, cache: Cache | None = None
 ) -> list[Path]:

@@ -12,19 +12,23 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 
 
+@checked()
 def write_bytes_atomic(path: str | os.PathLike[str], data: bytes) -> None:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename."""
     write_with_atomic(path, lambda tmp: Path(tmp).write_bytes(data))
 
 
+@checked()
 def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
     """Write UTF-8 ``text`` to ``path`` atomically."""
     write_bytes_atomic(path, text.encode("utf-8"))
 
 
+@checked()
 def write_with_atomic(path: str | os.PathLike[str], writer: Callable[[str], object], suffix: str = "") -> None:
     """Let ``writer(tmp_path)`` create the file at a temporary path, then rename it to ``path``.
 
@@ -60,6 +64,7 @@ def write_with_atomic(path: str | os.PathLike[str], writer: Callable[[str], obje
         raise
 
 
+@checked()
 def current_umask() -> int:
     """The process's umask (read by setting it and setting it back)."""
     mask = os.umask(0o022)
@@ -67,6 +72,7 @@ def current_umask() -> int:
     return mask
 
 
+@checked()
 def check_writable(path: str | os.PathLike[str]) -> None:
     """Raise ParameterError, before any work, if ``path`` cannot be an output file: a folder, or
     a parent that is a file."""
@@ -76,6 +82,7 @@ def check_writable(path: str | os.PathLike[str]) -> None:
     _check_parents(path, "output file")
 
 
+@checked()
 def check_folder(path: str | os.PathLike[str]) -> None:
     """Raise ParameterError, before any work, if ``path`` cannot be an output folder: a file, or
     a parent that is a file or not writable."""

@@ -24,6 +24,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
@@ -36,6 +37,7 @@ INPUTS = ("road_velocity", "u")
 OUTPUTS = ("body_acc", "Q_dyn", "travel", "tyre_deflection", "wC")
 
 
+@checked()
 def linearise(
     params: Parameters,
     structure: Structure | None = None,
@@ -91,6 +93,7 @@ def linearise(
     )
 
 
+@checked()
 def mechanical_part(sys: control.StateSpace) -> np.ndarray:
     """The state matrix without the road-height state (whose pole at 0 is the road's integrator)."""
     return np.asarray(sys.A)[:-1, :-1]

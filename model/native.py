@@ -15,8 +15,11 @@ import os
 import sys
 from collections.abc import Iterator
 
+from wheelhop.model.arguments import checked
+
 
 @contextlib.contextmanager
+@checked()
 def native_stderr_silenced(stdout: bool = False) -> Iterator[None]:
     """Send file descriptor 2, and Python's ``sys.stderr`` (through which CasADi's Python build
     logs), to the null device for the duration of the block; with ``stdout``, file descriptor 1 too

@@ -22,10 +22,11 @@ group ``wheelhop.plugins`` (``[project.entry-points."wheelhop.plugins"] name = "
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
-from importlib.metadata import entry_points
 from importlib import import_module
+from importlib.metadata import entry_points
 from typing import Generic, TypeVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 
 T = TypeVar("T")
@@ -140,6 +141,7 @@ class _Names(Sequence[str]):
         return repr(self._registry.names())
 
 
+@checked()
 def load_plugins(group: str = PLUGIN_GROUP) -> list[str]:
     """Import the modules that installed packages declare as entry points of ``group``, so that
     what they register is available; returns the modules' names. A module that fails to import

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
@@ -41,6 +42,7 @@ class ControlLimits(Checked):
         return dataclasses.replace(self, u_max=u_max, travel_max=travel)
 
 
+@checked()
 def road_travel(scenario: Scenario) -> float:
     """The largest |height| [m] of the scenario's road over the run (sampled every millimetre and
     rounded up to 0.1 mm), at least :data:`MIN_DERIVED_TRAVEL`."""

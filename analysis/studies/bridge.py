@@ -26,6 +26,7 @@ from wheelhop.analysis.studies.parallel import check_workers, run_many
 from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.analysis.studies.sweep import SweepFile
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.parameters import from_kmh, to_kmh
 from wheelhop.model.physics.vehicles import MovingForce, Passage
@@ -39,6 +40,7 @@ SPEED_COLUMNS = ("alpha", "amplification", "max_deflection", "static_deflection"
 # -- one crossing ------------------------------------------------------------------------------------
 
 
+@checked()
 def format_crossing(result: CrossingResult) -> str:
     """The ``bridge`` command's report of one run."""
     s = result.summary()
@@ -92,6 +94,7 @@ class SpeedTask:
         }  # fmt: skip
 
 
+@checked()
 def speed_sweep(case: BridgeCase, speeds_kmh: Sequence[float], workers: int = 2, out: str | os.PathLike[str] | None = None,
                 show_progress: bool = True, retry_failed: bool = False) -> list[dict[str, Any]]:  # fmt: skip
     """The amplification factor and the other figures of one crossing at each speed.
@@ -137,6 +140,7 @@ def _typed(row: dict[str, str]) -> dict[str, Any]:
     return out
 
 
+@checked()
 def format_speeds(rows: list[dict[str, Any]]) -> str:
     lines = [f"{'km/h':>8} {'alpha':>8} {'DAF':>8} {'w_max mm':>10} {'acc m/s2':>9} {'body RMS':>9} {'min R kN':>9} {'lifts':>5}"]
     for r in rows:
@@ -159,6 +163,7 @@ def format_speeds(rows: list[dict[str, Any]]) -> str:
 PAD_FACTOR = 16
 
 
+@checked()
 def spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """One-sided amplitude spectrum of ``signal`` [unit] sampled every dt [s]: mean removed, a
     Hann window, zero-padded to the next power of two >= :data:`PAD_FACTOR` times its length,
@@ -171,11 +176,13 @@ def spectrum(signal: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     return np.fft.rfftfreq(n, dt), X
 
 
+@checked()
 def vehicle_frequencies(passage: Passage) -> list[float]:
     """The vehicle's own frequencies on a rigid road [Hz]."""
     return passage.vehicle.natural_frequencies()
 
 
+@checked()
 def marked_frequencies(case: BridgeCase, V: float, modes: int = 3) -> dict[str, list[float]]:
     """The frequencies a drive-by spectrum is read against [Hz] (see the module docstring)."""
     span = case.span
@@ -195,6 +202,7 @@ PEAK_FRACTION = 0.05
 LOWEST_HZ = 0.5
 
 
+@checked()
 def spectral_peaks(f: np.ndarray, X: np.ndarray) -> np.ndarray:
     """The frequencies [Hz] of the local maxima of |X| above :data:`LOWEST_HZ` that reach
     :data:`PEAK_FRACTION` of the largest one there."""
@@ -207,6 +215,7 @@ def spectral_peaks(f: np.ndarray, X: np.ndarray) -> np.ndarray:
     return f[inner[peak]]
 
 
+@checked()
 def identified_peak(f: np.ndarray, X: np.ndarray, target: float) -> float:
     """The spectral peak (:func:`spectral_peaks`) nearest ``target`` [Hz]; the search is over every
     peak of the spectrum, so a road or vehicle peak nearer the target is what it reports."""
@@ -233,6 +242,7 @@ def _on_grid(result: CrossingResult, mask: np.ndarray) -> np.ndarray:
     return mask & grid & first
 
 
+@checked()
 def drive_by(case: BridgeCase, iso_class: str = "A", seed: int = 0, truck: float = 300e3, parked_window: float = 3.0) -> dict[str, Any]:
     """Drive-by readings of the first vehicle of ``case`` on a smooth and on an ISO 8608 road, and of
     the same vehicle parked at mid-span while a moving force ``truck`` [N] crosses at its speed
@@ -273,6 +283,7 @@ def drive_by(case: BridgeCase, iso_class: str = "A", seed: int = 0, truck: float
     }
 
 
+@checked()
 def format_drive_by(found: dict[str, Any]) -> str:
     fb1 = found["true_f_b1"]
     marks = found["marks"]
@@ -289,6 +300,7 @@ def format_drive_by(found: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+@checked()
 def drive_by_json(found: dict[str, Any]) -> dict[str, Any]:
     """``found`` without the spectra's arrays."""
     spectra = {label: {"window_s": r["window_s"], **{k: {n: r[k][n] for n in ("peak_hz", "error_hz", "peaks_hz")} for k in ("body_acc", "axle_acc")}}

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from wheelhop.analysis.studies.roads import RoadSpec
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import check_value, checked_fields, parse_text, parse_toml
 from wheelhop.model.physics.crossing import CrossingStructure
@@ -190,6 +191,7 @@ def _checked(cls: type, values: dict[str, Any], source: str, **fixed: Any) -> An
         raise ParameterError(f"{source} {exc.field}", exc.value, exc.rule) from None
 
 
+@checked()
 def span_from(values: dict[str, Any], source: str) -> Span:
     """A span from ``[span]``: EI and mu, or E and I (with mu), or E, b, h and rho."""
     values = dict(values)
@@ -215,6 +217,7 @@ def _positive(name: str, value: Any) -> float:
     return check_value(name, value, {"kind": "float", "rule": "> 0", "unit": ""})
 
 
+@checked()
 def passage_from(values: dict[str, Any], source: str) -> Passage:
     """A :class:`Passage` from a ``[[vehicles]]`` table (``speed`` in km/h, default 100)."""
     values = dict(values)

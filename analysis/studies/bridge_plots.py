@@ -8,10 +8,12 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator, NullLocator
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
 
+@checked()
 def crossing_figure(result: CrossingResult) -> Figure:
     """Mid-span deflection against the first vehicle's position with the static line; contact
     forces; vehicle body accelerations; w(x, t) with the vehicles' paths."""
@@ -53,6 +55,7 @@ def crossing_figure(result: CrossingResult) -> Figure:
     return fig
 
 
+@checked()
 def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
     """The amplification factor against speed, alpha on a second axis."""
     fig = Figure(figsize=(8, 4.5), layout="constrained")
@@ -75,6 +78,7 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
     return fig
 
 
+@checked()
 def drive_by_figure(found: dict[str, Any]) -> Figure:
     """Body and axle acceleration spectra of each drive-by case, the marked frequencies drawn."""
     cases = list(found["spectra"])

@@ -7,6 +7,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters, to_kmh
 from wheelhop.model.scenario import Scenario
@@ -14,6 +15,7 @@ from wheelhop.model.solvers.base import Solver
 from wheelhop.model.solvers.simulate import simulate
 
 
+@checked()
 def convergence(
     params: Parameters,
     structure: Structure | None = None,
@@ -58,6 +60,7 @@ CHANGES = (("acc_rms", "acc_rms"), ("Q_rms", "Q_rms"), ("t_lc", "t_lc"), ("acc_r
            ("acc_rms_sc", "acc_rms"), ("Q_rms_sc", "Q_rms"), ("t_lc_sc", "t_lc"))  # fmt: skip
 
 
+@checked()
 def format_table(rows: list[dict[str, Any]], V: float, contact: str, reference: int, paper_N: int) -> str:
     """The rows as text, with the change against the reference N."""
     lines = [

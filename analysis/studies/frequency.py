@@ -15,6 +15,7 @@ from typing import Any
 import control
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters, to_kmh
@@ -25,6 +26,7 @@ UNITS = {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflect
 BODE_OUTPUTS = ("body_acc", "Q_dyn", "travel", "tyre_deflection")
 
 
+@checked()
 def frequency_response(sys: control.StateSpace, f_hz: np.ndarray, outputs: Sequence[str] = OUTPUTS) -> dict[str, np.ndarray]:
     """Complex response from road height z_r (up +) to each output, at frequencies ``f_hz``.
 
@@ -55,11 +57,13 @@ def frequency_response(sys: control.StateSpace, f_hz: np.ndarray, outputs: Seque
     return out
 
 
+@checked()
 def magnitude_phase(response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Magnitude and unwrapped phase [deg] of a complex response."""
     return np.abs(response), np.degrees(np.unwrap(np.angle(response)))
 
 
+@checked()
 def peaks(f_hz: np.ndarray, response: np.ndarray) -> list[tuple[float, float]]:
     """Interior maxima of |H| (frequency [Hz], magnitude), largest first; a maximum at either end
     of the range is not a peak (the response may go on rising beyond it)."""
@@ -68,6 +72,7 @@ def peaks(f_hz: np.ndarray, response: np.ndarray) -> list[tuple[float, float]]:
     return sorted(((float(f_hz[i]), float(mag[i])) for i in inner), key=lambda p: -p[1])
 
 
+@checked()
 def bode_study(params: Parameters, structure: Structure | None, f_hz: np.ndarray, speed: float, load_width: bool = False) -> dict[str, Any]:
     """Frequency responses from road height, deformable and rigid road (and, with ``load_width``,
     the other load-width form), with their peaks."""
@@ -96,6 +101,7 @@ def bode_study(params: Parameters, structure: Structure | None, f_hz: np.ndarray
     }
 
 
+@checked()
 def format_peaks(study: dict[str, Any]) -> str:
     """The largest interior peak of each response, with its unit."""
     f = study["f_hz"]

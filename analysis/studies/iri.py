@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.roads import check_samples, read_profile_csv
@@ -59,6 +60,7 @@ class IRIResult:
         return {"iri": self.iri, "length_m": self.length, "segments": self.segments}
 
 
+@checked()
 def golden_car_matrices(car: GoldenCar = GoldenCar()) -> tuple[np.ndarray, np.ndarray]:
     """A, B of the golden car: states (z_s, z_s', z_u, z_u'), input the profile elevation."""
     k1, k2, mu, c = car.kt, car.ks, car.mu, car.cs
@@ -74,6 +76,7 @@ def golden_car_matrices(car: GoldenCar = GoldenCar()) -> tuple[np.ndarray, np.nd
     return A, B
 
 
+@checked()
 def smooth(height: np.ndarray, dx: float, base: float) -> np.ndarray:
     """The standard's moving average over ``base`` [m] (no smoothing when dx >= base)."""
     k = max(1, int(round(base / dx)))
@@ -83,6 +86,7 @@ def smooth(height: np.ndarray, dx: float, base: float) -> np.ndarray:
     return np.convolve(height, kernel, mode="valid")
 
 
+@checked()
 def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
     """IRI of a profile sampled at a constant interval.
 
@@ -151,11 +155,13 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     return IRIResult(iri=value, length=float(rs.size * dx), segments=result_segments, position=position, rectified_slope=rs)
 
 
+@checked()
 def iri_of_file(path: str, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
     """IRI of a ``distance_m,height_m`` CSV profile."""
     return iri(*read_profile_csv(path), segment=segment, car=car)
 
 
+@checked()
 def format_result(result: IRIResult) -> str:
     """The IRI and the segments as text."""
     lines = [f"IRI = {result.iri:.4f} m/km over {result.length:.2f} m"]

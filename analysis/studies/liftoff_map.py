@@ -18,9 +18,11 @@ import numpy as np
 from wheelhop.analysis.studies.parallel import RunSetup, RunTask, run_many, run_task
 from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.sweep import Axis, check_axis, field_metadata
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 
 
+@checked()
 def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float, tol: float, integer: bool = False) -> dict[str, Any]:
     """Bisection for the value of ``name`` in [low, high] where lift-off starts, to ``tol``.
 
@@ -70,6 +72,7 @@ class OnsetTask:
         return {"id": self.id, **onset(self.setup, self.speed_kmh, self.name, self.low, self.high, self.tol, self.integer)}
 
 
+@checked()
 def liftoff_map(
     setup: RunSetup,
     speeds_kmh: Sequence[float],
@@ -130,6 +133,7 @@ def liftoff_map(
     }
 
 
+@checked()
 def format_map(found: dict[str, Any], contact: str) -> str:
     """The onset at each speed, and the failures."""
     name = found["name"]

@@ -19,6 +19,7 @@ import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.linearise import mechanical_part
 from wheelhop.model.physics.parameters import Parameters
 
@@ -84,6 +85,7 @@ class Mode:
         }
 
 
+@checked()
 def modal_masses(params: Parameters, N: int) -> np.ndarray:
     """Energy-consistent masses of the coordinates [u1, u2, T1..TN] [kg]."""
     v, r = params.vehicle, params.road
@@ -94,6 +96,7 @@ def _label(index: int) -> str:
     return "body bounce" if index == 0 else "wheel hop" if index == 1 else f"beam mode {index - 1}"
 
 
+@checked()
 def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
     """Modes of a linear model from :func:`wheelhop.model.linearise.linearise`, by frequency.
 
@@ -169,6 +172,7 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
     return sorted(out, key=lambda m: abs(m.eigenvalue))
 
 
+@checked()
 def format_table(found: list[Mode], state: object, N: int) -> str:
     """The modes as text: label, frequency, damping ratio, time constant, beam share."""
     label = getattr(state, "label", str(state))

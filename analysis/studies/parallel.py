@@ -27,6 +27,7 @@ from typing import Any
 
 from wheelhop.analysis.studies.config import Config
 from wheelhop.analysis.studies.roads import RoadSpec
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, WheelhopError
 from wheelhop.model.physics.contact import contact_law
 from wheelhop.model.physics.parameters import from_kmh
@@ -43,6 +44,7 @@ ALIASES = {"speed": "V"}
 RESULT_COLUMNS = ("acc_rms", "Q_rms", "t_lc", "lift_offs", "first_lift_off", "status", "error", "seconds")
 
 
+@checked()
 def apply_values(config: Config, values: dict[str, float]) -> Config:
     """``config`` with the named values set; ``speed`` is the speed in km/h."""
     if "speed" in values and "V" in values:
@@ -118,6 +120,7 @@ class RunTask:
         return row
 
 
+@checked()
 def run_task(task: Any) -> dict[str, Any]:
     """Run one task and return its row, with ``status`` ``ok`` or ``failed`` and the seconds."""
     started = time.perf_counter()
@@ -137,6 +140,7 @@ def run_task(task: Any) -> dict[str, Any]:
 DASK_BATCH = 4
 
 
+@checked()
 def run_batch(tasks: list[Any]) -> list[dict[str, Any]]:
     """:func:`run_task` over a few tasks (one Dask task)."""
     return [run_task(task) for task in tasks]
@@ -165,6 +169,7 @@ def _die_with_parent(parent: int) -> None:
     import wheelhop.model.solvers.simulate  # noqa: F401
 
 
+@checked()
 def check_workers(workers: Any) -> int:
     """``workers`` if it is an integer >= 1."""
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
@@ -172,6 +177,7 @@ def check_workers(workers: Any) -> int:
     return workers
 
 
+@checked()
 def connect(scheduler: str) -> Any:
     """A Dask client of the scheduler at ``scheduler`` (``tcp://host:port``), or a ParameterError."""
     try:
@@ -184,6 +190,7 @@ def connect(scheduler: str) -> Any:
         raise ParameterError("scheduler", scheduler, f"cannot be reached: {exc}") from None
 
 
+@checked()
 def run_many(tasks: Iterable[Any], workers: int = 2, client: Any = None) -> Iterator[dict[str, Any]]:
     """Yield the row of each task as soon as it finishes (in completion order).
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.files import write_with_atomic
 from wheelhop.model.physics.equations import Structure
@@ -21,6 +22,7 @@ from wheelhop.model.solvers.result import SimulationResult
 _FORMATS = {"png", "pdf", "svg", "jpg", "jpeg", "eps", "ps", "tif", "tiff", "webp"}
 
 
+@checked()
 def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
     """Save ``fig`` to ``path`` atomically; the format follows the file extension."""
     path = Path(path)
@@ -31,6 +33,7 @@ def save_figure(fig: Figure, path: str | os.PathLike[str]) -> Path:
     return path
 
 
+@checked()
 def statics_figure(params: Parameters, structure: Structure, state: StaticState) -> Figure:
     """Static beam shape w0(x) (Eq. 37) and the pressure over the static patch (Eqs. 4-7)."""
     fig = Figure(figsize=(11, 4))
@@ -65,6 +68,7 @@ def _shade_flight(ax, result: SimulationResult) -> None:
         ax.axvspan(start, end, color="C3", alpha=0.15, lw=0, label="flight" if k == 0 else None)
 
 
+@checked()
 def time_histories(axes, results: dict[str, SimulationResult], window: tuple[float, float] | None = None, what: str | None = None) -> None:
     """Body acceleration and tyre force over time on two axes (the paper's Figs. 7 and 8 for
     its bump), flight shaded; y-limits fit the window and leave out isolated spikes (noted)."""
@@ -90,6 +94,7 @@ def time_histories(axes, results: dict[str, SimulationResult], window: tuple[flo
         robust_ylim(ax, [signal(r)[_inside(r.t, window)] for r in results.values()])
 
 
+@checked()
 def describe_run(result: SimulationResult, figures: bool = True) -> str:
     """What was run, for a title: road, speed, modes (and the paper's figures where they apply)."""
     road = result.road.get("road", "road")
@@ -111,6 +116,7 @@ def _inside(t: np.ndarray, window: tuple[float, float] | None) -> np.ndarray:
 LEAD, SETTLE = 0.2, 1.2
 
 
+@checked()
 def activity_window(results: list[SimulationResult]) -> tuple[float, float]:
     """The time window worth showing [s]: from just before the road's first kink or the first
     switch to the response's settling after the last, where the road is flat outside its
@@ -128,6 +134,7 @@ def activity_window(results: list[SimulationResult]) -> tuple[float, float]:
     return max(0.0, min(marks) - LEAD), min(tmax, max(marks) + SETTLE)
 
 
+@checked()
 def robust_ylim(ax, arrays: list[np.ndarray], pad: float = 0.08) -> None:
     """y-limits that fit the data, except that isolated spikes (beyond the 0.5-99.5 %
     percentiles by more than half their span: a tyre-force jump at a road kink) are cut off and
@@ -155,6 +162,7 @@ def robust_ylim(ax, arrays: list[np.ndarray], pad: float = 0.08) -> None:
         ax.text(0.01, 0.01, "spikes cut off: " + ", ".join(cut), transform=ax.transAxes, fontsize=7, color="0.35", va="bottom")
 
 
+@checked()
 def road_field(ax, result: SimulationResult, window: tuple[float, float] | None = None):
     """The road deflection w(x, t) as an image (x along the beam, t up)."""
     x, w = result.beam_field(points=201)
@@ -168,6 +176,7 @@ def road_field(ax, result: SimulationResult, window: tuple[float, float] | None 
     return image
 
 
+@checked()
 def simulation_figure(result: SimulationResult, bonded: SimulationResult | None = None) -> Figure:
     """Figs. 7 and 8 (with and without loss of contact, flight shaded) and w(x, t)."""
     fig = Figure(figsize=(16, 4.5))
@@ -193,6 +202,7 @@ def simulation_figure(result: SimulationResult, bonded: SimulationResult | None 
     return fig
 
 
+@checked()
 def table1_figure(rows, highlight_kmh: float = 15.0) -> Figure:
     """Table 1 against speed, and Figs. 7-8 at ``highlight_kmh``."""
     fig = Figure(figsize=(16, 9))
@@ -229,6 +239,7 @@ def table1_figure(rows, highlight_kmh: float = 15.0) -> Figure:
     return fig
 
 
+@checked()
 def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure:
     """T_LC against the number of beam modes N, and the RMS values' relative change from the
     reference N, with and without loss of contact on one scale each."""
@@ -261,6 +272,7 @@ def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure
     return fig
 
 
+@checked()
 def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], speed: float) -> Figure:
     """Magnitude and phase from road height to each output, the systems overlaid; the top axis
     gives the road wavelength at ``speed`` [m/s]."""
@@ -284,6 +296,7 @@ def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], s
     return fig
 
 
+@checked()
 def random_road_figure(params: Parameters, structure: Structure, road, study: dict) -> Figure:
     """Response PSDs of the linear model on an ISO 8608 road (band edges and the vehicle's two
     modes marked), and how far the Lyapunov and Monte Carlo RMS values are from the exact band
@@ -335,6 +348,7 @@ def random_road_figure(params: Parameters, structure: Structure, road, study: di
     return fig
 
 
+@checked()
 def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
     """Body acceleration, tyre force and actuator force over time for each controller, from
     where the first controller starts to act (previewing the road) to the response's settling."""
@@ -360,6 +374,7 @@ def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
     return fig
 
 
+@checked()
 def liftoff_map_figure(found: dict) -> Figure:
     """T_LC and the number of lift-offs (a discrete colour bar) over (speed, parameter), with the
     onset found at each speed as points (a triangle at the top: lift-off over the whole range;
@@ -402,6 +417,7 @@ def _colormap(name: str, n: int):  # type: ignore[no-untyped-def]
     return colormaps[name].resampled(max(n, 1))
 
 
+@checked()
 def check_figure_path(path: str | os.PathLike[str]) -> None:
     """Refuse, before any work, a figure path with an unknown extension or an unwritable place."""
     from wheelhop.model.files import check_writable
@@ -412,6 +428,7 @@ def check_figure_path(path: str | os.PathLike[str]) -> None:
     check_writable(path)
 
 
+@checked()
 def modes_figure(found: list, state: object) -> Figure:
     """The poles in the complex plane, labelled, and each mode's energy shares."""
     fig = Figure(figsize=(13, 4.8))
@@ -442,6 +459,7 @@ def modes_figure(found: list, state: object) -> Figure:
     return fig
 
 
+@checked()
 def iri_figure(result) -> Figure:
     """The rectified slope along the profile and the IRI of each segment."""
     fig = Figure(figsize=(11, 4.2))
@@ -462,6 +480,7 @@ def iri_figure(result) -> Figure:
     return fig
 
 
+@checked()
 def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
     """Each result column against the first varied quantity; failed runs marked."""
     fig = Figure(figsize=(15, 4.2))
@@ -486,6 +505,7 @@ def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
     return fig
 
 
+@checked()
 def matrices_figure(params: Parameters, structure: Structure) -> Figure:
     """The static M, C and K of Eqs. (31)-(34): log-magnitude of each entry."""
     from wheelhop.model.export import static_matrices

@@ -8,6 +8,7 @@ from typing import Any
 import numpy as np
 
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.physics.parameters import to_kmh
 from wheelhop.model.solvers.result import SimulationResult
@@ -31,6 +32,7 @@ if "nmpc" not in CONTROLLERS:
     CONTROLLERS.add("nmpc", _nmpc)
 
 
+@checked()
 def control_cost(result: SimulationResult, weights: ControlWeights) -> float:
     """integral (acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt over the run, from the output points."""
     Q0 = result.params.static_load
@@ -38,6 +40,7 @@ def control_cost(result: SimulationResult, weights: ControlWeights) -> float:
     return float(np.trapezoid(rate, result.t))
 
 
+@checked()
 def actuator_energy(result: SimulationResult) -> float:
     """integral |u (u1' - u2')| dt [J]: the mechanical energy the actuator handles."""
     n = result.n
@@ -45,6 +48,7 @@ def actuator_energy(result: SimulationResult) -> float:
     return float(np.trapezoid(np.abs(power), result.t))
 
 
+@checked()
 def metrics(name: str, result: SimulationResult, weights: ControlWeights) -> dict[str, Any]:
     """The figures ``wheelhop preview`` reports for one controller."""
     return {
@@ -62,6 +66,7 @@ def metrics(name: str, result: SimulationResult, weights: ControlWeights) -> dic
     }
 
 
+@checked()
 def run_controller(name: str, case: ControlCase, cache: Cache | None = None) -> tuple[SimulationResult | None, dict[str, Any]]:
     """Run the controller registered as ``name`` (:data:`CONTROLLERS`) over the case's road
     (unilateral contact); the OCP is solved and replayed. Returns the run (None where the OCP is
@@ -77,6 +82,7 @@ def run_controller(name: str, case: ControlCase, cache: Cache | None = None) -> 
     return result, {**metrics(name, result, case.weights), **extra}
 
 
+@checked()
 def preview_study(
     case: ControlCase,
     controllers: Sequence[str] = DEFAULT_CONTROLLERS,
@@ -97,6 +103,7 @@ def preview_study(
     return rows, runs
 
 
+@checked()
 def format_table(rows: list[dict[str, Any]], V: float, limits: ControlLimits) -> str:
     """The controllers' figures as text; the OCP with its replay check, a controller that times its
     steps with its step times (``limits`` the case's, resolved)."""

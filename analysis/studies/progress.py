@@ -9,9 +9,12 @@ from typing import TypeVar
 
 from tqdm import tqdm
 
+from wheelhop.model.arguments import checked
+
 T = TypeVar("T")
 
 
+@checked()
 def progress(items: Iterable[T], label: str, enabled: bool = True, total: int | None = None) -> Iterator[T]:
     """Iterate over ``items`` with a progress bar when ``enabled`` and stderr is a terminal."""
     shown = enabled and sys.stderr is not None and sys.stderr.isatty()
@@ -19,6 +22,7 @@ def progress(items: Iterable[T], label: str, enabled: bool = True, total: int | 
 
 
 @contextmanager
+@checked()
 def time_progress(tmax: float, label: str, enabled: bool = True) -> Iterator[Callable[[float], None]]:
     """A progress bar over a run's simulated time [0, tmax] [s]; yields the callback that
     :func:`~wheelhop.model.simulate` takes as ``progress``."""

@@ -26,6 +26,7 @@ from scipy.special import ndtr
 
 from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import WheelhopWarning
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
@@ -81,6 +82,7 @@ class RoadSpectrum:
         return psd
 
 
+@checked()
 def response_psd(sys: control.StateSpace, road: RoadSpectrum, f_hz: np.ndarray, outputs: Sequence[str] = OUTPUTS) -> dict[str, np.ndarray]:
     """One-sided response PSDs |H(f)|^2 G_z(f) of the outputs [unit^2/Hz]."""
     G = road.height_psd(f_hz)
@@ -111,6 +113,7 @@ def _butterworth_cascade(order: int, omega: float) -> tuple[np.ndarray, np.ndarr
     return A, B, C
 
 
+@checked()
 def shaped_system(sys: control.StateSpace, road: RoadSpectrum) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(A, B, C) of the linear model driven by white noise through the road's shaping filter."""
     A_p, B_p, C_p, D_p = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
@@ -132,6 +135,7 @@ def shaped_system(sys: control.StateSpace, road: RoadSpectrum) -> tuple[np.ndarr
     return A, B, C
 
 
+@checked()
 def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float]:
     """Stationary RMS of each output from the Lyapunov equation A P + P A' + B W B' = 0.
 
@@ -144,6 +148,7 @@ def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float
     return {name: float(math.sqrt(max(v, 0.0))) for name, v in zip(sys.output_labels, variance)}
 
 
+@checked()
 def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int = 4000) -> dict[str, float]:
     """RMS from the exact band-limited PSD, integrated on a logarithmic grid (trapezoid)."""
     lo, hi = road.band_hz
@@ -151,6 +156,7 @@ def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int =
     return {name: float(math.sqrt(np.trapezoid(S, f))) for name, S in response_psd(sys, road, f).items()}
 
 
+@checked()
 def loss_of_contact_probability(Q0: float, sigma_Q: float) -> float:
     """P(Q < 0) for a Gaussian tyre force of mean Q0 [N] and standard deviation sigma_Q [N]."""
     if sigma_Q <= 0.0:
@@ -171,6 +177,7 @@ class MonteCarlo:
     settle: float  # [s] discarded at the start of each run
 
 
+@checked()
 def monte_carlo(
     params: Parameters,
     road: RoadSpectrum,
@@ -247,6 +254,7 @@ def _check_conditions(lyap: dict[str, float], band: dict[str, float], road: Road
         )  # fmt: skip
 
 
+@checked()
 def random_road_study(
     params: Parameters,
     road: RoadSpectrum,
@@ -286,6 +294,7 @@ def random_road_study(
     }
 
 
+@checked()
 def format_study(study: dict[str, Any]) -> str:
     """The study as text: linear predictions beside Monte Carlo."""
     mc = study["monte_carlo"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import to_kmh
 from wheelhop.model.physics.statics import StaticState
@@ -12,6 +13,7 @@ FIGURES = (("acc_rms", "m/s^2", 4), ("Q_rms", "N", 1), ("t_lc", "s", 4), ("acc_p
            ("Q_min", "N", 1), ("travel_max", "m", 4), ("lift_offs", "", 0))  # fmt: skip
 
 
+@checked()
 def format_run(result: SimulationResult) -> str:
     """The summary figures and the switches of a run."""
     s = result.summary()
@@ -29,6 +31,7 @@ def format_run(result: SimulationResult) -> str:
     return "\n".join(lines)
 
 
+@checked()
 def format_statics(state: StaticState, structure: Structure) -> str:
     """The static state, Eqs. (35)-(37)."""
     lines = [f"static state, N = {structure.N}, law '{structure.pressure_law}' (lengths in m, forces in N)"]

@@ -28,6 +28,7 @@ import numpy as np
 from wheelhop.analysis.studies.config import Config
 from wheelhop.analysis.studies.parallel import ALIASES, RESULT_COLUMNS, RunSetup, RunTask, check_workers, connect, run_many
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import check_value, parse_text
 from wheelhop.model.files import check_writable, write_text_atomic
@@ -41,12 +42,14 @@ class Axis:
     values: tuple[Any, ...]
 
 
+@checked()
 def field_metadata(name: str) -> dict[str, Any]:
     """The metadata (kind, unit, doc, rule) of a field that can be varied (``speed`` included)."""
     meta = Config.metadata(ALIASES.get(name, name))
     return {**meta, "unit": "km/h"} if name == "speed" else meta
 
 
+@checked()
 def parse_axis(text: str, random: bool, option: str = "vary") -> Axis:
     """``NAME=START:STOP:STEP`` (grid, STOP included), ``NAME=a,b,c`` (list) or, for a random
     design, ``NAME=LOW:HIGH``. Integer fields (N) take integers, choices (pressure_law) take names
@@ -89,6 +92,7 @@ def parse_axis(text: str, random: bool, option: str = "vary") -> Axis:
     return axis
 
 
+@checked()
 def check_axis(axis: Axis) -> None:
     """Check every value of an axis against its field's own rule. Rules that tie several fields
     together (the static tyre deflection below r0) are checked run by run: a run that breaks one
@@ -98,6 +102,7 @@ def check_axis(axis: Axis) -> None:
         check_value(axis.name, value, meta)
 
 
+@checked()
 def design(axes: Sequence[Axis], samples: int | None = None, seed: int = 0) -> Iterator[dict[str, Any]]:
     """The runs, lazily: the grid over all axes, or ``samples`` uniform random points."""
     names = [a.name for a in axes]
@@ -123,6 +128,7 @@ def design(axes: Sequence[Axis], samples: int | None = None, seed: int = 0) -> I
         left -= block
 
 
+@checked()
 def design_size(axes: Sequence[Axis], samples: int | None) -> int:
     """The number of runs of a design."""
     return samples if samples is not None else math.prod(len(a.values) for a in axes)
@@ -202,6 +208,7 @@ class SweepPlan:
         return design_size(self.axes, self.samples)
 
 
+@checked()
 def plan_sweep(
     setup: RunSetup,
     axes: Sequence[Axis],
@@ -230,6 +237,7 @@ def plan_sweep(
     return SweepPlan(setup, axes, samples, seed, SweepFile(out, spec, [a.name for a in axes]), workers, scheduler)
 
 
+@checked()
 def sweep(plan: SweepPlan, retry_failed: bool = False, show_progress: bool = True) -> Iterator[dict[str, Any]]:
     """Run (or resume) a planned sweep, yielding each new row as it is written."""
     client = connect(plan.scheduler) if plan.scheduler is not None else None
@@ -252,6 +260,7 @@ def sweep(plan: SweepPlan, retry_failed: bool = False, show_progress: bool = Tru
             client.close()
 
 
+@checked()
 def format_summary(rows: list[dict[str, Any]], out: str, failed_in_file: int = 0, total: int = 0) -> str:
     """How many runs were written and failed, with the first failures, and how many failed runs
     the file holds (from this and earlier invocations)."""

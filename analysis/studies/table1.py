@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters, from_kmh
 from wheelhop.model.scenario import Scenario
@@ -111,6 +112,7 @@ class Table1Row:
         )
 
 
+@checked()
 def table1(
     params: Parameters | None = None,
     structure: Structure | None = None,
@@ -142,6 +144,7 @@ def table1(
     return out
 
 
+@checked()
 def format_table(rows: Sequence[Table1Row]) -> str:
     """Table 1 as text: wheelhop beside the paper, with relative errors."""
     lines = [

@@ -27,6 +27,7 @@ from typing import ClassVar
 
 import casadi as ca
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.equations import QuarterCarModel
 from wheelhop.model.registry import Registry
 
@@ -142,6 +143,7 @@ for _law in (Unilateral(), PaperRule(), Bonded()):
 del _law
 
 
+@checked()
 def contact_law(law: str | ContactLaw) -> ContactLaw:
     """The :class:`ContactLaw` called ``law`` in :data:`CONTACT_LAWS` (a law object is returned as
     it is)."""

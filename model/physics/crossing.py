@@ -50,6 +50,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
@@ -141,6 +142,7 @@ def harmonics(theta: ca.SX, N: int) -> tuple[ca.SX, ca.SX]:
     return ca.vertcat(*S), ca.vertcat(*C)
 
 
+@checked()
 def patch_shape(law: PressureLaw, kappa: ca.SX, xc: ca.SX, dC2: ca.SX, L: ca.SX) -> ca.SX:
     """psi_k: the pressure-weighted mean of sin(kappa_k x) over the part of the patch (centre
     ``xc``, squared length ``dC2``) that is on the span [0, L] (see the module docstring);
@@ -335,6 +337,7 @@ def _is_zero(d: object) -> bool:
     return (isinstance(d, ca.SX) and d.is_zero()) or (not isinstance(d, ca.SX) and float(d) == 0.0)  # type: ignore[arg-type]
 
 
+@checked()
 def build_crossing_model(structure: CrossingStructure, road: RoadProfile, cache: Cache | None = None) -> CrossingModel:
     """The crossing model of a structure on a road shape, built once per pair (kept in ``cache``)."""
     if not isinstance(structure, CrossingStructure):

@@ -29,9 +29,11 @@ import math
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.equations import QuarterCarModel
 
 
+@checked()
 def energy_terms(model: QuarterCarModel) -> dict[str, ca.SX]:
     """Symbolic E, D, P_road, P_actuator and P_patch of a model (J and W), in the model's symbols."""
     par = model.par

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
@@ -84,6 +85,7 @@ class Structure(Checked):
 RESIDUAL_TERMS = 100
 
 
+@checked()
 def mode_signs(N: int) -> np.ndarray:
     """sin((2l-1) pi / 2) = (-1)^(l+1) for l = 1..N: each mode's value at mid-span (Eq. 24)."""
     return np.array([1.0 if l % 2 == 1 else -1.0 for l in range(1, N + 1)])
@@ -354,6 +356,7 @@ class QuarterCarModel:
         return (*self._assemble(mu, H), mu, H)
 
 
+@checked()
 def beam_deflection(T: np.ndarray, x: np.ndarray, L: float) -> np.ndarray:
     """w(x, t) of Eq. (18) [m] from modal amplitudes.
 
@@ -377,6 +380,7 @@ def beam_deflection(T: np.ndarray, x: np.ndarray, L: float) -> np.ndarray:
     return modes @ T
 
 
+@checked()
 def build_model(structure: Structure | None = None, cache: Cache | None = None) -> QuarterCarModel:
     """The symbolic model of a structure, built once per structure and kept in ``cache``
     (default :data:`wheelhop.model.cache.default_cache`)."""

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
 from wheelhop.model.physics.profile import RoadContext, RoadOption, TabularProfile
@@ -26,6 +27,7 @@ _CLASSES: tuple[tuple[str, float], ...] = (
 CLASSES: tuple[str, ...] = tuple(c for c, _ in _CLASSES)
 
 
+@checked()
 def check_class(road_class: object) -> str:
     """The class letter (upper case) of ``road_class``, or a ParameterError naming the valid ones."""
     key = road_class.upper() if isinstance(road_class, str) else road_class

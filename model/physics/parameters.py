@@ -28,6 +28,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, Composite, parse_toml, quantity
 from wheelhop.model.files import write_text_atomic
@@ -172,6 +173,7 @@ class Parameters(Composite):
         return cls.from_toml(read_text(path), source=str(path))
 
 
+@checked()
 def read_text(path: str | os.PathLike[str]) -> str:
     """The UTF-8 text of a parameter file; an unreadable file is a ParameterError naming it."""
     try:
@@ -182,11 +184,13 @@ def read_text(path: str | os.PathLike[str]) -> str:
         raise ParameterError("parameter file", str(path), "is not a UTF-8 text file") from None
 
 
+@checked()
 def from_kmh(speed_kmh: float) -> float:
     """Speed in m/s from km/h."""
     return float(speed_kmh) / 3.6
 
 
+@checked()
 def to_kmh(speed: float) -> float:
     """Speed in km/h from m/s, rounded to 12 significant digits so that a speed given in km/h
     comes back as it was given (60, not 60.00000000000001)."""

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.registry import Registry
 
@@ -36,6 +37,7 @@ _SINC_SERIES_BELOW = 1e-4
 _PARABOLA_SERIES_BELOW = 1e-2
 
 
+@checked()
 def patch_length_squared(dz: Symbolic, r0: Symbolic) -> Symbolic:
     """Square of the patch length, ``dC^2 = 4 max(0, 2 r0 dz - dz^2)`` [m^2] (Eq. 1 squared).
 
@@ -44,6 +46,7 @@ def patch_length_squared(dz: Symbolic, r0: Symbolic) -> Symbolic:
     return 4.0 * ca.fmax(2.0 * r0 * dz - dz * dz, 0.0)
 
 
+@checked()
 def patch_length(dz: float | np.ndarray, r0: float) -> np.ndarray:
     """Patch length ``dC = 2 sqrt(r0^2 - (r0 - dz)^2)`` [m] of Eq. (1), zero for ``dz <= 0``.
 
@@ -168,12 +171,14 @@ for _law in (
 del _law
 
 
+@checked()
 def pressure_law(name: str | PressureLaw) -> PressureLaw:
     """The :class:`PressureLaw` called ``name`` in :data:`PRESSURE_LAWS` (a law object is returned
     as it is)."""
     return name if isinstance(name, PressureLaw) else PRESSURE_LAWS[name]
 
 
+@checked()
 def load_ratio(law: PressureLaw, k: int, dC2: Symbolic, L: Symbolic) -> Symbolic:
     """I_k / I_0 for beam mode ``k >= 1`` as a function of the squared patch length ``dC2``."""
     sign = 1.0 if k % 2 == 1 else -1.0

@@ -26,6 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
 
@@ -95,6 +96,7 @@ class RoadOption:
         return context.value(self.source) if self.source is not None else self.default
 
 
+@checked()
 def road_option(base: Any, option: str | None = None, source: Source | None = None) -> Any:
     """A checked field (from :func:`~wheelhop.model.fields.quantity` or its kin) that is also a road
     option named ``option`` (default: the field's name), defaulting to ``source`` when unset."""
@@ -212,6 +214,7 @@ class _ShapeProfile(Checked, RoadProfile):
         return {"road": self.name, **{f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}}  # type: ignore[arg-type]
 
 
+@checked()
 def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: int = 4) -> tuple[np.ndarray, np.ndarray]:
     """Validate profile samples: matching sizes, at least ``minimum`` points, finite values and
     strictly increasing distance. Returns them as float arrays."""
@@ -234,6 +237,7 @@ def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: 
     return d, z
 
 
+@checked()
 def read_profile_csv(path: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarray]:
     """Distances and heights [m] from a ``distance_m,height_m`` CSV file (header required)."""
     path = Path(path)
@@ -322,6 +326,7 @@ def _path(value: Any) -> str:
     return str(value)
 
 
+@checked()
 def symbolic_road_input(profile: RoadProfile, t: ca.SX, V: ca.SX, theta: ca.SX) -> tuple[ca.SX, ca.SX]:
     """r_C and dr_C/dt as expressions of symbolic time, speed and profile parameters."""
     xi = ca.SX.sym("xi")

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.equations import QuarterCarModel, Structure, beam_deflection, build_model, mode_signs
 from wheelhop.model.physics.parameters import Parameters
@@ -90,6 +91,7 @@ class StaticState:
         }
 
 
+@checked()
 def static_state(params: Parameters, structure: Structure | QuarterCarModel | None = None) -> StaticState:
     """Solve Eqs. (35)-(37) for a parameter set.
 

@@ -27,6 +27,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, choice, quantity
 from wheelhop.model.physics.parameters import Vehicle
@@ -137,6 +138,7 @@ for _name, _cls in (("quarter-car", Vehicle), ("sprung-mass", SprungMass), ("for
 del _name, _cls
 
 
+@checked()
 def kind_of(vehicle: object) -> str:
     """The name under which the vehicle's class is registered in :data:`VEHICLES`."""
     if not isinstance(vehicle, CrossingVehicle):

@@ -28,6 +28,7 @@ from typing import ClassVar
 
 import casadi as ca
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer, quantity
 from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.compiled import CompiledStepper
@@ -35,6 +36,7 @@ from wheelhop.model.solvers.hybrid import HybridSolver
 from wheelhop.model.solvers.problem import DrivenProblem
 
 
+@checked()
 def alpha_coefficients(rho_inf: float) -> tuple[float, float, float, float]:
     """(alpha_m, alpha_f, gamma, beta) of Chung & Hulbert (1993) for a spectral radius rho_inf."""
     alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)

@@ -29,6 +29,7 @@ from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, integer, quantity
@@ -187,6 +188,7 @@ class Solver(Checked, ABC):
 SOLVERS: Registry[type[Solver]] = Registry("solver", "method")
 
 
+@checked()
 def check_supported(solver: Solver, run: Run, leave: frozenset[Capability] = frozenset()) -> None:
     """Refuse, with a :class:`ParameterError` naming the solver and the registered solvers that
     can, a run that needs a capability ``solver`` lacks (but those in ``leave``)."""
@@ -233,6 +235,7 @@ class LoopSettings(Solver):
         return "chunked"
 
 
+@checked()
 def shared_settings(solver: Solver, cls: type) -> dict[str, Any]:
     """The settings of ``solver`` that ``cls`` also has."""
     names = {f.name for f in dataclasses.fields(cls)}

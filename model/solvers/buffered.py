@@ -12,6 +12,8 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
+
 
 class Buffered:
     """A compiled Function called through CasADi's buffer interface with numpy arrays.
@@ -50,6 +52,7 @@ class Buffered:
 SIGNAL_BLOCK = 1024
 
 
+@checked()
 def signal_blocks(signals: ca.Function) -> Blocks:
     """The output-signal Function (t, x, s, u, base) over any number of points, in mapped blocks."""
     return Blocks(Buffered(signals.map("signals_block", "serial", SIGNAL_BLOCK, [4], [])), None, SIGNAL_BLOCK, shared=(4,))

@@ -28,6 +28,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer
 from wheelhop.model.solvers.alpha import GeneralisedAlpha
 from wheelhop.model.solvers.base import Capability, LoopSettings, Run, SchemeFacts, Solver, check_supported, shared_settings
@@ -47,6 +48,7 @@ EXPONENTIAL_ABOVE = 2.0
 EXPONENTIAL_DT = 1e-3
 
 
+@checked()
 def select(facts: SchemeFacts, dt: float, settings: SundialsSettings) -> tuple[HybridSolver, str]:
     """The selection policy: the solver for a problem with these facts at output step ``dt`` [s],
     built from ``settings``, and the reason (for ``stats["scheme"]``).

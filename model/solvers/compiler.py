@@ -24,6 +24,7 @@ from pathlib import Path
 
 import casadi as ca
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import CompilerError
 
 CC_FLAGS = ("-shared", "-fPIC")
@@ -37,11 +38,13 @@ MAX_SOURCE_BYTES = 8 << 20
 COMPILE_TIMEOUT = 180.0
 
 
+@checked()
 def cache_dir() -> Path:
     """Folder of the compiled libraries."""
     return Path(os.environ.get("WHEELHOP_CACHE", Path.home() / ".cache" / "wheelhop"))
 
 
+@checked()
 def library_key(functions: list[ca.Function]) -> str:
     """SHA-256 of the Functions, the CasADi version and the compiler flags."""
     digest = hashlib.sha256()
@@ -52,6 +55,7 @@ def library_key(functions: list[ca.Function]) -> str:
     return digest.hexdigest()
 
 
+@checked()
 def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.Function]:
     """Compiled versions of ``functions`` (by name), from the cache or compiled now.
 
@@ -97,6 +101,7 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
     return {fn.name(): ca.external(fn.name(), str(lib)) for fn in functions}
 
 
+@checked()
 def remove_stale_builds(folder: Path) -> None:
     """Remove the build folders of compiles whose process is gone (killed with SIGKILL, which
     leaves no chance to clean up); a folder of a live process, or one not named by this module,
@@ -117,6 +122,7 @@ def _alive(pid: int) -> bool:
     return True
 
 
+@checked()
 def run_compiler(command: list[str], source: str) -> None:
     """Run the compiler in its own process group, bounded in time; an interrupt, a termination or
     the timeout kills the whole group (no orphaned compiler), and the caller's temporary folder

@@ -37,6 +37,7 @@ from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_cros
 from wheelhop.model.solvers.events import Event
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
+from wheelhop.model.arguments import checked
 
 
 class CrossingProblem:
@@ -318,6 +319,7 @@ class CrossingProblem:
         return assemble_crossing(self, signals, **parts)
 
 
+@checked()
 def crossing_problem(structure: CrossingStructure, road: Any, cache: Cache | None = None) -> CrossingProblem:
     """The crossing problem of a structure on a road shape, built once per pair (kept in ``cache``)."""
     model = build_crossing_model(structure, road, cache)
@@ -325,6 +327,7 @@ def crossing_problem(structure: CrossingStructure, road: Any, cache: Cache | Non
     return resolve_cache(cache).get(key, lambda: CrossingProblem(model))
 
 
+@checked()
 def simulate_crossing(
     span: Span | None = None,
     traffic: Traffic | None = None,

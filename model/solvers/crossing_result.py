@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import SolverError
 from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, CROSSING_SIGNALS, VEHICLE_SIGNALS
 from wheelhop.model.physics.span import Span
@@ -149,6 +150,7 @@ class CrossingResult:
         }
 
 
+@checked()
 def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.ndarray, X: np.ndarray, s: np.ndarray, u: np.ndarray,
                       cumulative: np.ndarray, base: np.ndarray, params: tuple[Span, float], scenario: Traffic, solver: Any,
                       events: list[Event], stats: dict[str, Any]) -> CrossingResult:  # fmt: skip

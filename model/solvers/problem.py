@@ -22,6 +22,7 @@ from typing import Any, Protocol
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactLaw, ContactState, contact_law
@@ -114,6 +115,7 @@ class Problem:
         return resolve_cache(cache).get(key, lambda: DrivenProblem(self, road))
 
 
+@checked()
 def problem_for(structure: Structure | None, law: str | ContactLaw = "unilateral", cache: Cache | None = None) -> Problem:
     """The problem of a structure and contact law, built once per pair and kept in ``cache``
     (None: the default cache)."""

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.files import write_text_atomic, write_with_atomic
 from wheelhop.model.physics.contact import ContactState
@@ -312,6 +313,7 @@ class SimulationResult:
         }
 
 
+@checked()
 def assemble_result(
     problem: DrivenProblem,
     signals: Any,

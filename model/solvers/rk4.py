@@ -19,6 +19,7 @@ from typing import ClassVar
 
 import casadi as ca
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.solvers.base import Capability, Run, Stepper
@@ -77,6 +78,7 @@ def rk4(rate: Rate, x: ca.SX, t: ca.SX, h: ca.SX, count: int = 1, inset: float =
     return states, integral
 
 
+@checked()
 def substeps_for(problem: DrivenProblem, params: Parameters, dt: float, radius: float | None = None) -> int:
     """RK4 steps per output step keeping h |lambda|_max <= :data:`STEP_FACTOR` (a power of two),
     from the fastest eigenvalue of the linear model at the static state (``radius``, if the caller

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactLaw
@@ -14,6 +15,7 @@ from wheelhop.model.solvers.problem import problem_for
 from wheelhop.model.solvers.result import SimulationResult
 
 
+@checked()
 def simulate(
     params: Parameters | None = None,
     scenario: Scenario | None = None,

@@ -16,11 +16,14 @@ from collections.abc import Iterator
 
 from threadpoolctl import threadpool_limits
 
+from wheelhop.model.arguments import checked
+
 #: BLAS threads for the kernels on small matrices.
 KERNEL_THREADS = 1
 
 
 @contextlib.contextmanager
+@checked()
 def blas_threads_for_small_matrices() -> Iterator[None]:
     """Hold every loaded BLAS to :data:`KERNEL_THREADS` threads within the block (about 0.6 ms to
     enter and leave: once per run, not per kernel call)."""

@@ -18,6 +18,7 @@ import control
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
@@ -47,6 +48,7 @@ class Skyhook(SampledController):
         return self.clip(self.c_sky * x[n])  # body moving down (u1' > 0): push it up
 
 
+@checked()
 def output_cost(model: RelativeModel, weights: ControlWeights) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Rows z = Cz x + Dz u + Ew w whose squares make the cost acc^2 + w_Q Q_dyn^2 (+ w_u u^2)."""
     ca_, da, ea = model.output("body_acc")
@@ -82,6 +84,7 @@ class LQR(SampledController):
         return self.clip(-float(self.K @ self.x_rel(t, x)))
 
 
+@checked()
 def preview_gains(
     Ad: np.ndarray, Bu: np.ndarray, Bw: np.ndarray, Cz: np.ndarray, Dz: np.ndarray, Ez: np.ndarray, r: float, steps: int
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import SolverError
 from wheelhop.model.linearise import linearise
@@ -59,6 +60,7 @@ class RelativeModel:
         return E[:n, :n], E[:n, n], E[:n, n + 1]
 
 
+@checked()
 def relative_model(
     params: Parameters, structure: Structure | None = None, static: StaticState | None = None, cache: Cache | None = None
 ) -> RelativeModel:

@@ -37,6 +37,7 @@ from wheelhop.ocp.optimal.optimal_control import OptimalControl
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import ControlLimits, ControllerSettings, ControlWeights
+from wheelhop.model.arguments import checked
 
 
 @dataclass
@@ -206,6 +207,7 @@ class NMPC(SampledController):
         return self.clip(float(self.horizon.step(x, t)[0]))
 
 
+@checked()
 def plant_spectral_radius(controller: SampledController) -> float:
     """The fastest |eigenvalue| of the controller's linear model [1/s]: RK4 substeps keep
     h |lambda| <= 1.5 (RK4 is stable to 2.78)."""

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.ocp.optimal.discretisation import MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import FreeTime, OCPSolution, OptimalControl, PathConstraint
@@ -57,6 +58,7 @@ class Phase:
     intervals: int
 
 
+@checked()
 def phases_of(sol: OCPSolution, plant: Plant, eps: float, kinks: list[float], dt: float) -> list[Phase]:
     """The phases of a smooth hybrid solution: its switches (sign changes of min(k2 dz, Q)) and
     the road's kinks split the horizon; each phase gets about duration / dt intervals."""
@@ -81,6 +83,7 @@ def phases_of(sol: OCPSolution, plant: Plant, eps: float, kinks: list[float], dt
     return phases
 
 
+@checked()
 def multiphase_problem(plant: Plant, phases: list[Phase], limits: ControlLimits, weights: ControlWeights) -> OptimalControl:
     """The multi-phase OCP as a problem of stages (:meth:`OptimalControl.stage`): the problem of
     :func:`~wheelhop.ocp.optimal.problem.build_problem` (cost, bounds, terminal term), one stage
@@ -103,6 +106,7 @@ def multiphase_problem(plant: Plant, phases: list[Phase], limits: ControlLimits,
     return ocp
 
 
+@checked()
 def solve_multiphase(
     plant: Plant, phases: list[Phase], X_guess: np.ndarray, t_guess: np.ndarray, U_guess: np.ndarray,
     limits: ControlLimits, weights: ControlWeights, substeps: int = 3,

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import InfeasibleError, ParameterError
 from wheelhop.model.scenario import Scenario
@@ -53,6 +54,7 @@ REPLAY_DISPLACEMENT_TOL = 1e-3
 HOMOTOPY = (2000.0, 500.0, 100.0)
 
 
+@checked()
 def horizon_grid(scenario: Scenario, settings: ControllerSettings) -> np.ndarray:
     """Node times of the OCP: a uniform grid of ``ocp_dt`` over the horizon, with the road's kinks
     as nodes (neighbours closer than a quarter interval dropped)."""
@@ -72,6 +74,7 @@ def horizon_grid(scenario: Scenario, settings: ControllerSettings) -> np.ndarray
     return grid
 
 
+@checked()
 def sample(result: SimulationResult, t: np.ndarray) -> np.ndarray:
     """States of a simulation at times t (right limits at repeated output times), shape (nx, nt)."""
     keep = np.append(np.diff(result.t) > 0, True)
@@ -174,6 +177,7 @@ def _predicted_events(plant: Plant, sol: OCPSolution, eps: float) -> list[tuple[
     return events
 
 
+@checked()
 def replay_check(plant: Plant, sol: OCPSolution, replay: SimulationResult, predicted: list[tuple[float, str]]) -> ReplayCheck:
     """Compare the replay with the prediction (see module docstring)."""
     observed = [(e.t, e.name) for e in replay.switches]
@@ -193,6 +197,7 @@ FEASIBLE = 1e-6
 LIMITS = ("travel", CONTROL_BOUNDS)
 
 
+@checked()
 def least_violation(
     ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, U_guess: np.ndarray | None, p: np.ndarray, compiled: bool
 ) -> OCPSolution:
@@ -202,6 +207,7 @@ def least_violation(
     return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess), p=p))
 
 
+@checked()
 def solve_full_preview(
     case: ControlCase, discretisation: Discretisation | None = None, hybrid: str = "auto", cache: Cache | None = None
 ) -> PreviewResult:

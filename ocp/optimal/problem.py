@@ -14,6 +14,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.ocp.optimal.optimal_control import OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.settings import ControlLimits, ControlWeights
@@ -22,6 +23,7 @@ from wheelhop.ocp.settings import ControlLimits, ControlWeights
 TRAVEL, TYRE_FORCE = "travel", "tyre force"
 
 
+@checked()
 def stage_terms(
     plant: Plant, outputs: ca.Function, limits: ControlLimits, Q_floor: float | None, soft: tuple[float, float] | None = None
 ) -> tuple[ca.Function, list[PathConstraint]]:
@@ -38,17 +40,20 @@ def stage_terms(
     return residual, constraints
 
 
+@checked()
 def residual_weights(weights: ControlWeights) -> np.ndarray:
     """W_r of the residual (acc, u, Q - Q0): (1, sqrt(w_u), sqrt(w_Q))."""
     return np.array([1.0, np.sqrt(weights.w_u), np.sqrt(weights.w_Q)])
 
 
+@checked()
 def energy_terminal(plant: Plant, weights: ControlWeights) -> ca.Function:
     """w_T (E(x) - E(x0)): the energy left at the end of the horizon."""
     x, t, q = ca.SX.sym("x", plant.nx), ca.SX.sym("t"), ca.SX.sym("q", plant.q.size)
     return ca.Function("terminal", [x, t, q], [weights.w_T * (plant.energy(x) - plant.E0)])
 
 
+@checked()
 def build_problem(
     plant: Plant,
     grid: np.ndarray,
