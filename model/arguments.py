@@ -21,6 +21,7 @@ numpy, and knows other classes by name, so any module may use it.
 from __future__ import annotations
 
 import dataclasses
+import enum
 import functools
 import inspect
 import math
@@ -60,7 +61,7 @@ def shown(value: Any) -> Any:
 
 def refuse(name: str, value: Any, rule: str) -> ParameterError:
     """The error for ``name = value`` breaking ``rule``."""
-    return ParameterError(name, shown(value), rule)
+    return ParameterError(name, Shown("None") if value is None else shown(value), rule)
 
 
 class Rule:
@@ -203,8 +204,14 @@ class InstanceOf(Rule):
                     return
             elif isinstance(value, c):
                 return
-        wanted = " or ".join(c if isinstance(c, str) else c.__name__ for c in self.classes)
-        raise refuse(name, value, f"must be a {wanted} (got {type(value).__name__})")
+        wanted = " or ".join(f"a {c}" if isinstance(c, str) else _class_words(c) for c in self.classes)
+        raise refuse(name, value, f"must be {wanted} (got {type(value).__name__})")
+
+
+def _class_words(c: type) -> str:
+    if issubclass(c, enum.Enum):  # an enum: its members
+        return " or ".join(f"{c.__name__}.{m.name}" for m in c)
+    return f"a {c.__name__}"
 
 
 def _is_protocol(c: Any) -> bool:
@@ -365,7 +372,7 @@ def _rule_of_part(part: str, names: Mapping[str, Any]) -> Rule:
     known = names.get(part)
     if known is not None and not isinstance(known, type):  # an alias: Callable[...] or a union
         return FUNCTION if callable(known) and "Callable" in repr(known) else Anything()
-    if _is_protocol(known):  # a protocol: any class that has its methods (checked where runtime-checkable)
+    if isinstance(known, type):  # a class the module imports (a protocol: checked where runtime-checkable)
         return instance_of(known)
     if base == "Function":
         return instance_of("Function")
@@ -393,7 +400,7 @@ def checked(**rules: Rule) -> Callable[[Callable[..., Any]], Callable[..., Any]]
             try:
                 given = sig.bind_partial(*args, **kwargs).arguments
             except TypeError:
-                return fn(*args, **kwargs)  # Python's own message for a call that does not fit
+                given = {}  # a call that does not fit: Python's own message, from the call below
             for name, value in given.items():
                 rule = table.get(name)
                 if rule is not None:

@@ -40,6 +40,7 @@ class Cache:
     9
     """
 
+    @checked()
     def __init__(self, maxsize: int = 128) -> None:
         if isinstance(maxsize, bool) or not isinstance(maxsize, int) or maxsize < 1:
             raise ParameterError("maxsize", maxsize, "must be an integer >= 1")
@@ -48,6 +49,7 @@ class Cache:
         self.hits = 0
         self.misses = 0
 
+    @checked()
     def get(self, key: Hashable, build: Callable[[], T]) -> T:
         """The entry under ``key``, built by ``build()`` if it is not there yet."""
         if key in self._entries:

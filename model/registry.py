@@ -46,11 +46,13 @@ class Registry(Generic[T]):
         The field or argument that names one (``road``, ``method``), for :class:`ParameterError`.
     """
 
+    @checked()
     def __init__(self, kind: str, field: str) -> None:
         self.kind = kind
         self.field = field
         self._items: dict[str, T] = {}
 
+    @checked()
     def register(self, name: str, *, replace: bool = False) -> Callable[[T], T]:
         """A decorator registering its class under ``name``; ``replace`` lets a name be taken
         over (otherwise registering a name twice is an error)."""
@@ -61,6 +63,7 @@ class Registry(Generic[T]):
 
         return decorate
 
+    @checked()
     def add(self, name: str, item: T, *, replace: bool = False) -> None:
         """Register ``item`` under ``name``."""
         if not isinstance(name, str) or not name or name != name.strip():
@@ -75,11 +78,13 @@ class Registry(Generic[T]):
         except (KeyError, TypeError):
             raise ParameterError(self.field, name, f"must be one of {', '.join(self._items)}") from None
 
+    @checked()
     def get(self, name: str) -> T:
         """What ``name`` stands for; an unknown name raises :class:`ParameterError` listing the
         registered ones."""
         return self[name]
 
+    @checked()
     def name_of(self, item: object) -> str:
         """The name under which ``item`` (a registered class, an instance of one, or a registered
         instance) is registered."""

@@ -21,6 +21,7 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass, field
 
+from wheelhop.model.arguments import checked, field_rule
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, Composite, quantity
 from wheelhop.model.physics.roads import ParabolicBump, RoadProfile
@@ -34,6 +35,7 @@ class Bump(Checked):
     hE: float = quantity(0.15, "m", "bump height")
     t0: float = quantity(0.5, "s", "time at which the wheel enters the bump", NONNEGATIVE)
 
+    @checked()
     def profile(self, V: float) -> ParabolicBump:
         """The bump as a road profile, reached at ``t0`` at speed ``V`` [m/s]."""
         return ParabolicBump(self.LE, self.hE, V * self.t0)
@@ -90,3 +92,7 @@ class Scenario(Composite):
     def kink_times(self) -> list[float]:
         """Times [s] inside (0, tmax) at which the road's slope or curvature jumps."""
         return sorted({round(k / self.V, 15) for k in self.profile.kinks if 0.0 < k / self.V < self.tmax})
+
+
+SPEED = field_rule(Scenario, "V")
+"""The rule of a speed argument [m/s]: :attr:`Scenario.V`'s (finite, > 0)."""

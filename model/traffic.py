@@ -18,6 +18,7 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.roads import Flat, RoadProfile
 from wheelhop.model.physics.vehicles import Passage
+from wheelhop.model.arguments import checked
 
 
 @dataclass(frozen=True)
@@ -62,6 +63,7 @@ class Traffic(Checked):
         """The deck's road (built once: a profile keeps its compiled height and slope)."""
         return Flat() if self.road is None else self.road
 
+    @checked()
     def tmax(self, L: float) -> float:
         """End of the window [s] over a span of length L [m]: until the last contact point has
         left it, plus ``after``."""
@@ -69,11 +71,13 @@ class Traffic(Checked):
             return self.duration
         return max(p.entry + (L + max(p.vehicle.offsets())) / p.V for p in self.passages) + self.after
 
+    @checked()
     def road_kinematics(self, passage: Passage, L: float) -> tuple[float, float]:
         """(xi0, w): the vehicle reads the road at xi0 + w t [m, m/s]."""
         x0, v = passage.kinematics(L)
         return (0.0, passage.V) if passage.path == "fixed" else (x0 + self.approach, v)
 
+    @checked()
     def contact_kinematics(self, L: float) -> list[tuple[float, float, float, float]]:
         """(x0, v, xi0, w) of every contact point, vehicle by vehicle: it is at x0 + v t on the
         span and reads the road at xi0 + w t, its offset behind its vehicle's reference point

@@ -15,10 +15,11 @@ from typing import Any
 import control
 import numpy as np
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import FREQUENCIES, checked
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters, to_kmh
+from wheelhop.model.scenario import SPEED
 
 #: Units of each response per metre of road height.
 UNITS = {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflection": "m/m", "wC": "m/m"}
@@ -26,7 +27,7 @@ UNITS = {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflect
 BODE_OUTPUTS = ("body_acc", "Q_dyn", "travel", "tyre_deflection")
 
 
-@checked()
+@checked(f_hz=FREQUENCIES)
 def frequency_response(sys: control.StateSpace, f_hz: np.ndarray, outputs: Sequence[str] = OUTPUTS) -> dict[str, np.ndarray]:
     """Complex response from road height z_r (up +) to each output, at frequencies ``f_hz``.
 
@@ -63,7 +64,7 @@ def magnitude_phase(response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.abs(response), np.degrees(np.unwrap(np.angle(response)))
 
 
-@checked()
+@checked(f_hz=FREQUENCIES)
 def peaks(f_hz: np.ndarray, response: np.ndarray) -> list[tuple[float, float]]:
     """Interior maxima of |H| (frequency [Hz], magnitude), largest first; a maximum at either end
     of the range is not a peak (the response may go on rising beyond it)."""
@@ -72,7 +73,7 @@ def peaks(f_hz: np.ndarray, response: np.ndarray) -> list[tuple[float, float]]:
     return sorted(((float(f_hz[i]), float(mag[i])) for i in inner), key=lambda p: -p[1])
 
 
-@checked()
+@checked(f_hz=FREQUENCIES, speed=SPEED)
 def bode_study(params: Parameters, structure: Structure | None, f_hz: np.ndarray, speed: float, load_width: bool = False) -> dict[str, Any]:
     """Frequency responses from road height, deformable and rigid road (and, with ``load_width``,
     the other load-width form), with their peaks."""

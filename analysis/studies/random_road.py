@@ -26,13 +26,13 @@ from scipy.special import ndtr
 
 from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.progress import progress
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import FREQUENCIES, check, checked, integer
 from wheelhop.model.errors import WheelhopWarning
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.iso8608 import ISO8608, ISO8608Profile, check_class
 from wheelhop.model.physics.parameters import Parameters, to_kmh
-from wheelhop.model.scenario import Scenario
+from wheelhop.model.scenario import SPEED, Scenario
 from wheelhop.model.solvers.base import Solver
 from wheelhop.model.solvers.simulate import simulate
 
@@ -55,6 +55,7 @@ class RoadSpectrum:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "road_class", check_class(self.road_class))
+        check("speed", self.speed, SPEED)
 
     @property
     def band_hz(self) -> tuple[float, float]:
@@ -82,7 +83,7 @@ class RoadSpectrum:
         return psd
 
 
-@checked()
+@checked(f_hz=FREQUENCIES)
 def response_psd(sys: control.StateSpace, road: RoadSpectrum, f_hz: np.ndarray, outputs: Sequence[str] = OUTPUTS) -> dict[str, np.ndarray]:
     """One-sided response PSDs |H(f)|^2 G_z(f) of the outputs [unit^2/Hz]."""
     G = road.height_psd(f_hz)
@@ -148,7 +149,7 @@ def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float
     return {name: float(math.sqrt(max(v, 0.0))) for name, v in zip(sys.output_labels, variance)}
 
 
-@checked()
+@checked(points=integer(minimum=2))
 def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int = 4000) -> dict[str, float]:
     """RMS from the exact band-limited PSD, integrated on a logarithmic grid (trapezoid)."""
     lo, hi = road.band_hz

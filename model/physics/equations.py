@@ -71,6 +71,7 @@ class Structure(Checked):
         """Whether the modes above N are kept by their quasi-static response."""
         return self.truncation == "static"
 
+    @checked()
     def refuse_static_correction(self, user: str, solver: bool = False) -> None:
         """Raise ParameterError if the static correction is on: ``user`` (a solver, with
         ``solver``) does not support it."""
@@ -120,6 +121,7 @@ class QuarterCarModel:
         The entries of ``p`` by name.
     """
 
+    @checked()
     def __init__(self, structure: Structure | None = None) -> None:
         self.structure = structure or Structure()
         N = self.structure.N
@@ -324,6 +326,7 @@ class QuarterCarModel:
             ["x", "s", "rC", "rCd", "u", "p"], list(self.signals),
         )  # fmt: skip
 
+    @checked()
     def parameter_vector(self, params: Parameters) -> np.ndarray:
         """Numeric value of ``p`` for a parameter set (called on every run: the fields' paths are
         looked up once per model, not by name each time)."""

@@ -68,16 +68,19 @@ class ISO8608(Checked):
         """The class letters A-H."""
         return CLASSES
 
+    @checked()
     def gd_n0(self, road_class: str) -> float:
         """Geometric-mean G_d(n0) of a class [m^3]."""
         return dict(_CLASSES)[check_class(road_class)]
 
+    @checked()
     def bounds(self, road_class: str) -> tuple[float, float]:
         """Lower and upper class boundary of G_d(n0) [m^3]: half and twice the geometric mean
         (class A has no lower boundary)."""
         mean = self.gd_n0(road_class)
         return (0.0 if check_class(road_class) == "A" else mean / 2.0, 2.0 * mean)
 
+    @checked()
     def psd(self, road_class: str, n: np.ndarray) -> np.ndarray:
         """Displacement PSD G_d(n) [m^3] at spatial frequencies ``n`` [cycles/m] (unbounded band)."""
         return self.gd_n0(road_class) * (np.asarray(n, dtype=float) / self.n0) ** (-self.waviness)
@@ -103,6 +106,7 @@ class ISO8608Profile(TabularProfile):
         Band, sample spacing and lead-in; defaults to the standard's values.
     """
 
+    @checked()
     def __init__(self, road_class: str, length: float, seed: int = 0, spec: ISO8608 | None = None) -> None:
         spec = ISO8608() if spec is None else spec
         if not isinstance(spec, ISO8608):
@@ -144,6 +148,7 @@ class ISO8608Profile(TabularProfile):
         )
 
     @classmethod
+    @checked()
     def from_options(cls, context: RoadContext, **values: Any) -> ISO8608Profile:
         """The class and seed given, over the run's length plus one sample, with the run's ISO 8608
         settings (``context.iso8608``)."""

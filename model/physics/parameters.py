@@ -28,9 +28,9 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import checked, real
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.fields import NONNEGATIVE, Checked, Composite, parse_toml, quantity
+from wheelhop.model.fields import NONNEGATIVE, POSITIVE, Checked, Composite, parse_toml, quantity
 from wheelhop.model.files import write_text_atomic
 from wheelhop.model.physics.pressure import patch_length_squared
 from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
@@ -58,6 +58,7 @@ class Vehicle(Checked, CrossingVehicle):
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("tyre", switching=True),)
 
     @classmethod
+    @checked()
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         m1, k1, c1, m2, k2, c2, r0 = (values[n] for n in cls.crossing_values)
         u1, u2, du1, du2 = y[0], y[1], y[2], y[3]
@@ -75,10 +76,12 @@ class Vehicle(Checked, CrossingVehicle):
         return VehicleBlock(ydot=ca.vertcat(du1, du2, acc1, acc2), contacts=[contact], body=acc1, axle=acc2, energy=energy,
                             dissipation=c1 * (du1 - du2) ** 2 + p.s * c2 * dzd**2)  # fmt: skip
 
+    @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:
         W = (self.m1 + self.m2) * g
         return [(W, float(patch_length_squared(W / self.k2, self.r0)))]
 
+    @checked()
     def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
         u2 = (self.m1 + self.m2) * g / self.k2 + deck[0].w + deck[0].r
         return np.array([u2 + self.m1 * g / self.k1, u2, 0.0, 0.0])
@@ -155,11 +158,13 @@ class Parameters(Composite):
         """Static tyre force (m1 + m2) g [N]."""
         return (self.vehicle.m1 + self.vehicle.m2) * self.g
 
+    @checked()
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the parameters to a TOML file atomically."""
         write_text_atomic(Path(path), self.to_toml())
 
     @classmethod
+    @checked()
     def from_toml(cls, text: str, source: str = "parameter file") -> Parameters:
         """Parse TOML text (``g`` at the top, ``[vehicle]`` and ``[road]``). Missing fields keep
         their defaults; unknown sections and fields are rejected. Files that also hold the
@@ -168,6 +173,7 @@ class Parameters(Composite):
         return cls.from_mapping(parse_toml(text, source), source=source)
 
     @classmethod
+    @checked()
     def load(cls, path: str | os.PathLike[str]) -> Parameters:
         """Read parameters from a TOML file."""
         return cls.from_toml(read_text(path), source=str(path))
@@ -184,7 +190,7 @@ def read_text(path: str | os.PathLike[str]) -> str:
         raise ParameterError("parameter file", str(path), "is not a UTF-8 text file") from None
 
 
-@checked()
+@checked(speed_kmh=real(POSITIVE, "km/h"))
 def from_kmh(speed_kmh: float) -> float:
     """Speed in m/s from km/h."""
     return float(speed_kmh) / 3.6

@@ -26,7 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import Array, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
 
@@ -143,6 +143,7 @@ class RoadProfile(ABC):
         """Distance [m] the profile covers from xi = 0 (``inf`` if unbounded)."""
         return math.inf
 
+    @checked()
     def expression(self, xi: ca.SX) -> ca.SX:
         """Height [m] at distance ``xi`` [m] with this profile's parameter values."""
         return self.symbolic(xi, ca.DM(self.theta))
@@ -154,10 +155,12 @@ class RoadProfile(ABC):
         height = self.expression(xi)
         return ca.Function(_identifier(self.name), [xi], [height, ca.jacobian(height, xi)], ["xi"], ["height", "slope"])
 
+    @checked()
     def height_at(self, xi: float | np.ndarray) -> np.ndarray:
         """Height [m] at distances ``xi`` [m]."""
         return self._evaluate(xi)[0]
 
+    @checked()
     def slope_at(self, xi: float | np.ndarray) -> np.ndarray:
         """Exact slope d(height)/d(xi) [-] at distances ``xi`` [m]."""
         return self._evaluate(xi)[1]
@@ -167,6 +170,7 @@ class RoadProfile(ABC):
         h, s = self.function(xi.reshape(1, -1))
         return np.array(h).reshape(xi.shape), np.array(s).reshape(xi.shape)
 
+    @checked()
     def check_covers(self, distance: float) -> None:
         """Raise :class:`ProfileError` if the profile ends before ``distance`` [m]."""
         if self.extent < distance * (1.0 - 1e-12):
@@ -189,6 +193,7 @@ class RoadProfile(ABC):
                      for f in checked_fields(cls) if f.init)  # fmt: skip
 
     @classmethod
+    @checked()
     def from_options(cls, context: RoadContext, **values: Any) -> RoadProfile:
         """The road with the options ``values`` (already checked), the unset ones from their
         defaults or ``context``."""
@@ -282,6 +287,7 @@ class TabularProfile(RoadProfile):
         Name shown in results.
     """
 
+    @checked(distance=Array(ndim=1), height=Array(ndim=1))
     def __init__(self, distance: np.ndarray, height: np.ndarray, name: str = "tabular") -> None:
         d, z = check_samples(distance, height, name)
         self.distance = d - d[0]
@@ -305,6 +311,7 @@ class TabularProfile(RoadProfile):
         return {"road": self.name, "points": int(self.distance.size), "extent": self.extent}
 
     @classmethod
+    @checked()
     def from_csv(cls, path: str | os.PathLike[str]) -> TabularProfile:
         """Read a ``distance_m,height_m`` CSV file (header required, metres)."""
         distance, height = read_profile_csv(path)
@@ -316,6 +323,7 @@ class TabularProfile(RoadProfile):
         return (RoadOption("profile", "path", {"kind": "path", "unit": "-", "doc": "a distance_m,height_m CSV file"}, parse=_path),)
 
     @classmethod
+    @checked()
     def from_options(cls, context: RoadContext, **values: Any) -> TabularProfile:
         return cls.from_csv(Path(values["profile"]))
 

@@ -31,6 +31,7 @@ import numpy as np
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.parameters import Road
+from wheelhop.model.arguments import checked
 
 
 @dataclass(frozen=True)
@@ -79,6 +80,7 @@ class Span(Checked):
             if isinstance(z, bool) or not isinstance(z, (int, float)) or not (math.isfinite(z) and 0.0 <= z <= 1.0):
                 raise ParameterError(f"zetas[{k}]", z, "must be a damping ratio from 0 to 1")
 
+    @checked()
     def damping_ratios(self, N: int) -> np.ndarray:
         """Each of the N modes' damping ratio [-]: ``zetas`` for the first ones, ``zeta`` beyond."""
         ratios = np.full(N, self.zeta)
@@ -87,6 +89,7 @@ class Span(Checked):
         return ratios
 
     @classmethod
+    @checked()
     def from_section(cls, E: float, I: float, mu: float, L: float, **others: float) -> Span:  # noqa: E741 - the symbol
         """A span from Young's modulus E [Pa], second moment of area I [m^4], mass per length mu
         [kg/m] and length L [m]."""
@@ -96,6 +99,7 @@ class Span(Checked):
         return cls(L=L, EI=float(E) * float(I), mu=mu, **others)
 
     @classmethod
+    @checked()
     def from_road(cls, road: Road, load_width: float | None = None) -> Span:
         """The paper's road beam as a span: EI = E b h^3/12, mu = rho b h, the foundation per unit
         area times b, and the load divided by ``load_width`` [m] instead of b (the paper's b_L:
@@ -106,22 +110,27 @@ class Span(Checked):
 
     # -- modes --------------------------------------------------------------------------------------
 
+    @checked()
     def wavenumbers(self, N: int) -> np.ndarray:
         """k pi / L for k = 1..N [1/m]."""
         return np.arange(1, N + 1) * math.pi / self.L
 
+    @checked()
     def bending_frequencies(self, N: int) -> np.ndarray:
         """omega_b,k = (k pi / L)^2 sqrt(EI / mu) for k = 1..N [rad/s] (the bare span)."""
         return self.wavenumbers(N) ** 2 * math.sqrt(self.EI / self.mu)
 
+    @checked()
     def frequencies(self, N: int) -> np.ndarray:
         """omega_k = sqrt((EI (k pi / L)^4 + kS) / mu), k = 1..N [rad/s] (undamped, with the foundation)."""
         return np.sqrt((self.EI * self.wavenumbers(N) ** 4 + self.kS) / self.mu)
 
+    @checked()
     def frequency_hz(self, k: int) -> float:
         """Undamped frequency of mode k [Hz]."""
         return float(self.frequencies(k)[k - 1] / (2.0 * math.pi))
 
+    @checked()
     def modal_damping(self, N: int) -> np.ndarray:
         """The coefficient of T_k' in the modal equations [1/s]:
         2 zeta_k omega_k + a + b omega_b,k^2 + cS / mu."""
@@ -134,6 +143,7 @@ class Span(Checked):
 
     # -- moving loads -------------------------------------------------------------------------------
 
+    @checked()
     def critical_parameter(self, V: float | np.ndarray) -> np.ndarray | float:
         """alpha = V L / (pi sqrt(EI / mu)) = (pi V / L) / omega_b,1 [-] (Frýba's speed parameter;
         1 at the critical speed)."""
@@ -144,6 +154,7 @@ class Span(Checked):
         """The speed at which alpha = 1, pi sqrt(EI/mu) / L [m/s]."""
         return math.pi * math.sqrt(self.EI / self.mu) / self.L
 
+    @checked()
     def static_midspan(self, P: float) -> float:
         """P L^3 / (48 EI) [m]: the bare span's mid-span deflection under P [N] at mid-span (all
         modes, no foundation)."""

@@ -72,6 +72,7 @@ class StaticState:
         """Static modal amplitudes T_l^0 [m]."""
         return self.q0[2:]
 
+    @checked()
     def w0(self, x: np.ndarray) -> np.ndarray:
         """Static beam shape w0(x) of Eq. (37) [m] at positions ``x`` [m]."""
         return beam_deflection(self.T0, x, self.L)

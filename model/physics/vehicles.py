@@ -55,6 +55,7 @@ class SprungMass(Checked, CrossingVehicle):
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("foot"),)
 
     @classmethod
+    @checked()
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         m, k, c = values["m"], values["k"], values["c"]
         q, dq = y[0], y[1]
@@ -66,9 +67,11 @@ class SprungMass(Checked, CrossingVehicle):
         return VehicleBlock(ydot=ca.vertcat(dq, acc), contacts=[contact], body=acc, axle=acc,
                             energy=0.5 * m * dq**2 + 0.5 * k * (q - foot) ** 2 - m * g * q, dissipation=c * (dq - dfoot) ** 2)  # fmt: skip
 
+    @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:
         return [(self.m * g, None)]
 
+    @checked()
     def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
         return np.array([self.m * g / self.k + deck[0].w + deck[0].r, 0.0])
 
@@ -85,12 +88,14 @@ class MovingForce(Checked, CrossingVehicle):
     crossing_values: ClassVar[tuple[str, ...]] = ("P",)
 
     @classmethod
+    @checked()
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         p = points[0]
         R = values["P"] + 0.0 * p.s
         contact = ContactOutput(R=R, R_if=R, psi=p.phi, guard=ca.SX(1.0), dz=ca.SX(0.0), road_power=ca.SX(0.0))
         return VehicleBlock(ydot=ca.SX(0, 1), contacts=[contact], body=ca.SX(0.0), axle=ca.SX(0.0), energy=-R * p.wC, dissipation=ca.SX(0.0))
 
+    @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:
         return [(self.P, None)]
 
@@ -112,6 +117,7 @@ class MovingMass(Checked, CrossingVehicle):
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("mass", switching=True, riding=("z", "dz", "m")),)
 
     @classmethod
+    @checked()
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         m = values["m"]
         p = points[0]
@@ -126,9 +132,11 @@ class MovingMass(Checked, CrossingVehicle):
                                 road_power=ca.SX(0.0))  # fmt: skip
         return VehicleBlock(ydot=ca.vertcat(s * dw + (1.0 - s) * dzm, acc), contacts=[contact], body=acc, axle=acc, energy=energy, dissipation=ca.SX(0.0))
 
+    @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:
         return [(self.m * g, None)]
 
+    @checked()
     def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
         return np.array([deck[0].w, deck[0].rate])
 
@@ -181,6 +189,7 @@ class Passage(Checked):
     def kind(self) -> str:
         return kind_of(self.vehicle)
 
+    @checked()
     def kinematics(self, L: float) -> tuple[float, float]:
         """(x0, v): the contact point is at x0 + v t [m, m/s]."""
         if self.path == "fixed":
@@ -189,6 +198,7 @@ class Passage(Checked):
             return -self.V * self.entry, self.V
         return L + self.V * self.entry, -self.V
 
+    @checked()
     def span_times(self, L: float) -> tuple[float, float] | None:
         """Times [s] at which the contact point enters and leaves the span (None if fixed)."""
         if self.path == "fixed":

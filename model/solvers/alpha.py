@@ -72,6 +72,7 @@ class GeneralisedAlpha(HybridSolver):
     iterations: int = integer(3, "Newton iterations per step", minimum=1, maximum=20)
     compile: bool = True
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         key = ("alpha", *run.problem.key, dt, self)

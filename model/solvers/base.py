@@ -162,6 +162,7 @@ class Solver(Checked, ABC):
     #: Why it lacks a capability, where that helps (added to the refusal's message).
     lacks: ClassVar[Mapping[Capability, str]] = {}
 
+    @checked()
     def solve(self, run: Run) -> Any:
         """Integrate ``run`` from its initial state over its window (refused, with
         :class:`ParameterError`, if the run needs what this solver lacks); ``run.progress(t)`` is
@@ -172,6 +173,7 @@ class Solver(Checked, ABC):
             return self.integrate(run)
 
     @abstractmethod
+    @checked()
     def integrate(self, run: Run) -> Any:
         """The integration itself (after the checks of :meth:`solve`)."""
 

@@ -116,6 +116,7 @@ class Auto(_Delegating, SundialsSettings):
         {Capability.EVENTS, Capability.STATIC_CORRECTION, Capability.ACTUATOR, Capability.CROSSINGS}
     )
 
+    @checked()
     def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
         return select(problem.scheme_facts(params, dt), dt, self)
 
@@ -138,6 +139,7 @@ class Compiled(_Delegating, LoopSettings):
     max_rk4_substeps: int = integer(256, "most RK4 steps per output step before the implicit step", minimum=1)
     alpha: GeneralisedAlpha = field(default_factory=GeneralisedAlpha)
 
+    @checked()
     def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
         radius = problem.problem.spectral_radius(params)
         substeps = substeps_for(problem, params, dt, radius)

@@ -66,16 +66,19 @@ class CrossingResult:
     def w_mid(self) -> np.ndarray:
         return self.signals["w_mid"]
 
+    @checked()
     def deflection_field(self, x: np.ndarray | None = None, points: int = 101) -> tuple[np.ndarray, np.ndarray]:
         """(x, w) with w (len(x), n) the deflection along the span [m] at every output point."""
         x = np.linspace(0.0, self.span.L, points) if x is None else np.asarray(x, dtype=float)
         modes = np.sin(np.outer(x, self.span.wavenumbers(self.N)))
         return x, modes @ self.T.T
 
+    @checked()
     def integral(self, name: str) -> float:
         """The integral of a quadrature over the run [J]."""
         return float(self.cumulative[-1, CROSSING_INTEGRANDS.index(name)])
 
+    @checked()
     def switches(self, vehicle: int | None = None) -> list[Event]:
         return [e for e in self.events if e.kind is EventKind.SWITCH and (vehicle is None or e.vehicle in (vehicle, None))]
 
@@ -85,10 +88,12 @@ class CrossingResult:
         signals."""
         return [(j, point.name) for j, p in enumerate(self.traffic.passages) for point in p.vehicle.contact_points]
 
+    @checked()
     def contact_columns(self, vehicle: int) -> list[int]:
         """The columns of the vehicle's contact points in ``s`` and the per-contact signals."""
         return [i for i, (j, _) in enumerate(self.contacts) if j == vehicle]
 
+    @checked()
     def on_span(self, vehicle: int) -> np.ndarray:
         """Mask of the output points with the vehicle's (first) contact point on the span (every
         point for a fixed vehicle)."""
@@ -112,6 +117,7 @@ class CrossingResult:
         """Dynamic amplification factor: max mid-span deflection / max static one [-]."""
         return self.max_deflection / self.static_deflection
 
+    @checked()
     def deck_acceleration(self, points: int = 101) -> tuple[float, float, float]:
         """The largest |acceleration| of the deck anywhere on the span [m/s^2], where [m] and when
         [s] (over ``points`` positions, from the modal accelerations at the output points)."""
@@ -120,6 +126,7 @@ class CrossingResult:
         i, k = np.unravel_index(int(np.argmax(acc)), acc.shape)
         return float(acc[i, k]), float(x[i]), float(self.t[k])
 
+    @checked()
     def vehicle_summary(self, j: int) -> dict[str, Any]:
         """Body acceleration RMS and peak over the time on the span, least contact force, switches."""
         mask = self.on_span(j)

@@ -45,6 +45,7 @@ from wheelhop.model.fields import integer
 from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
 from wheelhop.model.solvers.hybrid import HybridSolver
+from wheelhop.model.arguments import checked
 
 #: An eigenvector basis with a condition number above this is not used (the augmented exponential is).
 CONDITION_LIMIT = 1e7
@@ -76,6 +77,7 @@ class Exponential(HybridSolver):
 
     substeps: int = integer(2, "exponential steps per output step", minimum=1, maximum=1024)
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         key = ("exponential", *run.problem.key, dt, self.substeps)

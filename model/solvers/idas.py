@@ -34,6 +34,7 @@ from wheelhop.model.solvers.base import Capability, LoopSettings, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
 from wheelhop.model.solvers.hybrid import HybridSolver
 from wheelhop.model.solvers.problem import HybridProblem
+from wheelhop.model.arguments import checked
 
 EVENT_MODES = ("auto", "casadi", "chunked")
 
@@ -84,6 +85,7 @@ class IDAS(HybridSolver, SundialsSettings):
         """Options of the plugin beyond the shared ones."""
         return {}
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         key = ("idas", *run.problem.key, dt, self)

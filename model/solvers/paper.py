@@ -30,6 +30,7 @@ from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import DrivenProblem
 from wheelhop.model.solvers.result import SimulationResult, assemble_result
 from wheelhop.model.solvers.rk4 import rk4
+from wheelhop.model.arguments import checked
 
 # A displacement beyond this [m] means the explicit scheme has gone unstable.
 _DIVERGED = 1e3
@@ -80,6 +81,7 @@ class PaperRK4(Solver):
         if self.dt is not None and (isinstance(self.dt, bool) or not isinstance(self.dt, (int, float)) or not self.dt > 0):
             raise ParameterError("dt", self.dt, "must be a number > 0 [s]")
 
+    @checked()
     def integrate(self, run: Run) -> SimulationResult:
         """Run the procedure with step ``dt`` over [0, scenario.tmax] (in one call:
         ``run.progress`` is not called).

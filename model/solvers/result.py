@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import Array, checked, integer, optional
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.files import write_text_atomic, write_with_atomic
 from wheelhop.model.physics.contact import ContactState
@@ -137,6 +137,7 @@ class SimulationResult:
         """Time of the first lift-off [s], or None."""
         return next((e.t for e in self.switches if e.name == "lift-off"), None)
 
+    @checked()
     def integral(self, name: str, t_from: float = 0.0, t_to: float | None = None) -> float:
         """Integral of an integrand (see :data:`~wheelhop.model.solvers.outputs.INTEGRANDS`) over
         [t_from, t_to].
@@ -152,12 +153,14 @@ class SimulationResult:
         column = self.cumulative_of(name)
         return float(np.interp(t_to, self.t, column) - np.interp(t_from, self.t, column))
 
+    @checked()
     def cumulative_of(self, name: str) -> np.ndarray:
         """The integral of the integrand ``name`` from 0 to each output time, shape (nt,)."""
         if name not in INTEGRANDS:
             raise ParameterError("integrand", name, f"must be one of {', '.join(INTEGRANDS)}")
         return self.cumulative[:, list(INTEGRANDS).index(name)]
 
+    @checked()
     def rms(self, signal: str, t_from: float = 0.0, t_to: float | None = None) -> float:
         """RMS of ``"acc"`` (body acceleration, m/s^2) or ``"Q"`` (tyre force, N) over a window."""
         names = {"acc": "acc_sq", "Q": "Q_sq"}
@@ -205,6 +208,7 @@ class SimulationResult:
         travel = self.q[:, 0] - self.q[:, 1]
         return float(np.max(np.abs(travel - travel[0])))
 
+    @checked(x=optional(Array(ndim=1)), points=integer(minimum=2))
     def beam_field(self, x: np.ndarray | None = None, points: int = 201) -> tuple[np.ndarray, np.ndarray]:
         """Road deflection w(x, t) of Eq. (18) [m], on request.
 
@@ -265,6 +269,7 @@ class SimulationResult:
             cols[f"int_{name}"] = self.cumulative[:, i]
         return cols
 
+    @checked()
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Write the result to ``.npz`` (arrays, events, summary) or ``.csv`` (one row per output
         point; events as comment lines), atomically."""

@@ -111,6 +111,7 @@ class CompiledRK4(HybridSolver):
         if self.substeps is not None and (isinstance(self.substeps, bool) or not isinstance(self.substeps, int) or self.substeps < 1):
             raise ParameterError("substeps", self.substeps, "must be an integer >= 1")
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         substeps = self.substeps or substeps_for(run.problem, run.params, dt)

@@ -232,13 +232,13 @@ def test_solver_failure_names_time_and_mode(paper: Parameters) -> None:
 def test_bad_inputs(paper: Parameters) -> None:
     with pytest.raises(ParameterError, match="contact_law = 'sticky': must be one of unilateral, paper, bonded"):
         simulate(paper, contact="sticky")
-    with pytest.raises(ParameterError, match="^solver = 'str': must be a Solver$"):
+    with pytest.raises(ParameterError, match="^solver = 'euler': must be a Solver \(got str\)$"):
         simulate(paper, solver="euler")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="^scenario = 'str': must be a Scenario$"):
+    with pytest.raises(ParameterError, match="^scenario = 'bump': must be a Scenario \(got str\)$"):
         simulate(paper, "bump")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="^params = 'int': must be a Parameters$"):
+    with pytest.raises(ParameterError, match="^params = 3: must be a Parameters \(got int\)$"):
         simulate(3)  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="^structure = 'int': must be a Structure$"):
+    with pytest.raises(ParameterError, match="^structure = 5: must be a Structure"):
         simulate(paper, structure=5)  # type: ignore[arg-type]
     with pytest.raises(ProfileError, match="covers 5.000 m but the run needs 20.833 m"):
         simulate(paper, Scenario(road=TabularProfile(np.arange(6.0), np.zeros(6))))
