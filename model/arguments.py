@@ -207,6 +207,16 @@ class InstanceOf(Rule):
         wanted = " or ".join(f"a {c}" if isinstance(c, str) else _class_words(c) for c in self.classes)
         raise refuse(name, value, f"must be {wanted} (got {type(value).__name__})")
 
+    def bad_values(self) -> tuple[Any, ...]:
+        return tuple(v for v in (WRONG, [], "") if not self._accepts(v))[:1]
+
+    def _accepts(self, value: Any) -> bool:
+        try:
+            self.check("x", value)
+        except ParameterError:
+            return False
+        return True
+
 
 def _class_words(c: type) -> str:
     if issubclass(c, enum.Enum):  # an enum: its members

@@ -14,11 +14,11 @@ import functools
 import math
 from dataclasses import dataclass, field
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.roads import Flat, RoadProfile
 from wheelhop.model.physics.vehicles import Passage
-from wheelhop.model.arguments import checked
 
 
 @dataclass(frozen=True)

@@ -28,10 +28,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.parameters import Road
-from wheelhop.model.arguments import checked
 
 
 @dataclass(frozen=True)

@@ -41,11 +41,11 @@ import scipy.linalg
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer
 from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
 from wheelhop.model.solvers.hybrid import HybridSolver
-from wheelhop.model.arguments import checked
 
 #: An eigenvector basis with a condition number above this is not used (the augmented exponential is).
 CONDITION_LIMIT = 1e7

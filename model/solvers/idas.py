@@ -28,13 +28,13 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import choice, integer, quantity
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.solvers.base import Capability, LoopSettings, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
 from wheelhop.model.solvers.hybrid import HybridSolver
 from wheelhop.model.solvers.problem import HybridProblem
-from wheelhop.model.arguments import checked
 
 EVENT_MODES = ("auto", "casadi", "chunked")
 

@@ -22,6 +22,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.statics import static_state
@@ -30,7 +31,6 @@ from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import DrivenProblem
 from wheelhop.model.solvers.result import SimulationResult, assemble_result
 from wheelhop.model.solvers.rk4 import rk4
-from wheelhop.model.arguments import checked
 
 # A displacement beyond this [m] means the explicit scheme has gone unstable.
 _DIVERGED = 1e3

@@ -232,11 +232,11 @@ def test_solver_failure_names_time_and_mode(paper: Parameters) -> None:
 def test_bad_inputs(paper: Parameters) -> None:
     with pytest.raises(ParameterError, match="contact_law = 'sticky': must be one of unilateral, paper, bonded"):
         simulate(paper, contact="sticky")
-    with pytest.raises(ParameterError, match="^solver = 'euler': must be a Solver \(got str\)$"):
+    with pytest.raises(ParameterError, match=r"^solver = 'euler': must be a Solver \(got str\)$"):
         simulate(paper, solver="euler")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="^scenario = 'bump': must be a Scenario \(got str\)$"):
+    with pytest.raises(ParameterError, match=r"^scenario = 'bump': must be a Scenario \(got str\)$"):
         simulate(paper, "bump")  # type: ignore[arg-type]
-    with pytest.raises(ParameterError, match="^params = 3: must be a Parameters \(got int\)$"):
+    with pytest.raises(ParameterError, match=r"^params = 3: must be a Parameters \(got int\)$"):
         simulate(3)  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="^structure = 5: must be a Structure"):
         simulate(paper, structure=5)  # type: ignore[arg-type]

@@ -75,7 +75,7 @@ def test_beam_modes_in_flight(paper: Parameters, N: int) -> None:
 
 
 def test_bad_arguments(paper: Parameters) -> None:
-    with pytest.raises(ParameterError, match="^params = None: must be a Parameters \(got NoneType\)$"):
+    with pytest.raises(ParameterError, match=r"^params = None: must be a Parameters \(got NoneType\)$"):
         linearise(None)  # type: ignore[arg-type]
     with pytest.raises(ParameterError, match="^state = 'contact': must be ContactState"):
         linearise(paper, state="contact")  # type: ignore[arg-type]
