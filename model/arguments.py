@@ -278,14 +278,27 @@ class Either(Rule):
             raise refuse(name, value, "must be None")
         if len(self.rules) == 1:
             raise first
-        raise refuse(name, value, " or ".join(_rule_words(r) for r in self.rules) + (", or None" if self.none else ""))
+        words = [_rule_words(r).removeprefix("must be ") for r in self.rules] + (["None"] if self.none else [])
+        raise refuse(name, value, "must be " + " or ".join(words))
 
     def bad_values(self) -> tuple[Any, ...]:
         if any(isinstance(r, Anything) for r in self.rules):
             return ()
         if len(self.rules) == 1:
             return tuple(v for v in self.rules[0].bad_values() if not (v is None and self.none))
-        return (WRONG,)
+        return tuple(v for v in (WRONG, "no-such-name") if not self._accepts(v))
+
+    def _accepts(self, value: Any) -> bool:
+        try:
+            self.check("x", value)
+        except ParameterError:
+            return False
+        return True
+
+
+def either(*rules: Rule) -> Either:
+    """Any of ``rules`` (a name of a registry or an object: ``either(one_of(CONTACT_LAWS), instance_of(ContactLaw))``)."""
+    return Either(tuple(rules))
 
 
 def optional(rule: Rule) -> Either:

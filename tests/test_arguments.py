@@ -45,6 +45,7 @@ EXCLUDED = {
     "wheelhop.model.arguments.field_rule": "builds a rule (raises ParameterError for a field without one)",
     "wheelhop.model.arguments.instance_of": "builds a rule",
     "wheelhop.model.arguments.one_of": "builds a rule",
+    "wheelhop.model.arguments.either": "builds a rule",
     "wheelhop.model.arguments.optional": "builds a rule",
     "wheelhop.model.arguments.rule_from_hint": "builds a rule",
     # inner numerical kernels, called once per step or per quadrature point by checked callers: a

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import checked, either, instance_of, one_of
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.contact import ContactLaw
+from wheelhop.model.physics.contact import CONTACT_LAWS, ContactLaw
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
@@ -15,7 +15,7 @@ from wheelhop.model.solvers.problem import problem_for
 from wheelhop.model.solvers.result import SimulationResult
 
 
-@checked()
+@checked(contact=either(one_of(CONTACT_LAWS), instance_of(ContactLaw)))
 def simulate(
     params: Parameters | None = None,
     scenario: Scenario | None = None,

@@ -230,7 +230,7 @@ def test_solver_failure_names_time_and_mode(paper: Parameters) -> None:
 
 
 def test_bad_inputs(paper: Parameters) -> None:
-    with pytest.raises(ParameterError, match="contact_law = 'sticky': must be one of unilateral, paper, bonded"):
+    with pytest.raises(ParameterError, match="^contact = 'sticky': must be one of unilateral, paper, bonded or a ContactLaw$"):
         simulate(paper, contact="sticky")
     with pytest.raises(ParameterError, match=r"^solver = 'euler': must be a Solver \(got str\)$"):
         simulate(paper, solver="euler")  # type: ignore[arg-type]
