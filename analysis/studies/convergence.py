@@ -32,7 +32,7 @@ def convergence(
     With ``static_correction`` each N is also run with the modes above N kept quasi-statically
     (``truncation = "static"``; keys ``acc_rms_sc``, ``Q_rms_sc``, ``t_lc_sc``). Each row also
     holds the relative change against the reference: the largest N computed, without the
-    correction.
+    correction. ``structure``, ``scenario``, ``solver`` None: the defaults of :func:`simulate`.
     """
     structure = dataclasses.replace(structure or Structure(), truncation="dropped")
     rows = []

@@ -95,7 +95,8 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     distance, height : array
         Distances [m] (constant spacing) and elevations [m].
     segment : float, optional
-        Also report the IRI of consecutive segments this long [m].
+        Also report the IRI of consecutive segments this long [m] (> 0); None (default): the
+        whole profile only.
     car : GoldenCar
         The reference car and the procedure's constants.
 
@@ -157,7 +158,7 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
 
 @checked(segment=optional(real(POSITIVE, "m")))
 def iri_of_file(path: str, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
-    """IRI of a ``distance_m,height_m`` CSV profile."""
+    """IRI of a ``distance_m,height_m`` CSV profile (``segment`` and ``car`` as in :func:`iri`)."""
     return iri(*read_profile_csv(path), segment=segment, car=car)
 
 

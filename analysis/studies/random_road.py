@@ -195,7 +195,8 @@ def monte_carlo(
     """Run the hybrid simulator on ``runs`` seeded profiles of the road's class at its speed.
 
     Each run lasts ``settle + duration``; RMS values and the flight fraction are taken over the
-    last ``duration`` seconds (the integrator's quadratures, so no sampling error).
+    last ``duration`` seconds (the integrator's quadratures, so no sampling error). ``structure``,
+    ``solver`` None: the defaults of :func:`simulate`.
     """
     tmax = settle + duration
     Q0 = params.static_load
@@ -267,7 +268,8 @@ def random_road_study(
     solver: Solver | None = None,
     show_progress: bool = True,
 ) -> dict[str, Any]:
-    """Linear predictions (Lyapunov, band integral, P(loss of contact)) beside Monte Carlo runs."""
+    """Linear predictions (Lyapunov, band integral, P(loss of contact)) beside Monte Carlo runs
+    (``structure``, ``solver`` None: the defaults of :func:`simulate`)."""
     sys = linearise(params, structure)
     lyap = rms_lyapunov(sys, road)
     band = rms_band_integral(sys, road)

@@ -140,7 +140,7 @@ class SimulationResult:
     @checked()
     def integral(self, name: str, t_from: float = 0.0, t_to: float | None = None) -> float:
         """Integral of an integrand (see :data:`~wheelhop.model.solvers.outputs.INTEGRANDS`) over
-        [t_from, t_to].
+        [t_from, t_to] [s] (``t_to`` None: the end of the run).
 
         The quadratures are integrated by the solver, so the value does not depend on the output
         grid; between output points it is interpolated linearly (exact at output points).
@@ -162,7 +162,8 @@ class SimulationResult:
 
     @checked()
     def rms(self, signal: str, t_from: float = 0.0, t_to: float | None = None) -> float:
-        """RMS of ``"acc"`` (body acceleration, m/s^2) or ``"Q"`` (tyre force, N) over a window."""
+        """RMS of ``"acc"`` (body acceleration, m/s^2) or ``"Q"`` (tyre force, N) over the window
+        [t_from, t_to] [s] (``t_to`` None: the end of the run)."""
         names = {"acc": "acc_sq", "Q": "Q_sq"}
         if signal not in names:
             raise ParameterError("signal", signal, "must be 'acc' or 'Q'")
