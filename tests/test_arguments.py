@@ -230,7 +230,7 @@ def test_raw_errors_before(sys) -> None:  # noqa: ANN001
         TabularProfile("abc", "def")
     with pytest.raises(ParameterError, match="^segment = 'x': must be a real number$"):
         iri(np.arange(10.0), np.zeros(10), segment="x")
-    with pytest.raises(ParameterError, match="^segment = -1.0: must be > 0$"):
+    with pytest.raises(ParameterError, match=r"^segment = -1.0: must be a length > 0 \[m\]$"):
         iri(np.arange(10.0), np.zeros(10), segment=-1.0)
     result = simulate(Parameters(), Scenario(tmax=0.02), structure=Structure(N=1))
     with pytest.raises(ParameterError, match="^t_from = 'a': must be a real number$"):

@@ -16,9 +16,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from wheelhop.model.arguments import Array, checked, optional, real
+from wheelhop.model.arguments import Array, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
-from wheelhop.model.fields import POSITIVE, Checked, quantity
+from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.roads import check_samples, read_profile_csv
 
 #: The largest sample interval [m] below which the IRI is computed without a warning.
@@ -86,7 +86,7 @@ def smooth(height: np.ndarray, dx: float, base: float) -> np.ndarray:
     return np.convolve(height, kernel, mode="valid")
 
 
-@checked(distance=Array(ndim=1), height=Array(ndim=1), segment=optional(real(POSITIVE, "m")))
+@checked(distance=Array(ndim=1), height=Array(ndim=1))
 def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
     """IRI of a profile sampled at a constant interval.
 
@@ -156,7 +156,7 @@ def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, 
     return IRIResult(iri=value, length=float(rs.size * dx), segments=result_segments, position=position, rectified_slope=rs)
 
 
-@checked(segment=optional(real(POSITIVE, "m")))
+@checked()
 def iri_of_file(path: str, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
     """IRI of a ``distance_m,height_m`` CSV profile (``segment`` and ``car`` as in :func:`iri`)."""
     return iri(*read_profile_csv(path), segment=segment, car=car)
