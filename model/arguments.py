@@ -20,6 +20,7 @@ numpy, and knows other classes by name, so any module may use it.
 
 from __future__ import annotations
 
+import abc
 import dataclasses
 import enum
 import functools
@@ -64,15 +65,23 @@ def refuse(name: str, value: Any, rule: str) -> ParameterError:
     return ParameterError(name, Shown("None") if value is None else shown(value), rule)
 
 
-class Rule:
+class Rule(abc.ABC):
     """A rule on one argument: :meth:`check` raises ParameterError; :meth:`bad_values` gives values
     the rule refuses (a wrong type first, then values out of range), for the tests."""
 
+    @abc.abstractmethod
     def check(self, name: str, value: Any) -> None:
-        raise NotImplementedError
+        """Raise ParameterError if ``value`` breaks the rule."""
 
     def bad_values(self) -> tuple[Any, ...]:
         return (WRONG,)
+
+    def _accepts(self, value: Any) -> bool:
+        try:
+            self.check("x", value)
+        except ParameterError:
+            return False
+        return True
 
 
 @dataclasses.dataclass(frozen=True)
@@ -210,13 +219,6 @@ class InstanceOf(Rule):
     def bad_values(self) -> tuple[Any, ...]:
         return tuple(v for v in (WRONG, [], "") if not self._accepts(v))[:1]
 
-    def _accepts(self, value: Any) -> bool:
-        try:
-            self.check("x", value)
-        except ParameterError:
-            return False
-        return True
-
 
 def _class_words(c: type) -> str:
     if issubclass(c, enum.Enum):  # an enum: its members
@@ -287,13 +289,6 @@ class Either(Rule):
         if len(self.rules) == 1:
             return tuple(v for v in self.rules[0].bad_values() if not (v is None and self.none))
         return tuple(v for v in (WRONG, "no-such-name") if not self._accepts(v))
-
-    def _accepts(self, value: Any) -> bool:
-        try:
-            self.check("x", value)
-        except ParameterError:
-            return False
-        return True
 
 
 def either(*rules: Rule) -> Either:

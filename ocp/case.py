@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.equations import Structure, build_model
@@ -59,6 +60,7 @@ class ControlCase:
     compiled: bool = False
 
     @classmethod
+    @checked()
     def build(
         cls,
         params: Parameters,

@@ -34,6 +34,7 @@ class ControlLimits(Checked):
     )
     Q_min: float = quantity(500.0, "N", "smallest tyre force that counts as keeping the wheel on the road", NONNEGATIVE)
 
+    @checked()
     def resolved(self, params: Parameters, scenario: Scenario) -> ControlLimits:
         """These limits with the unset ones derived from the vehicle and the road (the road sampled
         by :func:`road_travel`). :class:`~wheelhop.ocp.case.ControlCase` calls it once per case."""

@@ -2,7 +2,7 @@
 
 The functions are collected from the packages (every module of wheelhop.model, wheelhop.ocp and
 wheelhop.analysis.studies: their module-level public functions, and the public methods of the
-classes wheelhop.model exports), not listed by hand. Each is called with one argument at a time set
+classes wheelhop.model exports and the README imports), not listed by hand. Each is called with one argument at a time set
 to values its rule refuses (a wrong type, and values out of range where the rule is a range); the
 call must raise ParameterError naming that argument, before any work (the other arguments are not
 even given). Then the issue's own examples, as regressions.
@@ -14,7 +14,9 @@ import dataclasses
 import importlib
 import inspect
 import pkgutil
+import re
 from collections.abc import Callable, Iterator
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -73,6 +75,20 @@ def _own(fn: Callable[..., object]) -> bool:
     return code is not None and not code.co_filename.startswith("<")
 
 
+def _readme_names() -> Iterator[object]:
+    """The names the README's examples import (``from wheelhop.X import a, b``)."""
+    text = (Path(__file__).parents[1] / "README.md").read_text()
+    for module, names in re.findall(r"^(?:>>> )?from (wheelhop[\w.]*) import ([\w, ]+)$", text, re.M):
+        for name in names.split(","):
+            yield getattr(importlib.import_module(module), name.strip())
+
+
+def _exported_classes() -> list[type]:
+    """The classes wheelhop.model exports and the README's examples import (errors aside)."""
+    found = [getattr(wheelhop.model, name) for name in wheelhop.model.__all__] + list(_readme_names())
+    return list(dict.fromkeys(c for c in found if inspect.isclass(c) and not issubclass(c, BaseException)))
+
+
 def public_functions() -> dict[str, tuple[Callable[..., object], bool]]:
     """{qualified name: (function, is a method)} of every public function and method."""
     found: dict[str, tuple[Callable[..., object], bool]] = {}
@@ -80,10 +96,7 @@ def public_functions() -> dict[str, tuple[Callable[..., object], bool]]:
         for name, obj in vars(module).items():
             if not name.startswith("_") and inspect.isfunction(obj) and obj.__module__ == module.__name__:
                 found[f"{module.__name__}.{name}"] = (obj, False)
-    for export in wheelhop.model.__all__:
-        cls = getattr(wheelhop.model, export)
-        if not inspect.isclass(cls) or issubclass(cls, BaseException):
-            continue
+    for cls in _exported_classes():
         for name, obj in vars(cls).items():
             fn = obj.__func__ if isinstance(obj, (classmethod, staticmethod)) else obj
             if (not name.startswith("_") or name == "__init__") and inspect.isfunction(fn) and _own(fn):
@@ -244,8 +257,7 @@ def test_dataclass_constructors_are_covered_by_their_fields() -> None:
     """The exported classes without their own __init__ are dataclasses whose fields carry the rules."""
     from wheelhop.model.fields import Checked
 
-    for export in wheelhop.model.__all__:
-        cls = getattr(wheelhop.model, export)
-        if inspect.isclass(cls) and dataclasses.is_dataclass(cls) and "__init__" in vars(cls) and not _own(vars(cls)["__init__"]):
+    for cls in _exported_classes():
+        if dataclasses.is_dataclass(cls) and "__init__" in vars(cls) and not _own(vars(cls)["__init__"]):
             if any("kind" in f.metadata for f in dataclasses.fields(cls)):
-                assert issubclass(cls, Checked), export
+                assert issubclass(cls, Checked), cls

@@ -72,6 +72,7 @@ class RoadSpectrum:
             raise ParameterError("waviness", self.spec.waviness, "must be 2 for the Lyapunov solve (white road velocity)")
         return (2.0 * math.pi * self.spec.n0) ** 2 * self.spec.gd_n0(self.road_class) * self.speed
 
+    @checked()
     def height_psd(self, f_hz: np.ndarray) -> np.ndarray:
         """One-sided PSD of road height in time [m^2/Hz], zero outside the band."""
         f = np.asarray(f_hz, dtype=float)

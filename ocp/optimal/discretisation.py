@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.solvers.rk4 import rk4
 
@@ -112,9 +113,11 @@ class Collocation(Discretisation):
                 C[j, r] = derivative(tau[r])
         return tau, C, D
 
+    @checked()
     def extra_variables(self, nx: int) -> int:
         return nx * self.degree
 
+    @checked()
     def interval(self, f: ca.Function, x: ca.SX, u: ca.SX, z: ca.SX, t: ca.SX, h: ca.SX, p: ca.SX) -> Interval:
         tau, C, D = self._coefficients()
         d, nx = self.degree, x.numel()
@@ -128,10 +131,12 @@ class Collocation(Discretisation):
         interior = [(cols[j], t + tau[j] * h) for j in range(1, d + 1) if tau[j] < 1.0]
         return Interval(x_end, ca.vertcat(*eqs), interior)
 
+    @checked()
     def guess(self, x_start: np.ndarray, x_end: np.ndarray) -> np.ndarray:
         tau, _, _ = self._coefficients()
         return np.concatenate([x_start + tau[j] * (x_end - x_start) for j in range(1, self.degree + 1)])
 
+    @checked()
     def transition(self, f: ca.Function) -> ca.Function:
         """One interval solved by Newton's method on the collocation equations (for replays and
         tests; inside the OCP the equations are constraints)."""
