@@ -131,7 +131,7 @@ def real(rule: str = FINITE, unit: str = "-", lower: float | None = None, upper:
     return FieldRule({"kind": "float", "unit": unit, "rule": rule, "lower": lower, "upper": upper, "hint": ""})
 
 
-def integer(minimum: int = 0, maximum: int | None = None) -> FieldRule:
+def integer_in(minimum: int = 0, maximum: int | None = None) -> FieldRule:
     """An integer in [minimum, maximum]."""
     return FieldRule({"kind": "int", "unit": "-", "lower": minimum, "upper": maximum, "hint": ""})
 
@@ -187,6 +187,10 @@ class Array(Rule):
         return tuple(out)
 
 
+SAMPLES = Array(ndim=1, empty=True, finite=False)
+"""Samples of a profile: a 1-D array of real numbers (their count and values are the profile's own
+checks, which name the point)."""
+
 FREQUENCIES = Array(POSITIVE, ndim=1)
 """Frequencies [Hz]: a non-empty 1-D array of finite values > 0."""
 
@@ -213,7 +217,7 @@ class InstanceOf(Rule):
                     return
             elif isinstance(value, c):
                 return
-        wanted = " or ".join(f"a {c}" if isinstance(c, str) else _class_words(c) for c in self.classes)
+        wanted = " or ".join(_a(c) if isinstance(c, str) else _class_words(c) for c in self.classes)
         raise refuse(name, value, f"must be {wanted} (got {type(value).__name__})")
 
     def bad_values(self) -> tuple[Any, ...]:
@@ -223,7 +227,11 @@ class InstanceOf(Rule):
 def _class_words(c: type) -> str:
     if issubclass(c, enum.Enum):  # an enum: its members
         return " or ".join(f"{c.__name__}.{m.name}" for m in c)
-    return f"a {c.__name__}"
+    return _a(c.__name__)
+
+
+def _a(name: str) -> str:
+    return ("an " if name[:1] in "AEIOU" else "a ") + name
 
 
 def _is_protocol(c: Any) -> bool:
@@ -257,6 +265,29 @@ class OneOf(Rule):
 def one_of(names: Any) -> OneOf:
     """One of ``names`` (a tuple, or a registry)."""
     return OneOf(names)
+
+
+@dataclasses.dataclass(frozen=True)
+class By(Rule):
+    """The rule of a checker function that raises ParameterError (``by(check_class)``), naming
+    the argument."""
+
+    checker: Callable[[Any], Any]
+    bad: tuple[Any, ...] = (WRONG,)
+
+    def check(self, name: str, value: Any) -> None:
+        try:
+            self.checker(value)
+        except ParameterError as exc:
+            raise refuse(name, value, exc.rule) from None
+
+    def bad_values(self) -> tuple[Any, ...]:
+        return self.bad
+
+
+def by(checker: Callable[[Any], Any], *bad: Any) -> By:
+    """The rule of ``checker`` (a function raising ParameterError); ``bad``: values it refuses, for the tests."""
+    return By(checker, (WRONG, *bad))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -315,10 +346,14 @@ class Kind(Rule):
 
     words: str
     test: Callable[[Any], bool]
+    bad: tuple[Any, ...] = (WRONG,)
 
     def check(self, name: str, value: Any) -> None:
         if not self.test(value):
             raise refuse(name, value, f"must be {self.words} (got {type(value).__name__})")
+
+    def bad_values(self) -> tuple[Any, ...]:
+        return self.bad
 
 
 def _is_real(v: Any) -> bool:
@@ -348,7 +383,7 @@ SEQUENCE = Kind("a sequence (list, tuple or array)", _is_sequence)
 ITERABLE = Kind("an iterable", _is_iterable)
 MAPPING = Kind("a mapping (dict)", lambda v: isinstance(v, Mapping))
 REAL = real()
-INTEGER = integer(minimum=-(2**63))
+INTEGER = Kind("an integer", lambda v: isinstance(v, (numbers.Integral, np.integer)) and not isinstance(v, (bool, np.bool_)), (WRONG, 1.5, True))
 
 _BY_NAME: dict[str, Rule] = {
     "float": REAL, "int": INTEGER, "bool": FLAG, "str": TEXT, "bytes": BYTES, "Path": PATH, "PathLike": PATH,

@@ -43,11 +43,12 @@ EXCLUDED = {
     "wheelhop.model.arguments.check": "is the check",
     "wheelhop.model.arguments.checked": "is the decorator",
     "wheelhop.model.arguments.real": "builds a rule",
-    "wheelhop.model.arguments.integer": "builds a rule",
+    "wheelhop.model.arguments.integer_in": "builds a rule",
     "wheelhop.model.arguments.field_rule": "builds a rule (raises ParameterError for a field without one)",
     "wheelhop.model.arguments.instance_of": "builds a rule",
     "wheelhop.model.arguments.one_of": "builds a rule",
     "wheelhop.model.arguments.either": "builds a rule",
+    "wheelhop.model.arguments.by": "builds a rule",
     "wheelhop.model.arguments.optional": "builds a rule",
     "wheelhop.model.arguments.rule_from_hint": "builds a rule",
     # inner numerical kernels, called once per step or per quadrature point by checked callers: a
@@ -55,6 +56,17 @@ EXCLUDED = {
     "wheelhop.model.solvers.rk4.rk4": "kernel, per step",
     "wheelhop.model.solvers.exponential.etdrk4_step": "kernel, per step",
     "wheelhop.model.physics.crossing.harmonics": "kernel, per quadrature point",
+    # symbolic building blocks of a contact law: called by the library on the model's expressions or on a
+    # duck-typed view of them (a vehicle's contact output), never on a user's value
+    "wheelhop.model.physics.contact.ContactLaw.guard": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.ContactLaw.contact_guard": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.ContactLaw.flight_guard": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.ContactLaw.smooth_state": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.Unilateral.flight_guard": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.Unilateral.smooth_state": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.PaperRule.flight_guard": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.PaperRule.smooth_state": "CasADi expressions of the model",
+    "wheelhop.model.physics.contact.Bonded.smooth_state": "CasADi expressions of the model",
     # symbolic building blocks of a road profile: their arguments are CasADi symbols the library makes
     "wheelhop.model.physics.profile.RoadProfile.symbolic": "abstract; CasADi symbols only",
     "wheelhop.model.physics.profile.TabularProfile.symbolic": "CasADi symbols only",

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from wheelhop.model.arguments import Array, checked
+from wheelhop.model.arguments import SAMPLES, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, quantity
 from wheelhop.model.physics.roads import check_samples, read_profile_csv
@@ -86,7 +86,7 @@ def smooth(height: np.ndarray, dx: float, base: float) -> np.ndarray:
     return np.convolve(height, kernel, mode="valid")
 
 
-@checked(distance=Array(ndim=1), height=Array(ndim=1))
+@checked(distance=SAMPLES, height=SAMPLES)
 def iri(distance: np.ndarray, height: np.ndarray, segment: float | None = None, car: GoldenCar = GoldenCar()) -> IRIResult:
     """IRI of a profile sampled at a constant interval.
 

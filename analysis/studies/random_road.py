@@ -26,7 +26,7 @@ from scipy.special import ndtr
 
 from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.progress import progress
-from wheelhop.model.arguments import FREQUENCIES, check, checked, integer
+from wheelhop.model.arguments import FREQUENCIES, check, checked, integer_in
 from wheelhop.model.errors import WheelhopWarning
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
@@ -150,7 +150,7 @@ def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float
     return {name: float(math.sqrt(max(v, 0.0))) for name, v in zip(sys.output_labels, variance)}
 
 
-@checked(points=integer(minimum=2))
+@checked(points=integer_in(minimum=2))
 def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int = 4000) -> dict[str, float]:
     """RMS from the exact band-limited PSD, integrated on a logarithmic grid (trapezoid)."""
     lo, hi = road.band_hz

@@ -76,7 +76,6 @@ class ContactLaw:
     description: ClassVar[str] = ""
     switching: ClassVar[bool] = True
 
-    @checked()
     def guard(self, model: QuarterCarModel, s: ca.SX | None = None) -> ca.SX:
         """Guard, positive while the state ``s`` holds (``s`` defaults to ``model.s``) [N]."""
         s = model.s if s is None else s
@@ -84,17 +83,14 @@ class ContactLaw:
             return ca.SX(1.0)
         return ca.if_else(s > _STATE_THRESHOLD, self.contact_guard(model), self.flight_guard(model))
 
-    @checked()
     def contact_guard(self, model: QuarterCarModel) -> ca.SX:
         """Positive while contact holds: the tyre's spring-damper force Q [N]."""
         return model.Q_if_contact
 
-    @checked()
     def flight_guard(self, model: QuarterCarModel) -> ca.SX:
         """Positive while flight holds [N]."""
         raise NotImplementedError
 
-    @checked()
     def smooth_state(self, model: QuarterCarModel, eps: ca.SX) -> ca.SX:
         """A smooth s_eps(x) in (0, 1) that tends to this law's state as eps [N] -> 0."""
         raise NotImplementedError
@@ -107,12 +103,10 @@ class Unilateral(ContactLaw):
     name: ClassVar[str] = "unilateral"
     description: ClassVar[str] = "lift-off at Q = 0; touch-down when dz > 0 and Q > 0"
 
-    @checked()
     def flight_guard(self, model: QuarterCarModel) -> ca.SX:
         # -k2 dz rather than -dz so that both branches are forces [N] and share one tolerance.
         return ca.fmax(-model.par["k2"] * model.dz, -model.Q_if_contact)
 
-    @checked()
     def smooth_state(self, model: QuarterCarModel, eps: ca.SX) -> ca.SX:
         return _logistic(model.Q_if_contact / eps) * _logistic(model.par["k2"] * model.dz / eps)
 
@@ -124,11 +118,9 @@ class PaperRule(ContactLaw):
     name: ClassVar[str] = "paper"
     description: ClassVar[str] = "lift-off at Q = 0; touch-down when Q > 0 (the paper's step 10)"
 
-    @checked()
     def flight_guard(self, model: QuarterCarModel) -> ca.SX:
         return -model.Q_if_contact
 
-    @checked()
     def smooth_state(self, model: QuarterCarModel, eps: ca.SX) -> ca.SX:
         return _logistic(model.Q_if_contact / eps)
 
@@ -141,7 +133,6 @@ class Bonded(ContactLaw):
     description: ClassVar[str] = "s = 1 throughout (the paper's 'NO' case)"
     switching: ClassVar[bool] = False
 
-    @checked()
     def smooth_state(self, model: QuarterCarModel, eps: ca.SX) -> ca.SX:
         return ca.SX(1.0)
 

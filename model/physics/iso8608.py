@@ -13,9 +13,9 @@ from typing import Any
 
 import numpy as np
 
-from wheelhop.model.arguments import checked
+from wheelhop.model.arguments import by, checked, integer_in, real
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
+from wheelhop.model.fields import NONNEGATIVE, POSITIVE, Checked, integer, quantity
 from wheelhop.model.physics.profile import RoadContext, RoadOption, TabularProfile
 
 _CLASSES: tuple[tuple[str, float], ...] = (
@@ -106,7 +106,7 @@ class ISO8608Profile(TabularProfile):
         Band, sample spacing and lead-in; defaults to the standard's values.
     """
 
-    @checked()
+    @checked(road_class=by(check_class, "Z"), length=real(POSITIVE, "m"), seed=integer_in(minimum=0))
     def __init__(self, road_class: str, length: float, seed: int = 0, spec: ISO8608 | None = None) -> None:
         spec = ISO8608() if spec is None else spec
         if not isinstance(spec, ISO8608):

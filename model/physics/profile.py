@@ -26,7 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.arguments import Array, checked
+from wheelhop.model.arguments import SAMPLES, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
 
@@ -287,7 +287,7 @@ class TabularProfile(RoadProfile):
         Name shown in results.
     """
 
-    @checked(distance=Array(ndim=1), height=Array(ndim=1))
+    @checked(distance=SAMPLES, height=SAMPLES)
     def __init__(self, distance: np.ndarray, height: np.ndarray, name: str = "tabular") -> None:
         d, z = check_samples(distance, height, name)
         self.distance = d - d[0]

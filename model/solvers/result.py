@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from wheelhop.model.arguments import Array, checked, integer, optional
+from wheelhop.model.arguments import Array, checked, integer_in, optional
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.files import write_text_atomic, write_with_atomic
 from wheelhop.model.physics.contact import ContactState
@@ -209,7 +209,7 @@ class SimulationResult:
         travel = self.q[:, 0] - self.q[:, 1]
         return float(np.max(np.abs(travel - travel[0])))
 
-    @checked(x=optional(Array(ndim=1)), points=integer(minimum=2))
+    @checked(x=optional(Array(ndim=1)), points=integer_in(minimum=2))
     def beam_field(self, x: np.ndarray | None = None, points: int = 201) -> tuple[np.ndarray, np.ndarray]:
         """Road deflection w(x, t) of Eq. (18) [m], on request.
 

@@ -199,11 +199,11 @@ def test_iso8608_seeded_and_faded_in() -> None:
 @pytest.mark.parametrize(
     "args,kwargs,message",
     [
-        ((3, 100.0), {}, r"^class = 3: must be one of A, B"),
+        ((3, 100.0), {}, r"^road_class = 3: must be one of A, B"),
         (("C", 100.0), {"seed": -1}, r"^seed = -1: must be an integer >= 0$"),
         (("C", 100.0), {"seed": 1.5}, r"^seed = 1.5: must be an integer >= 0$"),
-        (("C", "long"), {}, r"^profile length = 'long': must be a finite number > 0"),
-        (("C", 100.0), {"spec": "standard"}, r"^spec = 'str': must be an ISO8608$"),
+        (("C", "long"), {}, r"^length = 'long': must be a real number$"),
+        (("C", 100.0), {"spec": "standard"}, r"^spec = 'standard': must be an ISO8608 \(got str\)$"),
     ],
 )
 def test_iso8608_bad_arguments(args, kwargs, message: str) -> None:
