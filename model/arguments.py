@@ -60,6 +60,15 @@ def shown(value: Any) -> Any:
     return Shown(text if len(text) <= 80 else text[:77] + "...")
 
 
+class Refused(Exception):  # noqa: N818 - internal: a rule's refusal, before it is named (cheap: no repr of the value)
+    """A rule's refusal of a value, with the rule's words; :meth:`Rule.check` turns it into a
+    ParameterError naming the argument and showing the value."""
+
+    def __init__(self, rule: str) -> None:
+        super().__init__(rule)
+        self.rule = rule
+
+
 def refuse(name: str, value: Any, rule: str) -> ParameterError:
     """The error for ``name = value`` breaking ``rule``."""
     return ParameterError(name, Shown("None") if value is None else shown(value), rule)
@@ -69,17 +78,24 @@ class Rule(abc.ABC):
     """A rule on one argument: :meth:`check` raises ParameterError; :meth:`bad_values` gives values
     the rule refuses (a wrong type first, then values out of range), for the tests."""
 
-    @abc.abstractmethod
     def check(self, name: str, value: Any) -> None:
-        """Raise ParameterError if ``value`` breaks the rule."""
+        """Raise ParameterError naming ``name`` if ``value`` breaks the rule."""
+        try:
+            self.test(value)
+        except Refused as exc:
+            raise refuse(name, value, exc.rule) from None
+
+    @abc.abstractmethod
+    def test(self, value: Any) -> None:
+        """Raise :class:`Refused` (with the rule's words) if ``value`` breaks the rule."""
 
     def bad_values(self) -> tuple[Any, ...]:
         return (WRONG,)
 
     def _accepts(self, value: Any) -> bool:
         try:
-            self.check("x", value)
-        except ParameterError:
+            self.test(value)
+        except Refused:
             return False
         return True
 
@@ -88,7 +104,7 @@ class Rule(abc.ABC):
 class Anything(Rule):
     """No rule (``Any``, ``object``, no hint)."""
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         return None
 
     def bad_values(self) -> tuple[Any, ...]:
@@ -101,13 +117,14 @@ class FieldRule(Rule):
 
     meta: Mapping[str, Any]
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         if self.meta["kind"] == "float" and isinstance(value, np.ndarray) and value.ndim == 0:
             value = value[()]
+        probe = value if isinstance(value, (numbers.Number, str, type(None))) else WRONG  # refused alike, without repr of an array
         try:
-            check_value(name, value, dict(self.meta))
+            check_value("value", probe, dict(self.meta))
         except ParameterError as exc:
-            raise refuse(name, value, exc.rule) from None
+            raise Refused(exc.rule) from None
 
     def bad_values(self) -> tuple[Any, ...]:
         meta, kind = self.meta, self.meta["kind"]
@@ -156,25 +173,23 @@ class Array(Rule):
     real: bool = True
     finite: bool = True
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         if isinstance(value, (str, bytes)) or value is None:
-            raise refuse(name, value, "must be an array of real numbers")
+            raise Refused("must be an array of real numbers")
         try:
-            a = np.asarray(value)
+            a = value if isinstance(value, np.ndarray) else np.asarray(value)
         except Exception:  # noqa: BLE001 - ragged or odd containers
-            raise refuse(name, value, "must be an array of real numbers") from None
-        if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool) or (self.real and np.iscomplexobj(a)):
-            raise refuse(name, value, "must be an array of real numbers" if self.real else "must be an array of numbers")
+            raise Refused("must be an array of real numbers") from None
+        if a.dtype.kind not in ("biuf" if self.real else "biufc"):
+            raise Refused("must be an array of real numbers" if self.real else "must be an array of numbers")
         if self.ndim is not None and a.ndim != self.ndim:
-            raise refuse(name, value, f"must be a {self.ndim}-D array (got {a.ndim}-D)")
-        if a.size == 0:
-            if not self.empty:
-                raise refuse(name, value, "must not be empty")
-            return
+            raise Refused(f"must be a {self.ndim}-D array (got {a.ndim}-D)")
+        if a.size == 0 and not self.empty:
+            raise Refused("must not be empty")
         if self.finite and not np.all(np.isfinite(a)):
-            raise refuse(name, value, "must be finite")
+            raise Refused("must be finite")
         if (self.rule == POSITIVE and not np.all(a > 0)) or (self.rule == NONNEGATIVE and not np.all(a >= 0)):
-            raise refuse(name, value, f"every value must be {self.rule}")
+            raise Refused(f"every value must be {self.rule}")
 
     def bad_values(self) -> tuple[Any, ...]:
         out: list[Any] = [WRONG, "abc", None] + ([[math.nan]] if self.finite else [])
@@ -206,7 +221,7 @@ class InstanceOf(Rule):
 
     classes: tuple[Any, ...]
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         names = _class_names(value)
         for c in self.classes:
             if isinstance(c, str):
@@ -218,7 +233,7 @@ class InstanceOf(Rule):
             elif isinstance(value, c):
                 return
         wanted = " or ".join(_a(c) if isinstance(c, str) else _class_words(c) for c in self.classes)
-        raise refuse(name, value, f"must be {wanted} (got {type(value).__name__})")
+        raise Refused(f"must be {wanted} (got {type(value).__name__})")
 
     def bad_values(self) -> tuple[Any, ...]:
         return tuple(v for v in (WRONG, [], "") if not self._accepts(v))[:1]
@@ -253,10 +268,10 @@ class OneOf(Rule):
     def choices(self) -> tuple[str, ...]:
         return tuple(self.names.names()) if hasattr(self.names, "names") else tuple(self.names)
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         names = self.choices()
         if not isinstance(value, str) or value not in names:
-            raise refuse(name, value, f"must be one of {', '.join(names)}")
+            raise Refused(f"must be one of {', '.join(names)}")
 
     def bad_values(self) -> tuple[Any, ...]:
         return (WRONG, "no-such-name")
@@ -275,11 +290,11 @@ class By(Rule):
     checker: Callable[[Any], Any]
     bad: tuple[Any, ...] = (WRONG,)
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         try:
             self.checker(value)
         except ParameterError as exc:
-            raise refuse(name, value, exc.rule) from None
+            raise Refused(exc.rule) from None
 
     def bad_values(self) -> tuple[Any, ...]:
         return self.bad
@@ -297,22 +312,22 @@ class Either(Rule):
     rules: tuple[Rule, ...]
     none: bool = False
 
-    def check(self, name: str, value: Any) -> None:
+    def test(self, value: Any) -> None:
         if value is None and self.none:
             return
-        first: ParameterError | None = None
+        first: Refused | None = None
         for rule in self.rules:
             try:
-                rule.check(name, value)
+                rule.test(value)
                 return
-            except ParameterError as exc:
+            except Refused as exc:
                 first = first or exc
         if first is None:
-            raise refuse(name, value, "must be None")
+            raise Refused("must be None")
         if len(self.rules) == 1:
             raise first
         words = [_rule_words(r).removeprefix("must be ") for r in self.rules] + (["None"] if self.none else [])
-        raise refuse(name, value, "must be " + " or ".join(words))
+        raise Refused("must be " + " or ".join(words))
 
     def bad_values(self) -> tuple[Any, ...]:
         if any(isinstance(r, Anything) for r in self.rules):
@@ -334,23 +349,23 @@ def optional(rule: Rule) -> Either:
 
 def _rule_words(rule: Rule) -> str:
     try:
-        rule.check("x", WRONG)
-    except ParameterError as exc:
+        rule.test(WRONG)
+    except Refused as exc:
         return exc.rule.split(" (got")[0]
     return "anything"
 
 
 @dataclasses.dataclass(frozen=True)
 class Kind(Rule):
-    """A value of a plain kind: ``test`` says whether it is one, ``words`` what it must be."""
+    """A value of a plain kind: ``accepts`` says whether it is one, ``words`` what it must be."""
 
     words: str
-    test: Callable[[Any], bool]
+    accepts: Callable[[Any], bool]
     bad: tuple[Any, ...] = (WRONG,)
 
-    def check(self, name: str, value: Any) -> None:
-        if not self.test(value):
-            raise refuse(name, value, f"must be {self.words} (got {type(value).__name__})")
+    def test(self, value: Any) -> None:
+        if not self.accepts(value):
+            raise Refused(f"must be {self.words} (got {type(value).__name__})")
 
     def bad_values(self) -> tuple[Any, ...]:
         return self.bad
@@ -448,13 +463,19 @@ def checked(**rules: Rule) -> Callable[[Callable[..., Any]], Callable[..., Any]]
             table[name] = rules[name] if name in rules else rule_from_hint(p.annotation, fn.__globals__)
         table = {name: rule for name, rule in table.items() if not isinstance(rule, Anything)}
 
+        positional = [name for name, p in sig.parameters.items() if p.kind in (p.POSITIONAL_ONLY, p.POSITIONAL_OR_KEYWORD)]
+
+        spare = any(p.kind == p.VAR_POSITIONAL for p in sig.parameters.values())
+
         @functools.wraps(fn)
         def call(*args: Any, **kwargs: Any) -> Any:
-            try:
-                given = sig.bind_partial(*args, **kwargs).arguments
-            except TypeError:
-                given = {}  # a call that does not fit: Python's own message, from the call below
-            for name, value in given.items():
+            if len(args) > len(positional) and not spare:
+                return fn(*args, **kwargs)  # a call that does not fit: Python's own error
+            for name, value in zip(positional, args):
+                rule = table.get(name)
+                if rule is not None:
+                    rule.check(name, value)
+            for name, value in kwargs.items():
                 rule = table.get(name)
                 if rule is not None:
                     rule.check(name, value)
