@@ -19,6 +19,7 @@ from collections import OrderedDict
 from collections.abc import Callable, Hashable
 from typing import Any, TypeVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 
 T = TypeVar("T")
@@ -39,6 +40,7 @@ class Cache:
     9
     """
 
+    @checked()
     def __init__(self, maxsize: int = 128) -> None:
         if isinstance(maxsize, bool) or not isinstance(maxsize, int) or maxsize < 1:
             raise ParameterError("maxsize", maxsize, "must be an integer >= 1")
@@ -47,6 +49,7 @@ class Cache:
         self.hits = 0
         self.misses = 0
 
+    @checked()
     def get(self, key: Hashable, build: Callable[[], T]) -> T:
         """The entry under ``key``, built by ``build()`` if it is not there yet."""
         if key in self._entries:
@@ -75,6 +78,7 @@ class Cache:
 default_cache = Cache(maxsize=128)
 
 
+@checked()
 def resolve_cache(cache: Cache | None) -> Cache:
     """The cache a public entry point was given, or :data:`default_cache` for None."""
     if cache is None:

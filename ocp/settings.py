@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
@@ -33,6 +34,7 @@ class ControlLimits(Checked):
     )
     Q_min: float = quantity(500.0, "N", "smallest tyre force that counts as keeping the wheel on the road", NONNEGATIVE)
 
+    @checked()
     def resolved(self, params: Parameters, scenario: Scenario) -> ControlLimits:
         """These limits with the unset ones derived from the vehicle and the road (the road sampled
         by :func:`road_travel`). :class:`~wheelhop.ocp.case.ControlCase` calls it once per case."""
@@ -41,6 +43,7 @@ class ControlLimits(Checked):
         return dataclasses.replace(self, u_max=u_max, travel_max=travel)
 
 
+@checked()
 def road_travel(scenario: Scenario) -> float:
     """The largest |height| [m] of the scenario's road over the run (sampled every millimetre and
     rounded up to 0.1 mm), at least :data:`MIN_DERIVED_TRAVEL`."""

@@ -26,12 +26,13 @@ from scipy.special import ndtr
 
 from wheelhop.analysis.studies.frequency import frequency_response
 from wheelhop.analysis.studies.progress import progress
+from wheelhop.model.arguments import FREQUENCIES, check, checked, integer_in
 from wheelhop.model.errors import WheelhopWarning
 from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.iso8608 import ISO8608, ISO8608Profile, check_class
 from wheelhop.model.physics.parameters import Parameters, to_kmh
-from wheelhop.model.scenario import Scenario
+from wheelhop.model.scenario import SPEED, Scenario
 from wheelhop.model.solvers.base import Solver
 from wheelhop.model.solvers.simulate import simulate
 
@@ -54,6 +55,7 @@ class RoadSpectrum:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "road_class", check_class(self.road_class))
+        check("speed", self.speed, SPEED)
 
     @property
     def band_hz(self) -> tuple[float, float]:
@@ -70,6 +72,7 @@ class RoadSpectrum:
             raise ParameterError("waviness", self.spec.waviness, "must be 2 for the Lyapunov solve (white road velocity)")
         return (2.0 * math.pi * self.spec.n0) ** 2 * self.spec.gd_n0(self.road_class) * self.speed
 
+    @checked()
     def height_psd(self, f_hz: np.ndarray) -> np.ndarray:
         """One-sided PSD of road height in time [m^2/Hz], zero outside the band."""
         f = np.asarray(f_hz, dtype=float)
@@ -81,6 +84,7 @@ class RoadSpectrum:
         return psd
 
 
+@checked(f_hz=FREQUENCIES)
 def response_psd(sys: control.StateSpace, road: RoadSpectrum, f_hz: np.ndarray, outputs: Sequence[str] = OUTPUTS) -> dict[str, np.ndarray]:
     """One-sided response PSDs |H(f)|^2 G_z(f) of the outputs [unit^2/Hz]."""
     G = road.height_psd(f_hz)
@@ -111,6 +115,7 @@ def _butterworth_cascade(order: int, omega: float) -> tuple[np.ndarray, np.ndarr
     return A, B, C
 
 
+@checked()
 def shaped_system(sys: control.StateSpace, road: RoadSpectrum) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(A, B, C) of the linear model driven by white noise through the road's shaping filter."""
     A_p, B_p, C_p, D_p = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
@@ -132,6 +137,7 @@ def shaped_system(sys: control.StateSpace, road: RoadSpectrum) -> tuple[np.ndarr
     return A, B, C
 
 
+@checked()
 def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float]:
     """Stationary RMS of each output from the Lyapunov equation A P + P A' + B W B' = 0.
 
@@ -144,6 +150,7 @@ def rms_lyapunov(sys: control.StateSpace, road: RoadSpectrum) -> dict[str, float
     return {name: float(math.sqrt(max(v, 0.0))) for name, v in zip(sys.output_labels, variance)}
 
 
+@checked(points=integer_in(minimum=2))
 def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int = 4000) -> dict[str, float]:
     """RMS from the exact band-limited PSD, integrated on a logarithmic grid (trapezoid)."""
     lo, hi = road.band_hz
@@ -151,6 +158,7 @@ def rms_band_integral(sys: control.StateSpace, road: RoadSpectrum, points: int =
     return {name: float(math.sqrt(np.trapezoid(S, f))) for name, S in response_psd(sys, road, f).items()}
 
 
+@checked()
 def loss_of_contact_probability(Q0: float, sigma_Q: float) -> float:
     """P(Q < 0) for a Gaussian tyre force of mean Q0 [N] and standard deviation sigma_Q [N]."""
     if sigma_Q <= 0.0:
@@ -171,6 +179,7 @@ class MonteCarlo:
     settle: float  # [s] discarded at the start of each run
 
 
+@checked()
 def monte_carlo(
     params: Parameters,
     road: RoadSpectrum,
@@ -187,7 +196,8 @@ def monte_carlo(
     """Run the hybrid simulator on ``runs`` seeded profiles of the road's class at its speed.
 
     Each run lasts ``settle + duration``; RMS values and the flight fraction are taken over the
-    last ``duration`` seconds (the integrator's quadratures, so no sampling error).
+    last ``duration`` seconds (the integrator's quadratures, so no sampling error). ``structure``,
+    ``solver`` None: the defaults of :func:`simulate`.
     """
     tmax = settle + duration
     Q0 = params.static_load
@@ -247,6 +257,7 @@ def _check_conditions(lyap: dict[str, float], band: dict[str, float], road: Road
         )  # fmt: skip
 
 
+@checked()
 def random_road_study(
     params: Parameters,
     road: RoadSpectrum,
@@ -258,7 +269,8 @@ def random_road_study(
     solver: Solver | None = None,
     show_progress: bool = True,
 ) -> dict[str, Any]:
-    """Linear predictions (Lyapunov, band integral, P(loss of contact)) beside Monte Carlo runs."""
+    """Linear predictions (Lyapunov, band integral, P(loss of contact)) beside Monte Carlo runs
+    (``structure``, ``solver`` None: the defaults of :func:`simulate`)."""
     sys = linearise(params, structure)
     lyap = rms_lyapunov(sys, road)
     band = rms_band_integral(sys, road)
@@ -286,6 +298,7 @@ def random_road_study(
     }
 
 
+@checked()
 def format_study(study: dict[str, Any]) -> str:
     """The study as text: linear predictions beside Monte Carlo."""
     mc = study["monte_carlo"]

@@ -26,6 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import SAMPLES, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
 
@@ -95,6 +96,7 @@ class RoadOption:
         return context.value(self.source) if self.source is not None else self.default
 
 
+@checked()
 def road_option(base: Any, option: str | None = None, source: Source | None = None) -> Any:
     """A checked field (from :func:`~wheelhop.model.fields.quantity` or its kin) that is also a road
     option named ``option`` (default: the field's name), defaulting to ``source`` when unset."""
@@ -141,6 +143,7 @@ class RoadProfile(ABC):
         """Distance [m] the profile covers from xi = 0 (``inf`` if unbounded)."""
         return math.inf
 
+    @checked()
     def expression(self, xi: ca.SX) -> ca.SX:
         """Height [m] at distance ``xi`` [m] with this profile's parameter values."""
         return self.symbolic(xi, ca.DM(self.theta))
@@ -152,10 +155,12 @@ class RoadProfile(ABC):
         height = self.expression(xi)
         return ca.Function(_identifier(self.name), [xi], [height, ca.jacobian(height, xi)], ["xi"], ["height", "slope"])
 
+    @checked()
     def height_at(self, xi: float | np.ndarray) -> np.ndarray:
         """Height [m] at distances ``xi`` [m]."""
         return self._evaluate(xi)[0]
 
+    @checked()
     def slope_at(self, xi: float | np.ndarray) -> np.ndarray:
         """Exact slope d(height)/d(xi) [-] at distances ``xi`` [m]."""
         return self._evaluate(xi)[1]
@@ -165,6 +170,7 @@ class RoadProfile(ABC):
         h, s = self.function(xi.reshape(1, -1))
         return np.array(h).reshape(xi.shape), np.array(s).reshape(xi.shape)
 
+    @checked()
     def check_covers(self, distance: float) -> None:
         """Raise :class:`ProfileError` if the profile ends before ``distance`` [m]."""
         if self.extent < distance * (1.0 - 1e-12):
@@ -187,6 +193,7 @@ class RoadProfile(ABC):
                      for f in checked_fields(cls) if f.init)  # fmt: skip
 
     @classmethod
+    @checked()
     def from_options(cls, context: RoadContext, **values: Any) -> RoadProfile:
         """The road with the options ``values`` (already checked), the unset ones from their
         defaults or ``context``."""
@@ -212,6 +219,7 @@ class _ShapeProfile(Checked, RoadProfile):
         return {"road": self.name, **{f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}}  # type: ignore[arg-type]
 
 
+@checked()
 def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: int = 4) -> tuple[np.ndarray, np.ndarray]:
     """Validate profile samples: matching sizes, at least ``minimum`` points, finite values and
     strictly increasing distance. Returns them as float arrays."""
@@ -234,6 +242,7 @@ def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: 
     return d, z
 
 
+@checked()
 def read_profile_csv(path: str | os.PathLike[str]) -> tuple[np.ndarray, np.ndarray]:
     """Distances and heights [m] from a ``distance_m,height_m`` CSV file (header required)."""
     path = Path(path)
@@ -278,6 +287,7 @@ class TabularProfile(RoadProfile):
         Name shown in results.
     """
 
+    @checked(distance=SAMPLES, height=SAMPLES)
     def __init__(self, distance: np.ndarray, height: np.ndarray, name: str = "tabular") -> None:
         d, z = check_samples(distance, height, name)
         self.distance = d - d[0]
@@ -301,6 +311,7 @@ class TabularProfile(RoadProfile):
         return {"road": self.name, "points": int(self.distance.size), "extent": self.extent}
 
     @classmethod
+    @checked()
     def from_csv(cls, path: str | os.PathLike[str]) -> TabularProfile:
         """Read a ``distance_m,height_m`` CSV file (header required, metres)."""
         distance, height = read_profile_csv(path)
@@ -312,6 +323,7 @@ class TabularProfile(RoadProfile):
         return (RoadOption("profile", "path", {"kind": "path", "unit": "-", "doc": "a distance_m,height_m CSV file"}, parse=_path),)
 
     @classmethod
+    @checked()
     def from_options(cls, context: RoadContext, **values: Any) -> TabularProfile:
         return cls.from_csv(Path(values["profile"]))
 
@@ -322,6 +334,7 @@ def _path(value: Any) -> str:
     return str(value)
 
 
+@checked()
 def symbolic_road_input(profile: RoadProfile, t: ca.SX, V: ca.SX, theta: ca.SX) -> tuple[ca.SX, ca.SX]:
     """r_C and dr_C/dt as expressions of symbolic time, speed and profile parameters."""
     xi = ca.SX.sym("xi")

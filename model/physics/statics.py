@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.equations import QuarterCarModel, Structure, beam_deflection, build_model, mode_signs
 from wheelhop.model.physics.parameters import Parameters
@@ -71,6 +72,7 @@ class StaticState:
         """Static modal amplitudes T_l^0 [m]."""
         return self.q0[2:]
 
+    @checked()
     def w0(self, x: np.ndarray) -> np.ndarray:
         """Static beam shape w0(x) of Eq. (37) [m] at positions ``x`` [m]."""
         return beam_deflection(self.T0, x, self.L)
@@ -90,6 +92,7 @@ class StaticState:
         }
 
 
+@checked()
 def static_state(params: Parameters, structure: Structure | QuarterCarModel | None = None) -> StaticState:
     """Solve Eqs. (35)-(37) for a parameter set.
 

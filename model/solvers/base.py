@@ -29,6 +29,7 @@ from typing import Any, ClassVar, Protocol
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, integer, quantity
@@ -161,6 +162,7 @@ class Solver(Checked, ABC):
     #: Why it lacks a capability, where that helps (added to the refusal's message).
     lacks: ClassVar[Mapping[Capability, str]] = {}
 
+    @checked()
     def solve(self, run: Run) -> Any:
         """Integrate ``run`` from its initial state over its window (refused, with
         :class:`ParameterError`, if the run needs what this solver lacks); ``run.progress(t)`` is
@@ -171,6 +173,7 @@ class Solver(Checked, ABC):
             return self.integrate(run)
 
     @abstractmethod
+    @checked()
     def integrate(self, run: Run) -> Any:
         """The integration itself (after the checks of :meth:`solve`)."""
 
@@ -187,6 +190,7 @@ class Solver(Checked, ABC):
 SOLVERS: Registry[type[Solver]] = Registry("solver", "method")
 
 
+@checked()
 def check_supported(solver: Solver, run: Run, leave: frozenset[Capability] = frozenset()) -> None:
     """Refuse, with a :class:`ParameterError` naming the solver and the registered solvers that
     can, a run that needs a capability ``solver`` lacks (but those in ``leave``)."""
@@ -233,6 +237,7 @@ class LoopSettings(Solver):
         return "chunked"
 
 
+@checked()
 def shared_settings(solver: Solver, cls: type) -> dict[str, Any]:
     """The settings of ``solver`` that ``cls`` also has."""
     names = {f.name for f in dataclasses.fields(cls)}

@@ -28,6 +28,7 @@ import dataclasses
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer
 from wheelhop.model.solvers.alpha import GeneralisedAlpha
 from wheelhop.model.solvers.base import Capability, LoopSettings, Run, SchemeFacts, Solver, check_supported, shared_settings
@@ -47,6 +48,7 @@ EXPONENTIAL_ABOVE = 2.0
 EXPONENTIAL_DT = 1e-3
 
 
+@checked()
 def select(facts: SchemeFacts, dt: float, settings: SundialsSettings) -> tuple[HybridSolver, str]:
     """The selection policy: the solver for a problem with these facts at output step ``dt`` [s],
     built from ``settings``, and the reason (for ``stats["scheme"]``).
@@ -114,6 +116,7 @@ class Auto(_Delegating, SundialsSettings):
         {Capability.EVENTS, Capability.STATIC_CORRECTION, Capability.ACTUATOR, Capability.CROSSINGS}
     )
 
+    @checked()
     def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
         return select(problem.scheme_facts(params, dt), dt, self)
 
@@ -136,6 +139,7 @@ class Compiled(_Delegating, LoopSettings):
     max_rk4_substeps: int = integer(256, "most RK4 steps per output step before the implicit step", minimum=1)
     alpha: GeneralisedAlpha = field(default_factory=GeneralisedAlpha)
 
+    @checked()
     def choose(self, problem: Any, params: Any, dt: float) -> tuple[HybridSolver, str]:
         radius = problem.problem.spectral_radius(params)
         substeps = substeps_for(problem, params, dt, radius)

@@ -41,6 +41,7 @@ import scipy.linalg
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer
 from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
@@ -76,6 +77,7 @@ class Exponential(HybridSolver):
 
     substeps: int = integer(2, "exponential steps per output step", minimum=1, maximum=1024)
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         key = ("exponential", *run.problem.key, dt, self.substeps)

@@ -28,6 +28,7 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.fields import choice, integer, quantity
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.solvers.base import Capability, LoopSettings, Run, Stepper
@@ -84,6 +85,7 @@ class IDAS(HybridSolver, SundialsSettings):
         """Options of the plugin beyond the shared ones."""
         return {}
 
+    @checked()
     def stepper(self, run: Run) -> Stepper:
         dt = run.dt
         key = ("idas", *run.problem.key, dt, self)

@@ -22,6 +22,7 @@ from typing import ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.statics import static_state
@@ -80,6 +81,7 @@ class PaperRK4(Solver):
         if self.dt is not None and (isinstance(self.dt, bool) or not isinstance(self.dt, (int, float)) or not self.dt > 0):
             raise ParameterError("dt", self.dt, "must be a number > 0 [s]")
 
+    @checked()
     def integrate(self, run: Run) -> SimulationResult:
         """Run the procedure with step ``dt`` over [0, scenario.tmax] (in one call:
         ``run.progress`` is not called).

@@ -23,6 +23,7 @@ import casadi as ca
 import numpy as np
 import scipy.linalg
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
@@ -111,6 +112,7 @@ class NMPC(SampledController):
         return {"nmpc": self.horizon.stats.summary()}
 
 
+@checked()
 def plant_spectral_radius(controller: SampledController) -> float:
     """The fastest |eigenvalue| of the controller's linear model [1/s]: RK4 substeps keep
     h |lambda| <= 1.5 (RK4 is stable to 2.78)."""

@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import InfeasibleError, ParameterError
 from wheelhop.model.scenario import Scenario
@@ -54,6 +55,7 @@ REPLAY_DISPLACEMENT_TOL = 1e-3
 HOMOTOPY = (2000.0, 500.0, 100.0)
 
 
+@checked()
 def horizon_grid(scenario: Scenario, settings: ControllerSettings) -> np.ndarray:
     """Node times of the OCP: a uniform grid of ``ocp_dt`` over the horizon, with the road's kinks
     as nodes (neighbours closer than a quarter interval dropped)."""
@@ -73,6 +75,7 @@ def horizon_grid(scenario: Scenario, settings: ControllerSettings) -> np.ndarray
     return grid
 
 
+@checked()
 def sample(result: SimulationResult, t: np.ndarray) -> np.ndarray:
     """States of a simulation at times t (right limits at repeated output times), shape (nx, nt)."""
     keep = np.append(np.diff(result.t) > 0, True)
@@ -175,6 +178,7 @@ def _predicted_events(plant: Plant, sol: OCPSolution, eps: float) -> list[tuple[
     return events
 
 
+@checked()
 def replay_check(plant: Plant, sol: OCPSolution, replay: SimulationResult, predicted: list[tuple[float, str]]) -> ReplayCheck:
     """Compare the replay with the prediction (see module docstring)."""
     observed = [(e.t, e.name) for e in replay.switches]
@@ -194,6 +198,7 @@ FEASIBLE = 1e-6
 LIMITS = ("travel", CONTROL_BOUNDS)
 
 
+@checked()
 def least_violation(
     ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, U_guess: np.ndarray | None, p: np.ndarray, compiled: bool
 ) -> OCPSolution:
@@ -203,6 +208,7 @@ def least_violation(
     return nlp.solution(nlp.run(nlp.initial(X_guess, U_guess), p=p))
 
 
+@checked()
 def solve_structured(ocp: OptimalControl, disc: Discretisation, X_guess: np.ndarray, compiled: bool | None) -> dict[str, Any]:
     """The contact-keeping OCP by the Gauss-Newton SQP on the structured QP, from ``X_guess``: its
     report, with the checked ``"solution"`` where it returned one (else the reason)."""
@@ -219,6 +225,7 @@ def solve_structured(ocp: OptimalControl, disc: Discretisation, X_guess: np.ndar
 STRUCTURED_MAX_ITER = 30
 
 
+@checked()
 def solve_full_preview(
     case: ControlCase,
     discretisation: Discretisation | None = None,

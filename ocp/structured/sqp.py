@@ -21,6 +21,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import CompilerError, InfeasibleError, WheelhopWarning
 from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
@@ -29,6 +30,7 @@ from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
 from wheelhop.ocp.structured.stages import StageLayout, stage_functions
 
 
+@checked()
 def build_stage_functions(
     ocp: OptimalControl, disc: Discretisation, compiled: bool | None = None
 ) -> tuple[ca.Function, ca.Function, StageLayout, bool]:

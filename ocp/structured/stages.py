@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.ocp.optimal.discretisation import Discretisation
 from wheelhop.ocp.optimal.optimal_control import OptimalControl, _rows, _stage_function
 
@@ -65,6 +66,7 @@ class StageLayout:
     terminal_hess: ca.Sparsity
 
 
+@checked()
 def stage_functions(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Function, ca.Function, StageLayout]:
     """The stage and terminal Functions of ``ocp`` under ``disc``, and their layout."""
     nx, nu = ocp.nx, ocp.nu
