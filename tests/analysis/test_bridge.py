@@ -80,7 +80,7 @@ def test_a_registered_vehicle_kind_reads_from_a_bridge_file(monkeypatch: pytest.
     assert case.run().amplification == pytest.approx(force.run().amplification, rel=1e-12)
     with pytest.raises(ParameterError, match="P = -1.0: must be > 0"):
         BridgeCase.from_toml(text.replace("1e5", "-1.0"))
-    with pytest.raises(ParameterError, match="kind = 'axel': must be one of quarter-car, sprung-mass, force, mass, axle"):
+    with pytest.raises(ParameterError, match="kind = 'axel': must be one of quarter-car, sprung-mass, force, mass, .*axle"):
         BridgeCase.from_toml(text.replace('"axle"', '"axel"'))
 
 

@@ -472,5 +472,5 @@ def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_cro
         assert r.static_deflection == pytest.approx(fryba_static_sum(8) * static_midspan(100e3, SPAN.L, SPAN.EI), rel=1e-9)
     else:
         assert any(e.name == "vehicle 0 (rear) enters the span" for e in r.events)
-    with pytest.raises(ParameterError, match="vehicle = 'twin-forces': must be one of quarter-car, sprung-mass, force, mass, twin-force"):
+    with pytest.raises(ParameterError, match="vehicle = 'twin-forces': must be one of quarter-car, sprung-mass, force, mass, .*twin-force"):
         CrossingStructure(kinds=("twin-forces",))

@@ -1,0 +1,241 @@
+"""A vehicle with axles: a rigid sprung body in bounce and pitch over any number of axles (SI units).
+
+The body (mass ``mass``, pitch inertia ``pitch_inertia`` about its centre of gravity) rests on
+axles at signed positions a_i from the centre of gravity (forward positive, front first). Each
+axle has an unsprung mass m_i, a suspension (k_s,i, c_s,i) between the body and the axle and a
+tyre (k_t,i, c_t,i, radius r0_i, width bL_i) between the axle and the road, with its own patch
+(by the structure's pressure law), contact state and guard, exactly as the quarter car's tyre.
+
+Displacements are down positive (as the quarter car's u1, u2), the pitch theta nose down
+positive, so the body above axle i moves by z + a_i theta. With S_i = k_s,i (z + a_i theta - u_i)
++ c_s,i (z' + a_i theta' - u_i') and the tyre force R_i (s_i (k_t,i dz_i + c_t,i dz_i')):
+
+    M z''      = M g - sum S_i
+    J theta''  = - sum a_i S_i
+    m_i u_i''  = m_i g + S_i - R_i.
+
+With one axle at a = 0 this is the quarter car (the pitch stays at rest). The number of axles is
+part of the model's structure (one contact state each), so each count is its own vehicle kind in
+:data:`~wheelhop.model.physics.vehicles.VEHICLES`, ``"axles-1"`` to ``"axles-9"``
+(:data:`AXLE_KINDS`); :func:`axle_vehicle` (or :meth:`AxleVehicle.of`) builds the one of the
+right count. The reference point of a crossing (the passage's position) is the front axle: axle i
+runs a_1 - a_i behind it.
+
+Examples
+--------
+>>> from wheelhop.model.physics.axles import Axle, axle_vehicle
+>>> car = axle_vehicle(mass=1200.0, pitch_inertia=1500.0, axles=(Axle(position=1.2), Axle(position=-1.5)))
+>>> type(car).__name__, [round(W) for W, _ in car.static_loads(9.81)]
+('AxleVehicle2', [11445, 10137])
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.fields import FINITE, NONNEGATIVE, Checked, quantity
+from wheelhop.model.physics.pressure import patch_length_squared
+from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
+
+#: The most axles of one vehicle (each count is its own kind).
+MAX_AXLES = 9
+#: An axle's values, in the order of its entries in the model's ``base``.
+AXLE_VALUES = ("position", "mass", "k_suspension", "c_suspension", "k_tyre", "c_tyre", "r0")
+#: The body's values.
+BODY_VALUES = ("mass", "pitch_inertia")
+
+
+@dataclass(frozen=True)
+class Axle(Checked):
+    """One axle: its position, unsprung mass, suspension and tyre."""
+
+    position: float = quantity(0.0, "m", "position from the body's centre of gravity, forward positive", FINITE)
+    mass: float = quantity(500.0, "kg", "unsprung (axle) mass")
+    k_suspension: float = quantity(246_000.0, "N/m", "suspension stiffness")
+    c_suspension: float = quantity(1500.0, "N s/m", "suspension damping", NONNEGATIVE)
+    k_tyre: float = quantity(800_000.0, "N/m", "tyre stiffness")
+    c_tyre: float = quantity(62_000.0, "N s/m", "tyre damping", NONNEGATIVE)
+    r0: float = quantity(0.45, "m", "unloaded tyre radius")
+    bL: float = quantity(0.25, "m", "tyre (load) width")
+
+
+def _flat_names(n: int) -> tuple[str, ...]:
+    return BODY_VALUES + tuple(f"{v}_{i}" for i in range(n) for v in AXLE_VALUES)
+
+
+def _state_names(n: int) -> tuple[str, ...]:
+    pos = ("z", "theta") + tuple(f"u_{i}" for i in range(n))
+    return pos + tuple("d" + p for p in pos)
+
+
+@dataclass(frozen=True)
+class AxleVehicle(Checked, CrossingVehicle):
+    """A rigid body in bounce and pitch over axles (see the module docstring).
+
+    Build one with :func:`axle_vehicle` / :meth:`of`: the class is the one of its axle count
+    (``AxleVehicle2`` for two axles, registered as ``"axles-2"``).
+
+    Parameters
+    ----------
+    mass : float
+        Sprung (body) mass [kg].
+    pitch_inertia : float
+        Pitch inertia of the body about its centre of gravity [kg m^2].
+    axles : tuple of Axle
+        Front first (positions strictly decreasing).
+    """
+
+    mass: float = quantity(3000.0, "kg", "sprung (body) mass")
+    pitch_inertia: float = quantity(5467.5, "kg m^2", "pitch inertia of the body about its centre of gravity")
+    axles: tuple[Axle, ...] = field(default=())
+
+    n_axles: ClassVar[int] = 0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if type(self).n_axles == 0:
+            raise ParameterError("axles", self.axles, "build a vehicle with axles with axle_vehicle(...) or AxleVehicle.of(...)")
+        if not isinstance(self.axles, tuple) or not all(isinstance(a, Axle) for a in self.axles):
+            raise ParameterError("axles", self.axles, "must be a tuple of Axle")
+        if len(self.axles) != self.n_axles:
+            raise ParameterError("axles", len(self.axles), f"must be {self.n_axles} axles for {type(self).__name__}")
+        positions = [a.position for a in self.axles]
+        if any(b >= a for a, b in zip(positions, positions[1:])):
+            raise ParameterError("axles", positions, "positions must be strictly decreasing (front first)")
+        for i, a in enumerate(self.axles):
+            if not self.static_loads(9.81)[i][0] / a.k_tyre < a.r0:
+                raise ParameterError(f"axles[{i}].k_tyre", a.k_tyre, f"static tyre deflection must be < r0 = {a.r0} m")
+
+    @classmethod
+    def of(cls, mass: float = 3000.0, pitch_inertia: float = 5467.5, axles: tuple[Axle, ...] = ()) -> AxleVehicle:
+        """The vehicle of the class for ``len(axles)`` axles."""
+        axles = tuple(axles)
+        if not 1 <= len(axles) <= MAX_AXLES:
+            raise ParameterError("axles", len(axles), f"must be from 1 to {MAX_AXLES} axles")
+        return AXLE_CLASSES[len(axles) - 1](mass=mass, pitch_inertia=pitch_inertia, axles=axles)
+
+    def __getattr__(self, name: str) -> Any:
+        """The model's flat value names: ``position_0`` is ``axles[0].position``, ..."""
+        value, _, index = name.rpartition("_")
+        if value in AXLE_VALUES and index.isdigit() and int(index) < len(self.__dict__.get("axles", ())):
+            return getattr(self.axles[int(index)], value)
+        raise AttributeError(name)
+
+    # -- the protocol --------------------------------------------------------------------------------
+
+    @classmethod
+    def contact_offsets(cls, values: dict[str, Any]) -> list[Any]:
+        """Axle i runs a_1 - a_i behind the front axle (the reference point)."""
+        return [0.0] + [values["position_0"] - values[f"position_{i}"] for i in range(1, cls.n_axles)]
+
+    @classmethod
+    def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
+        n = cls.n_axles
+        M, J = values["mass"], values["pitch_inertia"]
+        z, th, u = y[0], y[1], y[2 : 2 + n]
+        dz_, dth, du = y[2 + n], y[3 + n], y[4 + n : 4 + 2 * n]
+        contacts, wheel_acc = [], []
+        force, moment = 0.0, 0.0
+        energy = 0.5 * M * dz_**2 + 0.5 * J * dth**2 - g * M * z
+        dissipation = 0.0
+        for i, p in enumerate(points):
+            a, m, ks, cs, kt, ct, r0 = (values[f"{v}_{i}"] for v in AXLE_VALUES)
+            stroke, rate = z + a * th - u[i], dz_ + a * dth - du[i]
+            S = ks * stroke + cs * rate
+            dz = u[i] - p.wC - p.rC
+            dzd = du[i] - p.deck_rate - p.rCd
+            R_if = kt * dz + ct * dzd
+            R = p.s * R_if
+            view = types.SimpleNamespace(Q_if_contact=R_if, dz=dz, par={"k2": kt})
+            contacts.append(ContactOutput(R=R, R_if=R_if, psi=p.patch(patch_length_squared(dz, r0)),
+                                          guard=ca.if_else(p.s > 0.5, R_if, p.law.flight_guard(view)), dz=dz, road_power=-R * p.rCd))  # fmt: skip
+            wheel_acc.append((m * g + S - R) / m)
+            force, moment = force + S, moment + a * S
+            energy += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * p.s * kt * dz**2 - g * m * u[i]
+            dissipation += cs * rate**2 + p.s * ct * dzd**2
+        body = g - force / M
+        ydot = ca.vertcat(dz_, dth, du, body, -moment / J, *wheel_acc)
+        return VehicleBlock(ydot=ydot, contacts=contacts, body=body, axle=wheel_acc[0], energy=energy, dissipation=dissipation)
+
+    def _equilibrium(self, g: float, ground: np.ndarray) -> tuple[float, float, np.ndarray]:
+        """(z, theta, F): the body's rest position and each suspension's force [m, rad, N] with
+        the ground (deck + road) under axle i at ``ground[i]`` (down positive): each axle is the
+        tyre and the suspension in series, F_i = k_i (z + a_i theta - ground_i - m_i g / k_t,i),
+        k_i = k_s k_t / (k_s + k_t), and the body's force and moment balance."""
+        a = np.array([x.position for x in self.axles])
+        ks, kt = np.array([x.k_suspension for x in self.axles]), np.array([x.k_tyre for x in self.axles])
+        k = ks * kt / (ks + kt)
+        shift = ground + np.array([x.mass for x in self.axles]) * g / kt
+        A = np.array([[k.sum(), (k * a).sum()], [(k * a).sum(), (k * a * a).sum()]])
+        rhs = np.array([self.mass * g + (k * shift).sum(), (k * a * shift).sum()])
+        if self.n_axles == 1:  # no pitch stiffness: the body stays level
+            z, th = rhs[0] / A[0, 0], 0.0
+        else:
+            z, th = np.linalg.solve(A, rhs)
+        return float(z), float(th), k * (z + a * th - shift)
+
+    def static_loads(self, g: float) -> list[tuple[float, float | None]]:
+        _, _, F = self._equilibrium(g, np.zeros(self.n_axles))
+        loads = F + np.array([x.mass for x in self.axles]) * g
+        return [(float(W), float(patch_length_squared(W / x.k_tyre, x.r0))) for W, x in zip(loads, self.axles)]
+
+    def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
+        ground = np.array([d.w + d.r for d in deck])
+        z, th, F = self._equilibrium(g, ground)
+        loads = F + np.array([x.mass for x in self.axles]) * g
+        u = ground + loads / np.array([x.k_tyre for x in self.axles])
+        return np.concatenate([[z, th], u, np.zeros(self.n_axles + 2)])
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, C, K) on a rigid road in the coordinates (z, theta, u_1..u_n) [kg, kg m^2; N s/m; N/m]."""
+        n = self.n_axles
+        M = np.diag([self.mass, self.pitch_inertia] + [x.mass for x in self.axles])
+        out = []
+        for s, t in (("c_suspension", "c_tyre"), ("k_suspension", "k_tyre")):
+            K = np.zeros((n + 2, n + 2))
+            for i, x in enumerate(self.axles):
+                e = np.zeros(n + 2)
+                e[0], e[1], e[2 + i] = 1.0, x.position, -1.0  # the suspension's stroke
+                K += getattr(x, s) * np.outer(e, e)
+                K[2 + i, 2 + i] += getattr(x, t)
+            out.append(K)
+        return M, out[0], out[1]
+
+    def natural_frequencies(self) -> list[float]:
+        M, _, K = self.matrices()
+        w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
+        return sorted(float(math.sqrt(max(v, 0.0)) / (2.0 * math.pi)) for v in w2)
+
+
+def _axle_class(n: int) -> type[AxleVehicle]:
+    attrs = {
+        "n_axles": n,
+        "crossing_values": _flat_names(n),
+        "crossing_states": _state_names(n),
+        "contact_points": tuple(ContactPoint(f"axle {i + 1}", switching=True) for i in range(n)),
+        "__doc__": f"A vehicle with {n} axle{'s' if n > 1 else ''} (:class:`AxleVehicle`).",
+        "__module__": __name__,
+    }
+    cls = type(f"AxleVehicle{n}", (AxleVehicle,), attrs)
+    cls.__qualname__ = cls.__name__
+    return cls
+
+
+#: The classes of 1..MAX_AXLES axles.
+AXLE_CLASSES: tuple[type[AxleVehicle], ...] = tuple(_axle_class(n) for n in range(1, MAX_AXLES + 1))
+#: Their kind names in VEHICLES.
+AXLE_KINDS: tuple[str, ...] = tuple(f"axles-{n}" for n in range(1, MAX_AXLES + 1))
+# Module-level names, so that the classes pickle (the sweep's workers).
+AxleVehicle1, AxleVehicle2, AxleVehicle3, AxleVehicle4, AxleVehicle5, AxleVehicle6, AxleVehicle7, AxleVehicle8, AxleVehicle9 = AXLE_CLASSES
+
+
+def axle_vehicle(mass: float = 3000.0, pitch_inertia: float = 5467.5, axles: tuple[Axle, ...] = ()) -> AxleVehicle:
+    """A vehicle with axles (:meth:`AxleVehicle.of`)."""
+    return AxleVehicle.of(mass=mass, pitch_inertia=pitch_inertia, axles=axles)

@@ -1,0 +1,59 @@
+"""The built-in vehicles with axles, by name, with their sources (SI units).
+
+- ``half-car``: the paper's quarter car (section 4: m2, k1, c1, k2, c2, r0, bL) at each of two
+  axles 1.35 m ahead of and behind the centre of gravity, body mass 2 m1 = 3000 kg and pitch
+  inertia M a b = 5467.5 kg m^2: the classic decoupled half car (Gillespie, *Fundamentals of
+  Vehicle Dynamics*, 1992, ch. 5: with J = M a b the front and rear behave as two quarter cars).
+- ``truck-2``: the two-axle rigid truck of the issue's example file (body 16 200 kg, 93 457 kg m^2,
+  front axle 3.5 m ahead of the centre of gravity: 700 kg, 400 kN/m, 10 kN s/m, 1750 kN/m,
+  3 kN s/m), the rear axle with the values of the tractor's rear axle of VBI-2D's example vehicles
+  (D. Cantero, VBI-2D, github.com/DanielCanteroNTNU/VBI-2D, ``Vehicle_2A3``: 1100 kg, 1000 kN/m,
+  3500 kN/m) 2.0 m behind the centre of gravity (a 5.5 m wheelbase: assumed).
+- ``truck-3``: composed, not a published vehicle: ``truck-2``'s body and front axle with a rear
+  tandem of two axles 1.3 m apart centred 2.0 m behind the centre of gravity, each with the
+  semitrailer axle values of VBI-2D's example (750 kg, 750 kN/m, 3500 kN/m), damping as
+  ``truck-2``'s, and the body 22 000 kg, 120 000 kg m^2 (assumed).
+
+Tyre radius and width are the paper's (0.45 m, 0.25 m) throughout.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from wheelhop.model.physics.axles import Axle, AxleVehicle, axle_vehicle
+from wheelhop.model.registry import Registry
+
+#: The built-in vehicles with axles by name: each a function giving the vehicle.
+AXLE_LIBRARY: Registry[Callable[[], AxleVehicle]] = Registry("built-in vehicle", "vehicle")
+
+
+@AXLE_LIBRARY.register("half-car")
+def half_car() -> AxleVehicle:
+    """The paper's quarter car at each axle of a decoupled half car (see the module docstring)."""
+    a = b = 1.35
+    M = 3000.0
+    return axle_vehicle(mass=M, pitch_inertia=M * a * b, axles=(Axle(position=a), Axle(position=-b)))
+
+
+def _truck_front() -> Axle:
+    return Axle(position=3.5, mass=700.0, k_suspension=400e3, c_suspension=10e3, k_tyre=1750e3, c_tyre=3e3)
+
+
+@AXLE_LIBRARY.register("truck-2")
+def truck_2() -> AxleVehicle:
+    """A two-axle rigid truck (see the module docstring)."""
+    rear = Axle(position=-2.0, mass=1100.0, k_suspension=1000e3, c_suspension=10e3, k_tyre=3500e3, c_tyre=3e3)
+    return axle_vehicle(mass=16200.0, pitch_inertia=93457.0, axles=(_truck_front(), rear))
+
+
+@AXLE_LIBRARY.register("truck-3")
+def truck_3() -> AxleVehicle:
+    """A three-axle rigid truck with a rear tandem (composed: see the module docstring)."""
+    tandem = tuple(Axle(position=p, mass=750.0, k_suspension=750e3, c_suspension=10e3, k_tyre=3500e3, c_tyre=3e3) for p in (-1.35, -2.65))
+    return axle_vehicle(mass=22000.0, pitch_inertia=120000.0, axles=(_truck_front(), *tandem))
+
+
+def built_in(name: str) -> AxleVehicle:
+    """The built-in vehicle of that name (:data:`AXLE_LIBRARY`)."""
+    return AXLE_LIBRARY[name]()
