@@ -82,5 +82,6 @@ class Traffic(Checked):
         for p in self.passages:
             x0, v = p.kinematics(L)
             xi0, w = self.road_kinematics(p, L)
-            out += [(x0 - math.copysign(d, v) * (v != 0.0), v, xi0 - math.copysign(d, w) * (w != 0.0), w) for d in p.vehicle.offsets()]
+            heading = v or w  # a vehicle fixed at mid-span faces the way the road moves beneath it
+            out += [(x0 - math.copysign(d, heading) * (heading != 0.0), v, xi0 - math.copysign(d, w) * (w != 0.0), w) for d in p.vehicle.offsets()]
         return out

@@ -135,6 +135,10 @@ class AxleVehicle(Checked, CrossingVehicle):
         """Axle i runs a_1 - a_i behind the front axle (the reference point)."""
         return [0.0] + [values["position_0"] - values[f"position_{i}"] for i in range(1, cls.n_axles)]
 
+    def reference_ahead(self) -> float:
+        """The front axle's position a_1 [m]: fixed at mid-span, axle i loads the beam at L/2 + a_i."""
+        return self.axles[0].position
+
     @classmethod
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         n = cls.n_axles
@@ -207,6 +211,39 @@ class AxleVehicle(Checked, CrossingVehicle):
                 K[2 + i, 2 + i] += getattr(x, t)
             out.append(K)
         return M, out[0], out[1]
+
+    def pitch_acceleration(self, y: np.ndarray) -> np.ndarray:
+        """theta'' [rad/s^2] at states ``y`` (n, states) of this vehicle: - sum a_i S_i / J."""
+        n = self.n_axles
+        a = np.array([x.position for x in self.axles])
+        ks, cs = np.array([x.k_suspension for x in self.axles]), np.array([x.c_suspension for x in self.axles])
+        y = np.atleast_2d(y)
+        stroke = y[:, :1] + a * y[:, 1:2] - y[:, 2 : 2 + n]
+        rate = y[:, 2 + n : 3 + n] + a * y[:, 3 + n : 4 + n] - y[:, 4 + n :]
+        return -((ks * stroke + cs * rate) @ a) / self.pitch_inertia
+
+    def crossing_summary(self, result: Any, j: int) -> dict[str, Any]:
+        """``pitch_acc_rms`` [rad/s^2] (over the time on the span, its mean removed, as the body's
+        acceleration) and ``axles``, front first: ``Q_rms`` (RMS tyre force over the window, the
+        static load included) and ``Q_min`` [N], ``t_lc`` (time in flight) [s], ``lift_offs`` and
+        ``first_lift_off`` [s]."""
+        o = 2 * result.N + sum(len(p.vehicle.crossing_states) for p in result.traffic.passages[:j])
+        y = result.x[:, o : o + len(self.crossing_states)]
+        mask = result.on_span(j)
+        pitch = self.pitch_acceleration(y[mask])
+        pitch = pitch - np.mean(pitch) if pitch.size else pitch
+        t = result.t
+        duration = t[-1] - t[0]
+        axles = []
+        for c, point in zip(result.contact_columns(j), self.contact_points):
+            R = result.signals["R"][:, c]
+            own = [e for e in result.switches(j) if e.contact in (point.name, None)]
+            lifts = [e.t for e in own if e.name == "lift-off"]
+            lands = [e.t for e in own if e.name == "touch-down"]
+            flight = sum(end - start for start, end in zip(lifts, lands + [t[-1]] * (len(lifts) - len(lands))))
+            axles.append({"name": point.name, "Q_rms": float(np.sqrt(np.trapezoid(R * R, t) / duration)), "Q_min": float(np.min(R)),
+                          "t_lc": float(flight), "lift_offs": len(lifts), "first_lift_off": float(lifts[0]) if lifts else None})  # fmt: skip
+        return {"pitch_acc_rms": float(np.sqrt(np.mean(pitch**2))) if pitch.size else math.nan, "axles": axles}
 
     def natural_frequencies(self) -> list[float]:
         M, _, K = self.matrices()

@@ -235,7 +235,9 @@ class CrossingModel:
             own: list[DeckPoint] = []
             for d in cls.contact_offsets(val):
                 # A point d behind the reference point: as far back along its path on the span and on the road.
-                x0, xi0 = (val["x0"], val["xi0"]) if _is_zero(d) else (val["x0"] - ca.sign(val["v"]) * d, val["xi0"] - ca.sign(val["w"]) * d)
+                # (A vehicle fixed at mid-span, v = 0, faces the way the road moves beneath it, w.)
+                heading = ca.if_else(val["v"] == 0.0, ca.sign(val["w"]), ca.sign(val["v"]))
+                x0, xi0 = (val["x0"], val["xi0"]) if _is_zero(d) else (val["x0"] - heading * d, val["xi0"] - ca.sign(val["w"]) * d)
                 xj = x0 + val["v"] * self.t
                 on = ca.logic_and(xj >= 0.0, xj <= L)
                 sines, cosines = harmonics(math.pi * xj / L, N)

@@ -168,6 +168,11 @@ class CrossingVehicle:
         """:meth:`contact_offsets` of this vehicle's values [m]."""
         return [float(d) for d in self.contact_offsets({n: getattr(self, n) for n in self.crossing_values})]
 
+    def reference_ahead(self) -> float:
+        """How far the reference point (the first contact point) is ahead of the vehicle's centre
+        of gravity [m]: a vehicle fixed at mid-span has its centre of gravity there. Default 0."""
+        return 0.0
+
     def weight(self, g: float) -> float:
         """The static load the vehicle puts on the deck [N]."""
         return sum(W for W, _ in self.static_loads(g))
@@ -184,3 +189,8 @@ class CrossingVehicle:
     def natural_frequencies(self) -> list[float]:
         """Its own frequencies on a rigid road [Hz], lowest first."""
         return []
+
+    def crossing_summary(self, result: Any, j: int) -> dict[str, Any]:
+        """What the kind adds to the summary of vehicle ``j`` of a crossing result (a
+        :class:`~wheelhop.model.solvers.crossing_result.CrossingResult`). Default: nothing."""
+        return {}

@@ -183,7 +183,7 @@ class Passage(Checked):
     def kinematics(self, L: float) -> tuple[float, float]:
         """(x0, v): the contact point is at x0 + v t [m, m/s]."""
         if self.path == "fixed":
-            return 0.5 * L, 0.0
+            return 0.5 * L + self.vehicle.reference_ahead(), 0.0
         if self.path == "forward":
             return -self.V * self.entry, self.V
         return L + self.V * self.entry, -self.V

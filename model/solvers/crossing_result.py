@@ -134,6 +134,7 @@ class CrossingResult:
             "weight": self.traffic.passages[j].vehicle.weight(self.g),
             "lift_offs": len(lifts),
             "first_lift_off": lifts[0] if lifts else None,
+            **self.traffic.passages[j].vehicle.crossing_summary(self, j),
         }
 
     def summary(self) -> dict[str, Any]:

@@ -179,3 +179,25 @@ def test_the_decoupled_half_car_is_two_quarter_cars() -> None:
     W = car.weight(G)
     assert np.max(np.abs(h.signals["R"] - q.signals["R"])) < 1e-7 * W
     assert np.max(np.abs(h.w_mid - q.w_mid)) < 1e-7 * np.max(np.abs(q.w_mid))
+
+
+def test_the_per_axle_summary() -> None:
+    """The summary's per-axle figures from the run's own signals and events: the half car's pitch
+    acceleration against the pitch rate's finite difference, each axle's lift-offs as its events,
+    its time in flight as the output points out of contact."""
+    r = _run((half_car(),), (0.3,))
+    summary = r.summary()["vehicles"][0]
+    axles = summary["axles"]
+    assert [a["name"] for a in axles] == ["axle 1", "axle 2"]
+    o = 2 * r.N
+    t, first = np.unique(r.t, return_index=True)
+    pitch = half_car().pitch_acceleration(r.x[first, o:])
+    rate = r.x[first, o + 5]  # theta'
+    np.testing.assert_allclose(np.gradient(rate, t)[5:-5], pitch[5:-5], rtol=0.0, atol=0.02 * np.max(np.abs(pitch)))
+    assert summary["pitch_acc_rms"] > 0.0
+    for c, a in enumerate(axles):
+        lifts = [e.t for e in r.switches(0) if e.contact == a["name"] and e.name == "lift-off"]
+        assert a["lift_offs"] == len(lifts) >= 1 and a["first_lift_off"] == lifts[0]
+        flight = np.mean(r.s[first, c] < 0.5) * (t[-1] - t[0])
+        assert a["t_lc"] == pytest.approx(flight, abs=3 * len(lifts) * 1e-3)
+        assert a["Q_min"] == pytest.approx(0.0, abs=1e-6 * half_car().weight(G)) and a["Q_rms"] > 0.5 * half_car().static_loads(G)[c][0]

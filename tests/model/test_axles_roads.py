@@ -168,3 +168,26 @@ def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
     for k in range(0, r.t.size, 50):
         piece = next(s for s in T if s.t[0] <= r.t[k] <= s.t[-1])
         assert np.all(np.abs(r.x[k, 2:] - piece.sol(r.t[k])) <= 1e-6 * scale)
+
+
+def test_the_paper_road_fixed_vehicle_loads_the_beam_at_each_axle() -> None:
+    """The paper's deformable road (its beam on the Kelvin foundation), truck-2 fixed with its
+    centre of gravity above mid-span and the road moving beneath: axle i loads the beam at
+    L/2 + a_i, the rear axle meets the bump (l / V) later than the front, and before the bump the
+    vehicle and the beam stay at their static state (so the static loads sit where the dynamic
+    ones do)."""
+    from wheelhop.model.physics.parameters import Road
+
+    car = built_in("truck-2")
+    a, *_ = axle_arrays(car)
+    span = Span.from_road(Road())
+    traffic = Traffic(passages=(Passage(car, V=V, path="fixed"),), road=ParabolicBump(0.5, 0.02, start=10.0), duration=1.2)
+    r = simulate_crossing(span, traffic, structure=CrossingStructure(N=10, kinds=(Passage(car).kind,)), solver=IDAS())
+    np.testing.assert_allclose(r.signals["position"], np.broadcast_to(span.L / 2 + a, r.signals["position"].shape), rtol=0.0, atol=1e-12)
+    xi = V * r.t[:, None] - (a[0] - a)  # the road under each axle: the rear one l later
+    e = 2.0 * (xi - 10.0) / 0.5 - 1.0
+    np.testing.assert_allclose(r.signals["rC"], -np.where((xi >= 10.0) & (xi <= 10.5), 0.02 * (1 - e * e), 0.0), rtol=0.0, atol=1e-9 * 0.02)
+    assert np.min(r.signals["rC"]) < -0.019
+    before = r.t < 10.0 / V - 0.01
+    assert np.max(np.abs(r.x[before] - r.x[0])) < 1e-9 * np.max(np.abs(r.x[0]))
+    assert np.max(np.abs(r.x[~before] - r.x[0])) > 1e-4  # and the bump moves it
