@@ -58,6 +58,7 @@ class BridgeKind:
         from wheelhop.model.errors import ParameterError
         from wheelhop.model.fields import parse_toml
         from wheelhop.model.physics.parameters import read_text
+        from wheelhop.model.physics.vehicle_library import AXLE_LIBRARY
         from wheelhop.model.physics.vehicles import VEHICLES
 
         case = BridgeCase.load(args.params) if getattr(args, "params", None) else BridgeCase()
@@ -69,8 +70,16 @@ class BridgeKind:
             if set(data) != {"vehicles"} or not data["vehicles"]:
                 raise ParameterError("--vehicles", vehicles, "must hold [[vehicles]] tables and nothing else")
             case = dataclasses.replace(case, passages=tuple(passage_from(v, f"{vehicles}: vehicles[{i}]") for i, v in enumerate(data["vehicles"])))
-        if vehicle:
-            case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLES[vehicle]()),))
+        if vehicle and vehicle.endswith(".toml"):  # one vehicle's [[vehicles]] table
+            data = parse_toml(read_text(vehicle), vehicle)
+            if set(data) != {"vehicles"} or len(data["vehicles"]) != 1:
+                raise ParameterError("--vehicle", vehicle, "must hold one [[vehicles]] table and nothing else")
+            case = dataclasses.replace(case, passages=(passage_from(data["vehicles"][0], f"{vehicle}: vehicles[0]"),))
+        elif vehicle:
+            if vehicle not in AXLE_LIBRARY and vehicle not in VEHICLES:
+                raise ParameterError("--vehicle", vehicle, f"must be a FILE.toml or one of {', '.join((*VEHICLES.names(), *AXLE_LIBRARY.names()))}")
+            built = AXLE_LIBRARY[vehicle]() if vehicle in AXLE_LIBRARY else VEHICLES[vehicle]()
+            case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=built),))
         return case
 
     def canonical(self, name: str) -> str:

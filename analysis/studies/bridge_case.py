@@ -25,6 +25,7 @@ from wheelhop.model.fields import check_value, checked_fields, parse_text, parse
 from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.parameters import Parameters, from_kmh, read_text
 from wheelhop.model.physics.span import Span
+from wheelhop.model.physics.vehicle_library import VEHICLE_TABLES
 from wheelhop.model.physics.vehicles import VEHICLES, Passage
 from wheelhop.model.scenario import Bump, Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
@@ -219,10 +220,10 @@ def passage_from(values: dict[str, Any], source: str) -> Passage:
     """A :class:`Passage` from a ``[[vehicles]]`` table (``speed`` in km/h, default 100)."""
     values = dict(values)
     kind = values.pop("kind", "quarter-car")
-    if kind not in VEHICLES:
-        raise ParameterError(f"{source} kind", kind, f"must be one of {', '.join(VEHICLES)}")
+    if kind not in VEHICLES and kind not in VEHICLE_TABLES:
+        raise ParameterError(f"{source} kind", kind, f"must be one of {', '.join((*VEHICLES, *VEHICLE_TABLES))}")
     own = {k: values.pop(k) for k in PASSAGE_FIELDS if k in values}
-    vehicle = _checked(VEHICLES[kind], values, source)
+    vehicle = VEHICLE_TABLES[kind](values, source) if kind in VEHICLE_TABLES else _checked(VEHICLES[kind], values, source)
     speed = own.pop("speed", 100.0)
     if isinstance(speed, bool) or not isinstance(speed, (int, float)):
         raise ParameterError(f"{source} speed", speed, "must be a number [km/h]")

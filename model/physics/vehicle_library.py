@@ -19,8 +19,11 @@ Tyre radius and width are the paper's (0.45 m, 0.25 m) throughout.
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
+from typing import Any
 
+from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import Axle, AxleVehicle, axle_vehicle
 from wheelhop.model.registry import Registry
 
@@ -57,3 +60,50 @@ def truck_3() -> AxleVehicle:
 def built_in(name: str) -> AxleVehicle:
     """The built-in vehicle of that name (:data:`AXLE_LIBRARY`)."""
     return AXLE_LIBRARY[name]()
+
+
+def _fields(cls: type, values: dict[str, Any], source: str) -> dict[str, Any]:
+    names = {f.name for f in dataclasses.fields(cls)}
+    for key in values:
+        if key not in names:
+            raise ParameterError(f"{source} {key}", None, f"is not a field (fields: {', '.join(sorted(names))})")
+    return values
+
+
+def axles_from_table(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle:
+    """A vehicle with axles from a ``[[vehicles]]`` table of ``kind = "axles"`` (its kind already
+    taken out): ``mass``, ``pitch_inertia`` and a list ``axles`` of :class:`Axle` tables, front
+    first (``[[vehicles.axles]]``)."""
+    values = dict(values)
+    tables = values.pop("axles", None)
+    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
+        raise ParameterError(f"{source} axles", tables, "must be one [[vehicles.axles]] table per axle, front first")
+    body = _fields(AxleVehicle, values, source)
+    axles = tuple(_named(lambda: Axle(**_fields(Axle, t, f"{source}: axles[{i}]")), f"{source}: axles[{i}]") for i, t in enumerate(tables))
+    return _named(lambda: axle_vehicle(**body, axles=axles), source)
+
+
+def _named(build: Callable[[], Any], source: str) -> Any:
+    """``build()``, its ParameterError naming the table it came from."""
+    try:
+        return build()
+    except ParameterError as exc:
+        raise ParameterError(exc.field if exc.field.startswith(source) else f"{source} {exc.field}", exc.value, exc.rule) from None
+
+
+def _built_in_table(name: str) -> Callable[[dict[str, Any], str], AxleVehicle]:
+    def read(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle:
+        if values:
+            raise ParameterError(f"{source} {next(iter(values))}", None, f"is not a field: {name} is a built-in vehicle (give kind = \"axles\" to set its values)")
+        return built_in(name)
+
+    return read
+
+
+#: The ``[[vehicles]]`` tables read here rather than as one kind's fields, by their ``kind``:
+#: ``"axles"`` (:func:`axles_from_table`) and the built-in names.
+VEHICLE_TABLES: Registry[Callable[[dict[str, Any], str], AxleVehicle]] = Registry("vehicle table", "kind")
+VEHICLE_TABLES.add("axles", axles_from_table)
+for _name in AXLE_LIBRARY:
+    VEHICLE_TABLES.add(_name, _built_in_table(_name))
+del _name

@@ -1,0 +1,56 @@
+"""``wheelhop bridge --vehicle NAME|FILE.toml`` with vehicles with axles, and the per-axle JSON."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from wheelhop.analysis.cli import main
+from wheelhop.analysis.studies.bridge_case import BridgeCase
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.vehicle_library import built_in
+
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "vehicles" / "truck-2.toml"
+
+
+def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
+    code = main(list(args))
+    captured = capsys.readouterr()
+    return code, captured.out, captured.err
+
+
+def test_the_example_file_is_the_built_in_truck() -> None:
+    text = '[structure]\nN = 2\n' + EXAMPLE.read_text()
+    case = BridgeCase.from_toml(text)
+    assert case.passages[0].vehicle == built_in("truck-2") and case.passages[0].V == pytest.approx(25.0)
+    assert case.structure.kinds == ("axles-2",)
+    with pytest.raises(ParameterError, match="vehicles\\[0\\]: axles\\[1\\] k_tyre = -1.0: must be > 0"):
+        BridgeCase.from_toml(text.replace("k_tyre = 3500e3", "k_tyre = -1.0"))
+    with pytest.raises(ParameterError, match="axles\\[1\\].k_tyre = 1.0: static tyre deflection must be < r0"):
+        BridgeCase.from_toml(text.replace("k_tyre = 3500e3", "k_tyre = 1.0"))
+    with pytest.raises(ParameterError, match="spring: is not a field"):
+        BridgeCase.from_toml(text.replace("k_tyre = 1750e3", "k_tyre = 1750e3\nspring = 1.0"))
+    with pytest.raises(ParameterError, match="strictly decreasing"):
+        BridgeCase.from_toml(text.replace("position = -2.0", "position = 4.0"))
+    assert BridgeCase.from_toml('[[vehicles]]\nkind = "half-car"\nspeed = 50\n').passages[0].vehicle == built_in("half-car")
+
+
+@pytest.mark.parametrize("vehicle", ["truck-3", str(EXAMPLE)])
+def test_bridge_json_gives_each_axle(capsys: pytest.CaptureFixture[str], vehicle: str) -> None:
+    code, out, err = run(capsys, "bridge", "--vehicle", vehicle, "--modes", "3", "--speed", "80", "--road", "bump", "--json")
+    assert code == 0, err
+    data = json.loads(out)
+    v = data["vehicles"][0]
+    n = 3 if vehicle == "truck-3" else 2
+    assert v["kind"] == f"axles-{n}" and len(v["axles"]) == n and v["pitch_acc_rms"] > 0.0
+    assert [a["name"] for a in v["axles"]] == [f"axle {i + 1}" for i in range(n)]
+    assert set(v["axles"][0]) == {"name", "Q_rms", "Q_min", "t_lc", "lift_offs", "first_lift_off"}
+    assert sum(a["lift_offs"] for a in v["axles"]) == v["lift_offs"]
+    assert data["case"]["vehicles"][0]["axles"][0]["position"] == 3.5
+
+
+def test_an_unknown_vehicle_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = run(capsys, "bridge", "--vehicle", "truck-9", "--modes", "3")
+    assert code == 2 and "half-car, truck-2, truck-3" in err and "Traceback" not in err
