@@ -1,0 +1,77 @@
+"""Vehicles with axles (issue 21): one crossing of the classic 25 m span at 100 km/h with N = 20
+modes, the quarter car against the half car, truck-2, truck-3 and a five-axle rigid vehicle (the
+articulated tractor-semitrailer is not built yet), on the default path; and the half car against
+the quarter car over the paper's bump on a rigid road (kept on the approach, 5 s), in the same run.
+CPU and wall time, median of repeats.
+
+Run: ``python bench/bench_axles.py``
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+from common import machine
+
+from wheelhop.model.physics.axles import Axle, axle_vehicle
+from wheelhop.model.physics.crossing import CrossingStructure
+from wheelhop.model.physics.parameters import Vehicle
+from wheelhop.model.physics.roads import ParabolicBump
+from wheelhop.model.physics.span import Span
+from wheelhop.model.physics.vehicle_library import built_in
+from wheelhop.model.physics.vehicles import Passage
+from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.traffic import Traffic
+
+V = 100 / 3.6
+
+
+def five_axles():  # type: ignore[no-untyped-def]
+    """A five-axle rigid vehicle for the timing (composed: truck-3's front axle and four rear axles
+    with VBI-2D's semitrailer axle values)."""
+    front = built_in("truck-3").axles[0]
+    rear = tuple(Axle(position=p, mass=750.0, k_suspension=750e3, c_suspension=10e3, k_tyre=3500e3, c_tyre=3e3) for p in (-1.0, -2.3, -5.0, -6.3))
+    return axle_vehicle(mass=32000.0, pitch_inertia=400000.0, axles=(front, *rear))
+
+
+def timed(fn, repeat: int = 5) -> tuple[float, float, object]:  # type: ignore[no-untyped-def]
+    result = fn()  # warm-up: builds and caches the model
+    cpu, wall = [], []
+    for _ in range(repeat):
+        c, w = time.process_time(), time.perf_counter()
+        result = fn()
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - w)
+    return statistics.median(cpu), statistics.median(wall), result
+
+
+def crossing(vehicle, N: int = 20):  # type: ignore[no-untyped-def]
+    traffic = Traffic(passages=(Passage(vehicle, V=V, entry=0.2),), road=ParabolicBump(0.5, 0.02, start=12.0), approach=8.0)
+    return lambda: simulate_crossing(Span(zeta=0.02), traffic, structure=CrossingStructure(N=N, kinds=(Passage(vehicle).kind,)))
+
+
+def rigid_road(vehicle):  # type: ignore[no-untyped-def]
+    bump = ParabolicBump(0.8, 0.15, start=V * 10.0 + 20.0 + V * 0.5)  # the paper's bump (L_E, h_E), met at t = 0.5 s
+    traffic = Traffic(passages=(Passage(vehicle, V=V, entry=10.0),), road=bump, approach=V * 10.0 + 20.0, duration=5.0)
+    return lambda: simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(vehicle).kind,)))
+
+
+def main() -> None:
+    print(machine())
+    print(f"{'case':<58} {'CPU [s]':>8} {'wall [s]':>9} {'ratio':>6}  scheme")
+    for title, make in (("25 m span, N = 20, 100 km/h:", crossing), ("rigid road, paper's bump, 5 s:", rigid_road)):
+        print(title)
+        base = None
+        vehicles = [("quarter car", Vehicle()), ("half-car", built_in("half-car"))]
+        if make is crossing:
+            vehicles += [("truck-2", built_in("truck-2")), ("truck-3", built_in("truck-3")), ("five-axle rigid", five_axles())]
+        for name, vehicle in vehicles:
+            cpu, wall, r = timed(make(vehicle))
+            base = base or cpu
+            target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if name == "five-axle rigid" else ""
+            print(f"  {name:<56} {cpu:8.3f} {wall:9.3f} {cpu / base:6.2f}  {r.stats['scheme'].split(',')[0]}, {len(r.switches())} switches{target}")
+
+
+if __name__ == "__main__":
+    main()
