@@ -70,13 +70,190 @@ def _flat_names(n: int) -> tuple[str, ...]:
     return BODY_VALUES + tuple(f"{v}_{i}" for i in range(n) for v in AXLE_VALUES)
 
 
-def _state_names(n: int) -> tuple[str, ...]:
-    pos = ("z", "theta") + tuple(f"u_{i}" for i in range(n))
+def _state_names(n: int, bodies: tuple[str, ...] = ("z", "theta")) -> tuple[str, ...]:
+    pos = bodies + tuple(f"u_{i}" for i in range(n))
     return pos + tuple("d" + p for p in pos)
 
 
+class BodiesOnAxles(CrossingVehicle):
+    """What a vehicle of rigid bodies on axles shares (a mixin of a checked dataclass): its
+    generalised body coordinates q (n_q of them, first the state names of :attr:`body_states`),
+    given by :meth:`bodies` from its values, symbols or numbers alike:
+
+    - the body mass matrix M_q (a vector: diagonal), the generalised weight per g, G (so the
+      bodies' potential is -g G.q), and for each axle the row C_i: the body above axle i moves by
+      C_i.q (down positive).
+
+    Then with S_i = k_s,i (C_i.q - u_i) + c_s,i (C_i.q' - u_i') and the tyre force R_i:
+    M_q q'' = g G - sum S_i C_i and m_i u_i'' = m_i g + S_i - R_i."""
+
+    body_states: ClassVar[tuple[str, ...]] = ("z", "theta")
+    n_axles: ClassVar[int] = 0
+
+    @classmethod
+    def bodies(cls, values: dict[str, Any]) -> tuple[list[Any], bool, list[Any], list[list[Any]]]:
+        """(M_q, diagonal, G, C) from the values (see the class docstring): M_q as a flat list
+        (its diagonal if ``diagonal``, else row by row)."""
+        raise NotImplementedError
+
+    def all_axles(self) -> tuple[Axle, ...]:
+        """The axles, front first."""
+        raise NotImplementedError
+
+    def values(self) -> dict[str, float]:
+        """The model's values of this vehicle, by name."""
+        return {n: float(getattr(self, n)) for n in self.crossing_values}
+
+    def _numeric_bodies(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        Mq, diagonal, Gv, C = self.bodies(self.values())
+        nq = len(Gv)
+        M = np.diag(np.array(Mq, dtype=float)) if diagonal else np.array(Mq, dtype=float).reshape(nq, nq)
+        return M, np.array(Gv, dtype=float), np.array(C, dtype=float)
+
+    def __getattr__(self, name: str) -> Any:
+        """The model's flat value names: ``position_0`` is the front axle's position, ..."""
+        value, _, index = name.rpartition("_")
+        if value in AXLE_VALUES and index.isdigit():
+            axles = self.all_axles()
+            if int(index) < len(axles):
+                return getattr(axles[int(index)], value)
+        raise AttributeError(name)
+
+    @classmethod
+    def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
+        n = cls.n_axles
+        Mq, diagonal, Gv, C = cls.bodies(values)
+        nq = len(Gv)
+        q, u = y[:nq], y[nq : nq + n]
+        dq, du = y[nq + n : 2 * nq + n], y[2 * nq + n :]
+        contacts, wheel_acc = [], []
+        Q = [g * Gk for Gk in Gv]
+        energy = -g * sum(Gk * q[k] for k, Gk in enumerate(Gv))
+        energy += 0.5 * (sum(Mq[k] * dq[k] ** 2 for k in range(nq)) if diagonal else sum(Mq[k * nq + l] * dq[k] * dq[l] for k in range(nq) for l in range(nq)))
+        dissipation = 0.0
+        for i, p in enumerate(points):
+            _, m, ks, cs, kt, ct, r0 = (values[f"{v}_{i}"] for v in AXLE_VALUES)
+            above = sum(C[i][k] * q[k] for k in range(nq))
+            above_rate = sum(C[i][k] * dq[k] for k in range(nq))
+            stroke, rate = above - u[i], above_rate - du[i]
+            S = ks * stroke + cs * rate
+            dz = u[i] - p.wC - p.rC
+            dzd = du[i] - p.deck_rate - p.rCd
+            R_if = kt * dz + ct * dzd
+            R = p.s * R_if
+            view = types.SimpleNamespace(Q_if_contact=R_if, dz=dz, par={"k2": kt})
+            contacts.append(ContactOutput(R=R, R_if=R_if, psi=p.patch(patch_length_squared(dz, r0)),
+                                          guard=ca.if_else(p.s > 0.5, R_if, p.law.flight_guard(view)), dz=dz, road_power=-R * p.rCd))  # fmt: skip
+            wheel_acc.append((m * g + S - R) / m)
+            Q = [Qk - S * C[i][k] for k, Qk in enumerate(Q)]
+            energy += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * p.s * kt * dz**2 - g * m * u[i]
+            dissipation += cs * rate**2 + p.s * ct * dzd**2
+        if diagonal:
+            qdd = [Qk / Mk for Qk, Mk in zip(Q, Mq)]
+        else:
+            sol = ca.solve(ca.reshape(ca.vertcat(*Mq), nq, nq).T, ca.vertcat(*Q))
+            qdd = [sol[k] for k in range(nq)]
+        ydot = ca.vertcat(dq, du, *qdd, *wheel_acc)
+        return VehicleBlock(ydot=ydot, contacts=contacts, body=qdd[0], axle=wheel_acc[0], energy=energy, dissipation=dissipation)
+
+    def _equilibrium(self, g: float, ground: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(q, F): the bodies' rest position and each suspension's force [m, rad; N] with the
+        ground (deck + road) under axle i at ``ground[i]`` (down positive): each axle is the tyre and
+        the suspension in series, F_i = k_i (C_i.q - ground_i - m_i g / k_t,i),
+        k_i = k_s k_t / (k_s + k_t), and sum F_i C_i = g G (least squares: a single axle under a
+        pitching body leaves the pitch free, and level)."""
+        axles = self.all_axles()
+        _, Gv, C = self._numeric_bodies()
+        ks, kt = np.array([x.k_suspension for x in axles]), np.array([x.k_tyre for x in axles])
+        k = ks * kt / (ks + kt)
+        shift = ground + np.array([x.mass for x in axles]) * g / kt
+        A = (C.T * k) @ C
+        rhs = g * Gv + C.T @ (k * shift)
+        q = np.linalg.lstsq(A, rhs, rcond=None)[0]
+        return q, k * (C @ q - shift)
+
+    def static_loads(self, g: float) -> list[tuple[float, float | None]]:
+        axles = self.all_axles()
+        _, F = self._equilibrium(g, np.zeros(self.n_axles))
+        loads = F + np.array([x.mass for x in axles]) * g
+        return [(float(W), float(patch_length_squared(W / x.k_tyre, x.r0))) for W, x in zip(loads, axles)]
+
+    def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
+        axles = self.all_axles()
+        ground = np.array([d.w + d.r for d in deck])
+        q, F = self._equilibrium(g, ground)
+        u = ground + (F + np.array([x.mass for x in axles]) * g) / np.array([x.k_tyre for x in axles])
+        return np.concatenate([q, u, np.zeros(len(q) + self.n_axles)])
+
+    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, C, K) on a rigid road in the coordinates (q, u_1..u_n) [kg, kg m^2; N s/m; N/m]."""
+        axles = self.all_axles()
+        Mq, _, Cq = self._numeric_bodies()
+        nq, n = len(Mq), self.n_axles
+        M = scipy_block(Mq, np.diag([x.mass for x in axles]))
+        out = []
+        for s, t in (("c_suspension", "c_tyre"), ("k_suspension", "k_tyre")):
+            K = np.zeros((nq + n, nq + n))
+            for i, x in enumerate(axles):
+                e = np.zeros(nq + n)
+                e[:nq], e[nq + i] = Cq[i], -1.0  # the suspension's stroke
+                K += getattr(x, s) * np.outer(e, e)
+                K[nq + i, nq + i] += getattr(x, t)
+            out.append(K)
+        return M, out[0], out[1]
+
+    def accelerations(self, y: np.ndarray, g: float = 9.81) -> np.ndarray:
+        """The bodies' q'' [m/s^2, rad/s^2] at states ``y`` (n, states) of this vehicle."""
+        axles = self.all_axles()
+        Mq, Gv, C = self._numeric_bodies()
+        nq, n = len(Gv), self.n_axles
+        y = np.atleast_2d(y)
+        ks, cs = np.array([x.k_suspension for x in axles]), np.array([x.c_suspension for x in axles])
+        S = ks * (y[:, :nq] @ C.T - y[:, nq : nq + n]) + cs * (y[:, nq + n : 2 * nq + n] @ C.T - y[:, 2 * nq + n :])
+        return np.linalg.solve(Mq, (g * Gv[:, None] - C.T @ S.T)).T
+
+    def pitch_acceleration(self, y: np.ndarray) -> np.ndarray:
+        """theta'' of the (first) body [rad/s^2] at states ``y`` (n, states) of this vehicle."""
+        return self.accelerations(y)[:, 1]
+
+    def crossing_summary(self, result: Any, j: int) -> dict[str, Any]:
+        """``pitch_acc_rms`` [rad/s^2] (over the time on the span, its mean removed, as the body's
+        acceleration) and ``axles``, front first: ``Q_rms`` (RMS tyre force over the window, the
+        static load included) and ``Q_min`` [N], ``t_lc`` (time in flight) [s], ``lift_offs`` and
+        ``first_lift_off`` [s]."""
+        o = 2 * result.N + sum(len(p.vehicle.crossing_states) for p in result.traffic.passages[:j])
+        y = result.x[:, o : o + len(self.crossing_states)]
+        mask = result.on_span(j)
+        pitch = self.pitch_acceleration(y[mask]) if mask.any() else np.zeros(0)
+        pitch = pitch - np.mean(pitch) if pitch.size else pitch
+        t = result.t
+        duration = t[-1] - t[0]
+        axles = []
+        for c, point in zip(result.contact_columns(j), self.contact_points):
+            R = result.signals["R"][:, c]
+            own = [e for e in result.switches(j) if e.contact in (point.name, None)]
+            lifts = [e.t for e in own if e.name == "lift-off"]
+            lands = [e.t for e in own if e.name == "touch-down"]
+            flight = sum(end - start for start, end in zip(lifts, lands + [t[-1]] * (len(lifts) - len(lands))))
+            axles.append({"name": point.name, "Q_rms": float(np.sqrt(np.trapezoid(R * R, t) / duration)), "Q_min": float(np.min(R)),
+                          "t_lc": float(flight), "lift_offs": len(lifts), "first_lift_off": float(lifts[0]) if lifts else None})  # fmt: skip
+        return {"pitch_acc_rms": float(np.sqrt(np.mean(pitch**2))) if pitch.size else math.nan, "axles": axles}
+
+    def natural_frequencies(self) -> list[float]:
+        M, _, K = self.matrices()
+        w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
+        return sorted(float(math.sqrt(max(v, 0.0)) / (2.0 * math.pi)) for v in w2)
+
+
+def scipy_block(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """The block-diagonal matrix of A and B."""
+    out = np.zeros((A.shape[0] + B.shape[0], A.shape[1] + B.shape[1]))
+    out[: A.shape[0], : A.shape[1]], out[A.shape[0] :, A.shape[1] :] = A, B
+    return out
+
+
 @dataclass(frozen=True)
-class AxleVehicle(Checked, CrossingVehicle):
+class AxleVehicle(Checked, BodiesOnAxles):
     """A rigid body in bounce and pitch over axles (see the module docstring).
 
     Build one with :func:`axle_vehicle` / :meth:`of`: the class is the one of its axle count
@@ -96,8 +273,6 @@ class AxleVehicle(Checked, CrossingVehicle):
     pitch_inertia: float = quantity(5467.5, "kg m^2", "pitch inertia of the body about its centre of gravity")
     axles: tuple[Axle, ...] = field(default=())
 
-    n_axles: ClassVar[int] = 0
-
     def __post_init__(self) -> None:
         super().__post_init__()
         if type(self).n_axles == 0:
@@ -106,12 +281,7 @@ class AxleVehicle(Checked, CrossingVehicle):
             raise ParameterError("axles", self.axles, "must be a tuple of Axle")
         if len(self.axles) != self.n_axles:
             raise ParameterError("axles", len(self.axles), f"must be {self.n_axles} axles for {type(self).__name__}")
-        positions = [a.position for a in self.axles]
-        if any(b >= a for a, b in zip(positions, positions[1:])):
-            raise ParameterError("axles", positions, "positions must be strictly decreasing (front first)")
-        for i, a in enumerate(self.axles):
-            if not self.static_loads(9.81)[i][0] / a.k_tyre < a.r0:
-                raise ParameterError(f"axles[{i}].k_tyre", a.k_tyre, f"static tyre deflection must be < r0 = {a.r0} m")
+        check_axles(self, "axles", self.axles)
 
     @classmethod
     def of(cls, mass: float = 3000.0, pitch_inertia: float = 5467.5, axles: tuple[Axle, ...] = ()) -> AxleVehicle:
@@ -121,12 +291,14 @@ class AxleVehicle(Checked, CrossingVehicle):
             raise ParameterError("axles", len(axles), f"must be from 1 to {MAX_AXLES} axles")
         return AXLE_CLASSES[len(axles) - 1](mass=mass, pitch_inertia=pitch_inertia, axles=axles)
 
-    def __getattr__(self, name: str) -> Any:
-        """The model's flat value names: ``position_0`` is ``axles[0].position``, ..."""
-        value, _, index = name.rpartition("_")
-        if value in AXLE_VALUES and index.isdigit() and int(index) < len(self.__dict__.get("axles", ())):
-            return getattr(self.axles[int(index)], value)
-        raise AttributeError(name)
+    def all_axles(self) -> tuple[Axle, ...]:
+        return self.__dict__.get("axles", ())
+
+    @classmethod
+    def bodies(cls, values: dict[str, Any]) -> tuple[list[Any], bool, list[Any], list[list[Any]]]:
+        """One body: M_q = diag(M, J), G = (M, 0), C_i = (1, a_i)."""
+        M = values["mass"]
+        return [M, values["pitch_inertia"]], True, [M, 0.0 * M], [[1.0, values[f"position_{i}"]] for i in range(cls.n_axles)]
 
     # -- the protocol --------------------------------------------------------------------------------
 
@@ -139,116 +311,16 @@ class AxleVehicle(Checked, CrossingVehicle):
         """The front axle's position a_1 [m]: fixed at mid-span, axle i loads the beam at L/2 + a_i."""
         return self.axles[0].position
 
-    @classmethod
-    def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
-        n = cls.n_axles
-        M, J = values["mass"], values["pitch_inertia"]
-        z, th, u = y[0], y[1], y[2 : 2 + n]
-        dz_, dth, du = y[2 + n], y[3 + n], y[4 + n : 4 + 2 * n]
-        contacts, wheel_acc = [], []
-        force, moment = 0.0, 0.0
-        energy = 0.5 * M * dz_**2 + 0.5 * J * dth**2 - g * M * z
-        dissipation = 0.0
-        for i, p in enumerate(points):
-            a, m, ks, cs, kt, ct, r0 = (values[f"{v}_{i}"] for v in AXLE_VALUES)
-            stroke, rate = z + a * th - u[i], dz_ + a * dth - du[i]
-            S = ks * stroke + cs * rate
-            dz = u[i] - p.wC - p.rC
-            dzd = du[i] - p.deck_rate - p.rCd
-            R_if = kt * dz + ct * dzd
-            R = p.s * R_if
-            view = types.SimpleNamespace(Q_if_contact=R_if, dz=dz, par={"k2": kt})
-            contacts.append(ContactOutput(R=R, R_if=R_if, psi=p.patch(patch_length_squared(dz, r0)),
-                                          guard=ca.if_else(p.s > 0.5, R_if, p.law.flight_guard(view)), dz=dz, road_power=-R * p.rCd))  # fmt: skip
-            wheel_acc.append((m * g + S - R) / m)
-            force, moment = force + S, moment + a * S
-            energy += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * p.s * kt * dz**2 - g * m * u[i]
-            dissipation += cs * rate**2 + p.s * ct * dzd**2
-        body = g - force / M
-        ydot = ca.vertcat(dz_, dth, du, body, -moment / J, *wheel_acc)
-        return VehicleBlock(ydot=ydot, contacts=contacts, body=body, axle=wheel_acc[0], energy=energy, dissipation=dissipation)
 
-    def _equilibrium(self, g: float, ground: np.ndarray) -> tuple[float, float, np.ndarray]:
-        """(z, theta, F): the body's rest position and each suspension's force [m, rad, N] with
-        the ground (deck + road) under axle i at ``ground[i]`` (down positive): each axle is the
-        tyre and the suspension in series, F_i = k_i (z + a_i theta - ground_i - m_i g / k_t,i),
-        k_i = k_s k_t / (k_s + k_t), and the body's force and moment balance."""
-        a = np.array([x.position for x in self.axles])
-        ks, kt = np.array([x.k_suspension for x in self.axles]), np.array([x.k_tyre for x in self.axles])
-        k = ks * kt / (ks + kt)
-        shift = ground + np.array([x.mass for x in self.axles]) * g / kt
-        A = np.array([[k.sum(), (k * a).sum()], [(k * a).sum(), (k * a * a).sum()]])
-        rhs = np.array([self.mass * g + (k * shift).sum(), (k * a * shift).sum()])
-        if self.n_axles == 1:  # no pitch stiffness: the body stays level
-            z, th = rhs[0] / A[0, 0], 0.0
-        else:
-            z, th = np.linalg.solve(A, rhs)
-        return float(z), float(th), k * (z + a * th - shift)
-
-    def static_loads(self, g: float) -> list[tuple[float, float | None]]:
-        _, _, F = self._equilibrium(g, np.zeros(self.n_axles))
-        loads = F + np.array([x.mass for x in self.axles]) * g
-        return [(float(W), float(patch_length_squared(W / x.k_tyre, x.r0))) for W, x in zip(loads, self.axles)]
-
-    def static_state(self, g: float, deck: list[StaticDeck]) -> np.ndarray:
-        ground = np.array([d.w + d.r for d in deck])
-        z, th, F = self._equilibrium(g, ground)
-        loads = F + np.array([x.mass for x in self.axles]) * g
-        u = ground + loads / np.array([x.k_tyre for x in self.axles])
-        return np.concatenate([[z, th], u, np.zeros(self.n_axles + 2)])
-
-    def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(M, C, K) on a rigid road in the coordinates (z, theta, u_1..u_n) [kg, kg m^2; N s/m; N/m]."""
-        n = self.n_axles
-        M = np.diag([self.mass, self.pitch_inertia] + [x.mass for x in self.axles])
-        out = []
-        for s, t in (("c_suspension", "c_tyre"), ("k_suspension", "k_tyre")):
-            K = np.zeros((n + 2, n + 2))
-            for i, x in enumerate(self.axles):
-                e = np.zeros(n + 2)
-                e[0], e[1], e[2 + i] = 1.0, x.position, -1.0  # the suspension's stroke
-                K += getattr(x, s) * np.outer(e, e)
-                K[2 + i, 2 + i] += getattr(x, t)
-            out.append(K)
-        return M, out[0], out[1]
-
-    def pitch_acceleration(self, y: np.ndarray) -> np.ndarray:
-        """theta'' [rad/s^2] at states ``y`` (n, states) of this vehicle: - sum a_i S_i / J."""
-        n = self.n_axles
-        a = np.array([x.position for x in self.axles])
-        ks, cs = np.array([x.k_suspension for x in self.axles]), np.array([x.c_suspension for x in self.axles])
-        y = np.atleast_2d(y)
-        stroke = y[:, :1] + a * y[:, 1:2] - y[:, 2 : 2 + n]
-        rate = y[:, 2 + n : 3 + n] + a * y[:, 3 + n : 4 + n] - y[:, 4 + n :]
-        return -((ks * stroke + cs * rate) @ a) / self.pitch_inertia
-
-    def crossing_summary(self, result: Any, j: int) -> dict[str, Any]:
-        """``pitch_acc_rms`` [rad/s^2] (over the time on the span, its mean removed, as the body's
-        acceleration) and ``axles``, front first: ``Q_rms`` (RMS tyre force over the window, the
-        static load included) and ``Q_min`` [N], ``t_lc`` (time in flight) [s], ``lift_offs`` and
-        ``first_lift_off`` [s]."""
-        o = 2 * result.N + sum(len(p.vehicle.crossing_states) for p in result.traffic.passages[:j])
-        y = result.x[:, o : o + len(self.crossing_states)]
-        mask = result.on_span(j)
-        pitch = self.pitch_acceleration(y[mask])
-        pitch = pitch - np.mean(pitch) if pitch.size else pitch
-        t = result.t
-        duration = t[-1] - t[0]
-        axles = []
-        for c, point in zip(result.contact_columns(j), self.contact_points):
-            R = result.signals["R"][:, c]
-            own = [e for e in result.switches(j) if e.contact in (point.name, None)]
-            lifts = [e.t for e in own if e.name == "lift-off"]
-            lands = [e.t for e in own if e.name == "touch-down"]
-            flight = sum(end - start for start, end in zip(lifts, lands + [t[-1]] * (len(lifts) - len(lands))))
-            axles.append({"name": point.name, "Q_rms": float(np.sqrt(np.trapezoid(R * R, t) / duration)), "Q_min": float(np.min(R)),
-                          "t_lc": float(flight), "lift_offs": len(lifts), "first_lift_off": float(lifts[0]) if lifts else None})  # fmt: skip
-        return {"pitch_acc_rms": float(np.sqrt(np.mean(pitch**2))) if pitch.size else math.nan, "axles": axles}
-
-    def natural_frequencies(self) -> list[float]:
-        M, _, K = self.matrices()
-        w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
-        return sorted(float(math.sqrt(max(v, 0.0)) / (2.0 * math.pi)) for v in w2)
+def check_axles(vehicle: BodiesOnAxles, name: str, axles: tuple[Axle, ...], g: float = 9.81) -> None:
+    """Positions strictly decreasing (front first), and each tyre's static deflection below its
+    radius."""
+    positions = [a.position for a in axles]
+    if any(b >= a for a, b in zip(positions, positions[1:])):
+        raise ParameterError(name, positions, "positions must be strictly decreasing (front first)")
+    for i, ((W, _), a) in enumerate(zip(vehicle.static_loads(g), vehicle.all_axles())):
+        if not W / a.k_tyre < a.r0:
+            raise ParameterError(f"axles[{i}].k_tyre", a.k_tyre, f"static tyre deflection must be < r0 = {a.r0} m")
 
 
 def _axle_class(n: int) -> type[AxleVehicle]:
