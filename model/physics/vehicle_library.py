@@ -9,6 +9,13 @@
   3 kN s/m), the rear axle with the values of the tractor's rear axle of VBI-2D's example vehicles
   (D. Cantero, VBI-2D, github.com/DanielCanteroNTNU/VBI-2D, ``Vehicle_2A3``: 1100 kg, 1000 kN/m,
   3500 kN/m) 2.0 m behind the centre of gravity (a 5.5 m wheelbase: assumed).
+- ``tractor-semitrailer``: composed from VBI-2D's example articulated vehicle (``Vehicle_2A3``:
+  the bodies 4500 and 31 450 kg, 4604 and 16 302 kg m^2, the hinge 2.15 m behind the tractor's
+  centre of gravity and 6.15 m ahead of the semitrailer's, damping 1 kN s/m and 10 kN s/m) in the
+  1 + 2 + 2 layout: the steer axle 0.5 m ahead (VBI-2D's front axle: 700 kg, 400 kN/m, 1750 kN/m),
+  a drive tandem 1.3 m apart centred 2.5 m behind (each with VBI-2D's tractor rear axle values,
+  1100 kg, 1000 kN/m, 3500 kN/m), the semitrailer tandem at 1.8 and 2.9 m behind its centre of
+  gravity (VBI-2D's first two semitrailer axles: 750 kg, 750 kN/m, 3500 kN/m).
 - ``truck-3``: composed, not a published vehicle: ``truck-2``'s body and front axle with a rear
   tandem of two axles 1.3 m apart centred 2.0 m behind the centre of gravity, each with the
   semitrailer axle values of VBI-2D's example (750 kg, 750 kN/m, 3500 kN/m), damping as
@@ -24,6 +31,7 @@ from collections.abc import Callable
 from typing import Any
 
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.articulated import Articulated, articulated
 from wheelhop.model.physics.axles import Axle, AxleVehicle, axle_vehicle
 from wheelhop.model.registry import Registry
 
@@ -55,6 +63,16 @@ def truck_3() -> AxleVehicle:
     """A three-axle rigid truck with a rear tandem (composed: see the module docstring)."""
     tandem = tuple(Axle(position=p, mass=750.0, k_suspension=750e3, c_suspension=10e3, k_tyre=3500e3, c_tyre=3e3) for p in (-1.35, -2.65))
     return axle_vehicle(mass=22000.0, pitch_inertia=120000.0, axles=(_truck_front(), *tandem))
+
+
+@AXLE_LIBRARY.register("tractor-semitrailer")
+def tractor_semitrailer() -> Articulated:
+    """A tractor-semitrailer, 1 + 2 + 2 axles (composed: see the module docstring)."""
+    steer = Axle(position=0.5, mass=700.0, k_suspension=400e3, c_suspension=1e3, k_tyre=1750e3, c_tyre=1e4)
+    drive = tuple(Axle(position=p, mass=1100.0, k_suspension=1000e3, c_suspension=1e3, k_tyre=3500e3, c_tyre=1e4) for p in (-1.85, -3.15))
+    trailer = tuple(Axle(position=p, mass=750.0, k_suspension=750e3, c_suspension=1e3, k_tyre=3500e3, c_tyre=1e4) for p in (-1.8, -2.9))
+    return articulated((steer, *drive), trailer, tractor_mass=4500.0, tractor_pitch_inertia=4604.0, trailer_mass=31450.0,
+                       trailer_pitch_inertia=16302.0, hinge_tractor=-2.15, hinge_trailer=6.15)  # fmt: skip
 
 
 def built_in(name: str) -> AxleVehicle:

@@ -29,6 +29,7 @@ import numpy as np
 
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, choice, quantity
+from wheelhop.model.physics.articulated import ARTICULATED_KINDS
 from wheelhop.model.physics.axles import AXLE_CLASSES, AXLE_KINDS
 from wheelhop.model.physics.parameters import Vehicle
 from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
@@ -133,7 +134,8 @@ class MovingMass(Checked, CrossingVehicle):
         return np.array([deck[0].w, deck[0].rate])
 
 
-for _name, _cls in (("quarter-car", Vehicle), ("sprung-mass", SprungMass), ("force", MovingForce), ("mass", MovingMass), *zip(AXLE_KINDS, AXLE_CLASSES)):
+for _name, _cls in (("quarter-car", Vehicle), ("sprung-mass", SprungMass), ("force", MovingForce), ("mass", MovingMass), *zip(AXLE_KINDS, AXLE_CLASSES),
+                    *ARTICULATED_KINDS.items()):
     VEHICLES.add(_name, _cls)
 del _name, _cls
 

@@ -53,4 +53,4 @@ def test_bridge_json_gives_each_axle(capsys: pytest.CaptureFixture[str], vehicle
 
 def test_an_unknown_vehicle_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "bridge", "--vehicle", "truck-9", "--modes", "3")
-    assert code == 2 and "half-car, truck-2, truck-3" in err and "Traceback" not in err
+    assert code == 2 and "half-car, truck-2, truck-3, tractor-semitrailer" in err and "Traceback" not in err

@@ -60,7 +60,7 @@ def hand_matrices() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def test_the_kinds_and_the_library() -> None:
     assert type(CAR).__name__ == "AxleVehicle2" and Passage(CAR).kind == "axles-2"
     assert all(k in VEHICLES for k in AXLE_KINDS)
-    assert set(AXLE_LIBRARY.names()) == {"half-car", "truck-2", "truck-3"}
+    assert set(AXLE_LIBRARY.names()) == {"half-car", "truck-2", "truck-3", "tractor-semitrailer"}
     assert [v.n_axles for v in (built_in("half-car"), built_in("truck-2"), built_in("truck-3"))] == [2, 2, 3]
     with pytest.raises(ParameterError, match="strictly decreasing"):
         axle_vehicle(axles=(Axle(position=-1.0), Axle(position=1.0)))
