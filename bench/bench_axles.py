@@ -65,11 +65,16 @@ def main() -> None:
         base = None
         vehicles = [("quarter car", Vehicle()), ("half-car", built_in("half-car"))]
         if make is crossing:
-            vehicles += [("truck-2", built_in("truck-2")), ("truck-3", built_in("truck-3")), ("five-axle rigid", five_axles())]
+            vehicles += [
+                ("truck-2", built_in("truck-2")),
+                ("truck-3", built_in("truck-3")),
+                ("five-axle rigid", five_axles()),
+                ("tractor-semitrailer (1 + 2 + 2)", built_in("tractor-semitrailer")),
+            ]
         for name, vehicle in vehicles:
             cpu, wall, r = timed(make(vehicle))
             base = base or cpu
-            target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if name == "five-axle rigid" else ""
+            target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if name.startswith(("five", "tractor")) else ""
             print(f"  {name:<56} {cpu:8.3f} {wall:9.3f} {cpu / base:6.2f}  {r.stats['scheme'].split(',')[0]}, {len(r.switches())} switches{target}")
 
 

@@ -129,7 +129,9 @@ class BodiesOnAxles(CrossingVehicle):
         contacts, wheel_acc = [], []
         Q = [g * Gk for Gk in Gv]
         energy = -g * sum(Gk * q[k] for k, Gk in enumerate(Gv))
-        energy += 0.5 * (sum(Mq[k] * dq[k] ** 2 for k in range(nq)) if diagonal else sum(Mq[k * nq + l] * dq[k] * dq[l] for k in range(nq) for l in range(nq)))
+        energy += 0.5 * (
+            sum(Mq[k] * dq[k] ** 2 for k in range(nq)) if diagonal else sum(Mq[k * nq + l] * dq[k] * dq[l] for k in range(nq) for l in range(nq))
+        )
         dissipation = 0.0
         for i, p in enumerate(points):
             _, m, ks, cs, kt, ct, r0 = (values[f"{v}_{i}"] for v in AXLE_VALUES)
@@ -185,22 +187,42 @@ class BodiesOnAxles(CrossingVehicle):
         u = ground + (F + np.array([x.mass for x in axles]) * g) / np.array([x.k_tyre for x in axles])
         return np.concatenate([q, u, np.zeros(len(q) + self.n_axles)])
 
+    @classmethod
+    def symbolic_matrices(cls, values: dict[str, ca.SX], s: ca.SX, rC: ca.SX, rCd: ca.SX, g: ca.SX) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+        """(M, C, K, F) on a rigid road, M x'' + C x' + K x = F in x = (q, u_1..u_n), from the
+        value symbols, the contact states s (n,) and the road input under each axle, rC (down
+        positive, -height) and its rate rCd (n,) [kg, kg m^2; N s/m; N/m; N]."""
+        n = cls.n_axles
+        Mq, diagonal, Gv, Cq = cls.bodies(values)
+        nq = len(Gv)
+        M = ca.SX.zeros(nq + n, nq + n)
+        for k in range(nq):
+            for l in range(nq):
+                if diagonal and k == l:
+                    M[k, k] = Mq[k]
+                elif not diagonal:
+                    M[k, l] = Mq[k * nq + l]
+        C, K = ca.SX.zeros(nq + n, nq + n), ca.SX.zeros(nq + n, nq + n)
+        F = ca.vertcat(*[g * Gk for Gk in Gv], ca.SX.zeros(n))
+        for i in range(n):
+            _, m, ks, cs, kt, ct, _ = (values[f"{v}_{i}"] for v in AXLE_VALUES)
+            M[nq + i, nq + i] = m
+            e = ca.vertcat(*Cq[i], ca.SX.zeros(n))
+            e[nq + i] = -1.0  # the suspension's stroke e.x
+            C += cs * ca.mtimes(e, e.T)
+            K += ks * ca.mtimes(e, e.T)
+            C[nq + i, nq + i] += s[i] * ct
+            K[nq + i, nq + i] += s[i] * kt
+            F[nq + i] = m * g + s[i] * (kt * rC[i] + ct * rCd[i])
+        return M, C, K, F
+
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(M, C, K) on a rigid road in the coordinates (q, u_1..u_n) [kg, kg m^2; N s/m; N/m]."""
-        axles = self.all_axles()
-        Mq, _, Cq = self._numeric_bodies()
-        nq, n = len(Mq), self.n_axles
-        M = scipy_block(Mq, np.diag([x.mass for x in axles]))
-        out = []
-        for s, t in (("c_suspension", "c_tyre"), ("k_suspension", "k_tyre")):
-            K = np.zeros((nq + n, nq + n))
-            for i, x in enumerate(axles):
-                e = np.zeros(nq + n)
-                e[:nq], e[nq + i] = Cq[i], -1.0  # the suspension's stroke
-                K += getattr(x, s) * np.outer(e, e)
-                K[nq + i, nq + i] += getattr(x, t)
-            out.append(K)
-        return M, out[0], out[1]
+        """(M, C, K) on a rigid road, every tyre in contact, in the coordinates (q, u_1..u_n)
+        [kg, kg m^2; N s/m; N/m] (:meth:`symbolic_matrices` at this vehicle's values)."""
+        n = self.n_axles
+        values = {k: ca.SX(v) for k, v in self.values().items()}
+        M, C, K, _ = self.symbolic_matrices(values, ca.SX.ones(n), ca.SX.zeros(n), ca.SX.zeros(n), ca.SX(9.81))
+        return tuple(np.array(ca.evalf(A)) for A in (M, C, K))  # type: ignore[return-value]
 
     def accelerations(self, y: np.ndarray, g: float = 9.81) -> np.ndarray:
         """The bodies' q'' [m/s^2, rad/s^2] at states ``y`` (n, states) of this vehicle."""
@@ -243,13 +265,6 @@ class BodiesOnAxles(CrossingVehicle):
         M, _, K = self.matrices()
         w2 = np.linalg.eigvals(np.linalg.solve(M, K)).real
         return sorted(float(math.sqrt(max(v, 0.0)) / (2.0 * math.pi)) for v in w2)
-
-
-def scipy_block(A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """The block-diagonal matrix of A and B."""
-    out = np.zeros((A.shape[0] + B.shape[0], A.shape[1] + B.shape[1]))
-    out[: A.shape[0], : A.shape[1]], out[A.shape[0] :, A.shape[1] :] = A, B
-    return out
 
 
 @dataclass(frozen=True)

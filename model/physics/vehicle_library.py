@@ -97,14 +97,14 @@ def axles_from_table(values: dict[str, Any], source: str = "vehicle table") -> A
     if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
         raise ParameterError(f"{source} axles", tables, "must be one [[vehicles.axles]] table per axle, front first")
     body = _fields(AxleVehicle, values, source)
-    axles = tuple(_named(lambda: Axle(**_fields(Axle, t, f"{source}: axles[{i}]")), f"{source}: axles[{i}]") for i, t in enumerate(tables))
-    return _named(lambda: axle_vehicle(**body, axles=axles), source)
+    axles = tuple(_named(Axle, _fields(Axle, t, f"{source}: axles[{i}]"), f"{source}: axles[{i}]") for i, t in enumerate(tables))
+    return _named(axle_vehicle, {**body, "axles": axles}, source)
 
 
-def _named(build: Callable[[], Any], source: str) -> Any:
-    """``build()``, its ParameterError naming the table it came from."""
+def _named(build: Callable[..., Any], values: dict[str, Any], source: str) -> Any:
+    """``build(**values)``, its ParameterError naming the table it came from."""
     try:
-        return build()
+        return build(**values)
     except ParameterError as exc:
         raise ParameterError(exc.field if exc.field.startswith(source) else f"{source} {exc.field}", exc.value, exc.rule) from None
 
@@ -112,7 +112,9 @@ def _named(build: Callable[[], Any], source: str) -> Any:
 def _built_in_table(name: str) -> Callable[[dict[str, Any], str], AxleVehicle]:
     def read(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle:
         if values:
-            raise ParameterError(f"{source} {next(iter(values))}", None, f"is not a field: {name} is a built-in vehicle (give kind = \"axles\" to set its values)")
+            raise ParameterError(
+                f"{source} {next(iter(values))}", None, f'is not a field: {name} is a built-in vehicle (give kind = "axles" to set its values)'
+            )
         return built_in(name)
 
     return read

@@ -134,8 +134,14 @@ class MovingMass(Checked, CrossingVehicle):
         return np.array([deck[0].w, deck[0].rate])
 
 
-for _name, _cls in (("quarter-car", Vehicle), ("sprung-mass", SprungMass), ("force", MovingForce), ("mass", MovingMass), *zip(AXLE_KINDS, AXLE_CLASSES),
-                    *ARTICULATED_KINDS.items()):
+for _name, _cls in (
+    ("quarter-car", Vehicle),
+    ("sprung-mass", SprungMass),
+    ("force", MovingForce),
+    ("mass", MovingMass),
+    *zip(AXLE_KINDS, AXLE_CLASSES),
+    *ARTICULATED_KINDS.items(),
+):
     VEHICLES.add(_name, _cls)
 del _name, _cls
 

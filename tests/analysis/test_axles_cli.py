@@ -22,7 +22,7 @@ def run(capsys: pytest.CaptureFixture[str], *args: str) -> tuple[int, str, str]:
 
 
 def test_the_example_file_is_the_built_in_truck() -> None:
-    text = '[structure]\nN = 2\n' + EXAMPLE.read_text()
+    text = "[structure]\nN = 2\n" + EXAMPLE.read_text()
     case = BridgeCase.from_toml(text)
     assert case.passages[0].vehicle == built_in("truck-2") and case.passages[0].V == pytest.approx(25.0)
     assert case.structure.kinds == ("axles-2",)

@@ -11,6 +11,7 @@ import casadi as ca
 import numpy as np
 import pytest
 import scipy.linalg
+from reference_half_car import CAR, A, B, hand_matrices
 
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import AXLE_KINDS, Axle, AxleVehicle, axle_vehicle
@@ -26,35 +27,6 @@ from wheelhop.model.traffic import Traffic
 
 G = 9.81
 EPS = np.finfo(float).eps
-
-# A half car with distinct values everywhere (nothing symmetric to hide a swapped index).
-A, B = 1.1, -1.6
-CAR = axle_vehicle(mass=1400.0, pitch_inertia=2100.0, axles=(
-    Axle(position=A, mass=40.0, k_suspension=30e3, c_suspension=2e3, k_tyre=250e3, c_tyre=100.0, r0=0.3),
-    Axle(position=B, mass=55.0, k_suspension=25e3, c_suspension=1.5e3, k_tyre=280e3, c_tyre=150.0, r0=0.32),
-))  # fmt: skip
-
-
-def hand_matrices() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, C, K of the 4-DOF half car in (z, theta, u_f, u_r), typed from the free-body diagrams:
-    the suspension strokes z + a theta - u, down positive, theta nose down."""
-    m, J, mf, mr = 1400.0, 2100.0, 40.0, 55.0
-    kf, kr, cf, cr, ktf, ktr, ctf, ctr = 30e3, 25e3, 2e3, 1.5e3, 250e3, 280e3, 100.0, 150.0
-    a, b = A, -B
-    M = np.diag([m, J, mf, mr])
-    K = np.array([
-        [kf + kr, kf * a - kr * b, -kf, -kr],
-        [kf * a - kr * b, kf * a**2 + kr * b**2, -kf * a, kr * b],
-        [-kf, -kf * a, kf + ktf, 0.0],
-        [-kr, kr * b, 0.0, kr + ktr],
-    ])  # fmt: skip
-    C = np.array([
-        [cf + cr, cf * a - cr * b, -cf, -cr],
-        [cf * a - cr * b, cf * a**2 + cr * b**2, -cf * a, cr * b],
-        [-cf, -cf * a, cf + ctf, 0.0],
-        [-cr, cr * b, 0.0, cr + ctr],
-    ])  # fmt: skip
-    return M, C, K
 
 
 def test_the_kinds_and_the_library() -> None:
@@ -117,7 +89,9 @@ def test_static_axle_loads_by_hand() -> None:
     assert loads[0] == pytest.approx(1400.0 * G * (-B) / l + 40.0 * G, rel=1e-13)
     assert loads[1] == pytest.approx(1400.0 * G * A / l + 55.0 * G, rel=1e-13)
     assert CAR.weight(G) == pytest.approx((1400.0 + 95.0) * G, rel=1e-13)
-    three = axle_vehicle(mass=20e3, pitch_inertia=5e4, axles=tuple(Axle(position=p, mass=600.0, k_suspension=5e5, k_tyre=2e6) for p in (2.0, -1.0, -2.0)))
+    three = axle_vehicle(
+        mass=20e3, pitch_inertia=5e4, axles=tuple(Axle(position=p, mass=600.0, k_suspension=5e5, k_tyre=2e6) for p in (2.0, -1.0, -2.0))
+    )
     np.testing.assert_allclose([W for W, _ in three.static_loads(G)], 20e3 * G * np.array([11.0, 8.0, 7.0]) / 26.0 + 600.0 * G, rtol=1e-13)
     # The patch is the tyre's at its static deflection, as the quarter car's.
     W, dC2 = CAR.static_loads(G)[0]

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 from scipy.integrate import solve_ivp
 
 from wheelhop.model.physics.crossing import CrossingStructure
@@ -142,13 +141,14 @@ def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
     switches: list[tuple[float, int, str]] = []
     T = []
     while t0 < t_end:
+        now = contact.copy()
         events = []
         for i in range(2):
-            ev = lambda t, y, i=i, c=contact.copy(): guards(t, y, c)[i]  # noqa: E731
+            ev = lambda t, y, i=i, c=now: guards(t, y, c)[i]  # noqa: E731
             ev.terminal, ev.direction = True, (-1.0 if contact[i] else 1.0)
             events.append(ev)
         stop = min([k for k in kinks if k > t0 + 1e-12] + [t_end])
-        sol = solve_ivp(lambda t, y, c=contact.copy(): vehicle_rates(car, y, *ground(t), c)[0], (t0, stop), y, method="DOP853", events=events,
+        sol = solve_ivp(lambda t, y, c=now: vehicle_rates(car, y, *ground(t), c)[0], (t0, stop), y, method="DOP853", events=events,
                         rtol=1e-11, atol=1e-14, dense_output=True)  # fmt: skip
         T.append(sol)
         hit = [(te[0], i) for i, te in enumerate(sol.t_events) if te.size]

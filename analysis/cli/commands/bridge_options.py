@@ -18,7 +18,11 @@ def add_bridge_case(p: argparse.ArgumentParser) -> None:
 
     field_flag(p, "--speed", "speed", check=check_speed, type=float, metavar="KMH", help="every vehicle's speed [km/h] (default: the file's, or 100)")
     names = ", ".join((*(n for n in VEHICLES.names() if n not in AXLE_KINDS and n not in ARTICULATED_KINDS), *AXLE_LIBRARY.names()))
-    p.add_argument("--vehicle", metavar="NAME|FILE.toml", help=f"one vehicle: a kind with its default values (see --set), a built-in vehicle, or a file's [[vehicles]] table ({names})")
+    p.add_argument(
+        "--vehicle",
+        metavar="NAME|FILE.toml",
+        help=f"one vehicle: a kind with its default values (see --set), a built-in vehicle, or a file's [[vehicles]] table ({names})",
+    )
     p.add_argument("--vehicles", metavar="FILE", help="the vehicles from a TOML file of [[vehicles]] tables (a convoy, opposing traffic)")
     add_modes(p, "number of span modes, all of them (default 20)")
     add_law(p, "the quarter car's pressure law (default uniform)")
