@@ -36,7 +36,7 @@ from wheelhop.model.physics.axles import Axle, AxleVehicle, axle_vehicle
 from wheelhop.model.registry import Registry
 
 #: The built-in vehicles with axles by name: each a function giving the vehicle.
-AXLE_LIBRARY: Registry[Callable[[], AxleVehicle]] = Registry("built-in vehicle", "vehicle")
+AXLE_LIBRARY: Registry[Callable[[], AxleVehicle | Articulated]] = Registry("built-in vehicle", "vehicle")
 
 
 @AXLE_LIBRARY.register("half-car")
@@ -75,7 +75,7 @@ def tractor_semitrailer() -> Articulated:
                        trailer_pitch_inertia=16302.0, hinge_tractor=-2.15, hinge_trailer=6.15)  # fmt: skip
 
 
-def built_in(name: str) -> AxleVehicle:
+def built_in(name: str) -> AxleVehicle | Articulated:
     """The built-in vehicle of that name (:data:`AXLE_LIBRARY`)."""
     return AXLE_LIBRARY[name]()
 
@@ -93,12 +93,26 @@ def axles_from_table(values: dict[str, Any], source: str = "vehicle table") -> A
     taken out): ``mass``, ``pitch_inertia`` and a list ``axles`` of :class:`Axle` tables, front
     first (``[[vehicles.axles]]``)."""
     values = dict(values)
-    tables = values.pop("axles", None)
-    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
-        raise ParameterError(f"{source} axles", tables, "must be one [[vehicles.axles]] table per axle, front first")
+    axles = _axle_tables(values.pop("axles", None), source, "axles")
     body = _fields(AxleVehicle, values, source)
-    axles = tuple(_named(Axle, _fields(Axle, t, f"{source}: axles[{i}]"), f"{source}: axles[{i}]") for i, t in enumerate(tables))
     return _named(axle_vehicle, {**body, "axles": axles}, source)
+
+
+def _axle_tables(tables: Any, source: str, name: str) -> tuple[Axle, ...]:
+    if not isinstance(tables, list) or not tables or not all(isinstance(t, dict) for t in tables):
+        raise ParameterError(f"{source} {name}", tables, f"must be one [[vehicles.{name}]] table per axle, front first")
+    return tuple(_named(Axle, _fields(Axle, t, f"{source}: {name}[{i}]"), f"{source}: {name}[{i}]") for i, t in enumerate(tables))
+
+
+def articulated_from_table(values: dict[str, Any], source: str = "vehicle table") -> Articulated:
+    """A tractor-semitrailer from a ``[[vehicles]]`` table of ``kind = "articulated"``: the
+    bodies' fields of :class:`~wheelhop.model.physics.articulated.Articulated` and the lists
+    ``tractor_axles`` and ``trailer_axles`` (``[[vehicles.tractor_axles]]``, ...), front first."""
+    values = dict(values)
+    tractor = _axle_tables(values.pop("tractor_axles", None), source, "tractor_axles")
+    trailer = _axle_tables(values.pop("trailer_axles", None), source, "trailer_axles")
+    body = _fields(Articulated, values, source)
+    return _named(articulated, {"tractor_axles": tractor, "trailer_axles": trailer, **body}, source)
 
 
 def _named(build: Callable[..., Any], values: dict[str, Any], source: str) -> Any:
@@ -109,8 +123,8 @@ def _named(build: Callable[..., Any], values: dict[str, Any], source: str) -> An
         raise ParameterError(exc.field if exc.field.startswith(source) else f"{source} {exc.field}", exc.value, exc.rule) from None
 
 
-def _built_in_table(name: str) -> Callable[[dict[str, Any], str], AxleVehicle]:
-    def read(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle:
+def _built_in_table(name: str) -> Callable[[dict[str, Any], str], AxleVehicle | Articulated]:
+    def read(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle | Articulated:
         if values:
             raise ParameterError(
                 f"{source} {next(iter(values))}", None, f'is not a field: {name} is a built-in vehicle (give kind = "axles" to set its values)'
@@ -121,9 +135,11 @@ def _built_in_table(name: str) -> Callable[[dict[str, Any], str], AxleVehicle]:
 
 
 #: The ``[[vehicles]]`` tables read here rather than as one kind's fields, by their ``kind``:
-#: ``"axles"`` (:func:`axles_from_table`) and the built-in names.
-VEHICLE_TABLES: Registry[Callable[[dict[str, Any], str], AxleVehicle]] = Registry("vehicle table", "kind")
+#: ``"axles"`` (:func:`axles_from_table`), ``"articulated"`` (:func:`articulated_from_table`) and
+#: the built-in names.
+VEHICLE_TABLES: Registry[Callable[[dict[str, Any], str], AxleVehicle | Articulated]] = Registry("vehicle table", "kind")
 VEHICLE_TABLES.add("axles", axles_from_table)
+VEHICLE_TABLES.add("articulated", articulated_from_table)
 for _name in AXLE_LIBRARY:
     VEHICLE_TABLES.add(_name, _built_in_table(_name))
 del _name

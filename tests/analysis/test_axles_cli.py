@@ -54,3 +54,19 @@ def test_bridge_json_gives_each_axle(capsys: pytest.CaptureFixture[str], vehicle
 def test_an_unknown_vehicle_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     code, _, err = run(capsys, "bridge", "--vehicle", "truck-9", "--modes", "3")
     assert code == 2 and "half-car, truck-2, truck-3, tractor-semitrailer" in err and "Traceback" not in err
+
+
+def test_an_articulated_vehicle_from_a_table() -> None:
+    v = built_in("tractor-semitrailer")
+    axle = lambda a: "".join(f"{k} = {getattr(a, k)!r}\n" for k in ("position", "mass", "k_suspension", "c_suspension", "k_tyre", "c_tyre"))  # noqa: E731
+    text = '[[vehicles]]\nkind = "articulated"\n' + "".join(
+        f"{k} = {getattr(v, k)!r}\n"
+        for k in ("tractor_mass", "tractor_pitch_inertia", "trailer_mass", "trailer_pitch_inertia", "hinge_tractor", "hinge_trailer")
+    )
+    text += "".join(f"[[vehicles.tractor_axles]]\n{axle(a)}" for a in v.tractor_axles) + "".join(
+        f"[[vehicles.trailer_axles]]\n{axle(a)}" for a in v.trailer_axles
+    )
+    case = BridgeCase.from_toml(text)
+    assert case.passages[0].vehicle == v and case.structure.kinds == ("articulated-3-2",)
+    with pytest.raises(ParameterError, match="trailer_axles: must be one"):
+        BridgeCase.from_toml(text.split("[[vehicles.trailer_axles]]")[0])
