@@ -17,9 +17,18 @@ def add_bridge_case(p: argparse.ArgumentParser) -> None:
     from wheelhop.model.physics.vehicles import VEHICLES
 
     field_flag(p, "--speed", "speed", check=check_speed, type=float, metavar="KMH", help="every vehicle's speed [km/h] (default: the file's, or 100)")
-    names = ", ".join((*(n for n in VEHICLES.names() if n not in AXLE_KINDS and n not in ARTICULATED_KINDS), *AXLE_LIBRARY.names()))
+    # The kinds of vehicles with axles have no default values: their vehicles are the built-in ones or a file's.
+    choices = (*(n for n in VEHICLES.names() if n not in AXLE_KINDS and n not in ARTICULATED_KINDS), *AXLE_LIBRARY.names())
+    names = ", ".join(choices)
+
+    def vehicle(text: str) -> str:
+        if text.endswith(".toml") or text in choices:
+            return text
+        raise argparse.ArgumentTypeError(f"invalid choice: {text!r} (choose from {names}, or give a FILE.toml)")
+
     p.add_argument(
         "--vehicle",
+        type=vehicle,
         metavar="NAME|FILE.toml",
         help=f"one vehicle: a kind with its default values (see --set), a built-in vehicle, or a file's [[vehicles]] table ({names})",
     )
