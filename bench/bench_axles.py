@@ -78,5 +78,24 @@ def main() -> None:
             print(f"  {name:<56} {cpu:8.3f} {wall:9.3f} {cpu / base:6.2f}  {r.stats['scheme'].split(',')[0]}, {len(r.switches())} switches{target}")
 
 
+def amplification_curve() -> None:
+    """The tractor-semitrailer's amplification over 60 speeds on 2 workers (start-up included)."""
+    import dataclasses
+
+    from wheelhop.analysis.studies.bridge import speed_sweep
+    from wheelhop.analysis.studies.bridge_case import BridgeCase
+
+    base = BridgeCase()
+    case = dataclasses.replace(base, passages=(dataclasses.replace(base.passages[0], vehicle=built_in("tractor-semitrailer")),),
+                               structure=dataclasses.replace(base.structure, kinds=("articulated-3-2",)))  # fmt: skip
+    speeds = [10.0 + 5.0 * i for i in range(60)]
+    c, w = time.process_time(), time.perf_counter()
+    rows = speed_sweep(case, speeds, workers=2, show_progress=False)
+    failed = sum(1 for r in rows if r["status"] != "ok")
+    print(f"  tractor-semitrailer, 60 speeds, 2 workers ({failed} failed): wall {time.perf_counter() - w:.1f} s (parent CPU {time.process_time() - c:.1f} s)"
+          f"  target <= 60 s: {'OK' if time.perf_counter() - w <= 60.0 else 'MISSED'}")  # fmt: skip
+
+
 if __name__ == "__main__":
     main()
+    amplification_curve()
