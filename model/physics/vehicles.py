@@ -30,6 +30,8 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, choice, quantity
+from wheelhop.model.physics.articulated import ARTICULATED_KINDS
+from wheelhop.model.physics.axles import AXLE_CLASSES, AXLE_KINDS
 from wheelhop.model.physics.parameters import Vehicle
 from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
 from wheelhop.model.registry import Registry
@@ -141,7 +143,14 @@ class MovingMass(Checked, CrossingVehicle):
         return np.array([deck[0].w, deck[0].rate])
 
 
-for _name, _cls in (("quarter-car", Vehicle), ("sprung-mass", SprungMass), ("force", MovingForce), ("mass", MovingMass)):
+for _name, _cls in (
+    ("quarter-car", Vehicle),
+    ("sprung-mass", SprungMass),
+    ("force", MovingForce),
+    ("mass", MovingMass),
+    *zip(AXLE_KINDS, AXLE_CLASSES),
+    *ARTICULATED_KINDS.items(),
+):
     VEHICLES.add(_name, _cls)
 del _name, _cls
 
@@ -193,7 +202,7 @@ class Passage(Checked):
     def kinematics(self, L: float) -> tuple[float, float]:
         """(x0, v): the contact point is at x0 + v t [m, m/s]."""
         if self.path == "fixed":
-            return 0.5 * L, 0.0
+            return 0.5 * L + self.vehicle.reference_ahead(), 0.0
         if self.path == "forward":
             return -self.V * self.entry, self.V
         return L + self.V * self.entry, -self.V
