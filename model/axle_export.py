@@ -21,6 +21,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.files import write_bytes_atomic, write_text_atomic, write_with_atomic
 from wheelhop.model.physics.axles import BodiesOnAxles
@@ -46,6 +47,7 @@ def axle_functions(cls: type[BodiesOnAxles]) -> dict[str, ca.Function]:
     }
 
 
+@checked()
 def numeric_matrices(vehicle: BodiesOnAxles, g: float = 9.81) -> dict[str, np.ndarray]:
     """M, C, K, F with every tyre in contact on a flat rigid road, and the static state x0 (its
     positions; K x0 = F)."""
@@ -58,6 +60,7 @@ def numeric_matrices(vehicle: BodiesOnAxles, g: float = 9.81) -> dict[str, np.nd
             "F": np.array(fns["F"](ones, zeros, zeros, p)).ravel(), "x0": x0, "p": np.array(p)}  # fmt: skip
 
 
+@checked()
 def export_axle_vehicle(vehicle: BodiesOnAxles, fmt: str, out_dir: str | os.PathLike[str], g: float = 9.81) -> list[Path]:
     """Write the vehicle's M, C, K, F in format ``fmt`` (:data:`AXLE_EXPORT_FORMATS`) into
     ``out_dir`` (created if missing); returns the files written."""

@@ -21,8 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wheelhop.model.arguments import FREQUENCIES, checked, integer_in, real
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import BodiesOnAxles
+from wheelhop.model.scenario import SPEED
 
 
 @dataclass(frozen=True)
@@ -50,6 +52,7 @@ class AxleResponse:
         return -(w**2) * (self.X[:, 0] + x * self.X[:, 1])
 
 
+@checked(f=FREQUENCIES, V=SPEED)
 def frequency_response(vehicle: BodiesOnAxles, f: np.ndarray, V: float) -> AxleResponse:
     """The responses of ``vehicle`` at speed ``V`` [m/s] (see the module docstring)."""
     if not isinstance(vehicle, BodiesOnAxles):
@@ -77,6 +80,7 @@ def frequency_response(vehicle: BodiesOnAxles, f: np.ndarray, V: float) -> AxleR
     return AxleResponse(f=f, X=X, body_acc=-w2 * X[:, 0], pitch_acc=-w2 * X[:, 1], Q=Q, delays=delays)
 
 
+@checked()
 def modes(vehicle: BodiesOnAxles) -> list[tuple[float, str]]:
     """The undamped modes on a rigid road, lowest first: (frequency [Hz], label), labelled by the
     coordinate with the largest share of the mode's kinetic energy (``bounce``, ``pitch``,
@@ -92,6 +96,7 @@ def modes(vehicle: BodiesOnAxles) -> list[tuple[float, str]]:
     return sorted(out)
 
 
+@checked(V=SPEED, Gd0=real("> 0", "m^3"), f_min=real("> 0", "Hz"), f_max=real("> 0", "Hz"), points=integer_in(2))
 def random_road_rms(vehicle: BodiesOnAxles, V: float, Gd0: float, f_min: float = 0.5, f_max: float = 30.0, points: int = 4000) -> dict[str, float]:
     """RMS body acceleration [m/s^2], pitch acceleration [rad/s^2] and dynamic tyre forces [N] on
     an ISO 8608 road Gd(n) = Gd0 (n / 0.1)^-2 [m^3] (Gd0 at n0 = 0.1 cycle/m) between f_min and

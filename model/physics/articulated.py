@@ -21,6 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import FINITE, Checked, quantity
 from wheelhop.model.physics.axles import AXLE_VALUES, Axle, BodiesOnAxles, _state_names, check_axles
@@ -124,6 +125,7 @@ ARTICULATED_CLASSES: dict[tuple[int, int], type[Articulated]] = {(3, 2): Articul
 ARTICULATED_KINDS: dict[str, type[Articulated]] = {"articulated-3-2": Articulated32, "articulated-2-3": Articulated23}
 
 
+@checked()
 def articulated(tractor_axles: tuple[Axle, ...], trailer_axles: tuple[Axle, ...], **bodies: float) -> Articulated:
     """The articulated vehicle of the class for its axle counts (``bodies``: the other fields)."""
     layout = (len(tuple(tractor_axles)), len(tuple(trailer_axles)))

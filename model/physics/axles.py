@@ -39,6 +39,7 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import FINITE, NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.pressure import patch_length_squared
@@ -327,6 +328,7 @@ class AxleVehicle(Checked, BodiesOnAxles):
         return self.axles[0].position
 
 
+@checked()
 def check_axles(vehicle: BodiesOnAxles, name: str, axles: tuple[Axle, ...], g: float = 9.81) -> None:
     """Positions strictly decreasing (front first), and each tyre's static deflection below its
     radius."""
@@ -360,6 +362,7 @@ AXLE_KINDS: tuple[str, ...] = tuple(f"axles-{n}" for n in range(1, MAX_AXLES + 1
 AxleVehicle1, AxleVehicle2, AxleVehicle3, AxleVehicle4, AxleVehicle5, AxleVehicle6, AxleVehicle7, AxleVehicle8, AxleVehicle9 = AXLE_CLASSES
 
 
+@checked()
 def axle_vehicle(mass: float = 3000.0, pitch_inertia: float = 5467.5, axles: tuple[Axle, ...] = ()) -> AxleVehicle:
     """A vehicle with axles (:meth:`AxleVehicle.of`)."""
     return AxleVehicle.of(mass=mass, pitch_inertia=pitch_inertia, axles=axles)

@@ -31,7 +31,15 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import FINITE, NONNEGATIVE, quantity
 from wheelhop.model.physics.iso8608 import ISO8608Profile
 from wheelhop.model.physics.profile import (
-    RoadContext, RoadOption, RoadProfile, Source, TabularProfile, _ShapeProfile, check_samples, read_profile_csv, road_option,
+    RoadContext,
+    RoadOption,
+    RoadProfile,
+    Source,
+    TabularProfile,
+    _ShapeProfile,
+    check_samples,
+    read_profile_csv,
+    road_option,
     symbolic_road_input,
 )  # fmt: skip
 from wheelhop.model.registry import Registry

@@ -30,6 +30,7 @@ import dataclasses
 from collections.abc import Callable
 from typing import Any
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.articulated import Articulated, articulated
 from wheelhop.model.physics.axles import Axle, AxleVehicle, axle_vehicle
@@ -75,6 +76,7 @@ def tractor_semitrailer() -> Articulated:
                        trailer_pitch_inertia=16302.0, hinge_tractor=-2.15, hinge_trailer=6.15)  # fmt: skip
 
 
+@checked()
 def built_in(name: str) -> AxleVehicle | Articulated:
     """The built-in vehicle of that name (:data:`AXLE_LIBRARY`)."""
     return AXLE_LIBRARY[name]()
@@ -88,6 +90,7 @@ def _fields(cls: type, values: dict[str, Any], source: str) -> dict[str, Any]:
     return values
 
 
+@checked()
 def axles_from_table(values: dict[str, Any], source: str = "vehicle table") -> AxleVehicle:
     """A vehicle with axles from a ``[[vehicles]]`` table of ``kind = "axles"`` (its kind already
     taken out): ``mass``, ``pitch_inertia`` and a list ``axles`` of :class:`Axle` tables, front
@@ -104,6 +107,7 @@ def _axle_tables(tables: Any, source: str, name: str) -> tuple[Axle, ...]:
     return tuple(_named(Axle, _fields(Axle, t, f"{source}: {name}[{i}]"), f"{source}: {name}[{i}]") for i, t in enumerate(tables))
 
 
+@checked()
 def articulated_from_table(values: dict[str, Any], source: str = "vehicle table") -> Articulated:
     """A tractor-semitrailer from a ``[[vehicles]]`` table of ``kind = "articulated"``: the
     bodies' fields of :class:`~wheelhop.model.physics.articulated.Articulated` and the lists

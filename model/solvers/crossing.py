@@ -21,11 +21,19 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
-    CROSSING_INTEGRANDS, CROSSING_SIGNALS, KINEMATICS, SPAN_SIGNALS, SPAN_VALUES, VEHICLE_SIGNALS, CrossingModel, CrossingStructure,
+    CROSSING_INTEGRANDS,
+    CROSSING_SIGNALS,
+    KINEMATICS,
+    SPAN_SIGNALS,
+    SPAN_VALUES,
+    VEHICLE_SIGNALS,
+    CrossingModel,
+    CrossingStructure,
     build_crossing_model,
 )  # fmt: skip
 from wheelhop.model.physics.span import Span
@@ -37,7 +45,6 @@ from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_cros
 from wheelhop.model.solvers.events import Event
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
-from wheelhop.model.arguments import checked
 
 
 class CrossingProblem:
