@@ -71,8 +71,9 @@ PATCH_POINTS = 8
 VEHICLE_SIGNALS = ("position", "R", "R_if_contact", "wC", "body_acc", "axle_acc", "dz", "rC")
 #: Span signals.
 SPAN_SIGNALS = ("w_mid", "acc_mid", "energy")
-#: The signals at output points, in the order of the crossing problem's ``signal_function``.
-CROSSING_SIGNALS = VEHICLE_SIGNALS + SPAN_SIGNALS + ("Tdd",)
+#: The signals at output points, in the order of the crossing problem's ``signal_function``: then the
+#: modal accelerations ``Tdd`` and their time derivatives ``Tddd`` (N,).
+CROSSING_SIGNALS = VEHICLE_SIGNALS + SPAN_SIGNALS + ("Tdd", "Tddd")
 #: The integrals carried as quadratures.
 CROSSING_INTEGRANDS = ("dissipated", "road_work", "patch_work", "convective_work")
 

@@ -86,7 +86,11 @@ class CrossingProblem:
         """``signals(t, x, s, u, base)``: :data:`CROSSING_SIGNALS` at an output point."""
         m = self.model
         N = m.N
-        exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [m.xdot[N : 2 * N]]
+        Tdd = m.xdot[N : 2 * N]
+        # The modal accelerations' time derivative along the flow, so that maxima between output points
+        # can be found from a cubic through two points and their slopes (crossing_result.hermite_peak).
+        Tddd = ca.jtimes(Tdd, m.x, m.xdot) + ca.jacobian(Tdd, m.t)
+        exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
         return ca.Function("crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS))
 
     # -- the linear part (for the exponential integrator) --------------------------------------------
@@ -354,7 +358,9 @@ def simulate_crossing(
         or :class:`~wheelhop.model.solvers.exponential.Exponential`; default
         :class:`~wheelhop.model.solvers.choose.Auto` (the exponential integrator, or Adams with a
         moving mass or above 1 ms: :func:`~wheelhop.model.solvers.choose.select`), named in
-        ``result.stats["scheme"]``.
+        ``result.stats["scheme"]``; with a riding mass its ``atol`` is tightened to
+        ``rtol g / omega_N^2`` so that the contact force is as accurate as the displacements
+        (a solver given here keeps its own tolerances).
     cache, progress
         As for :func:`~wheelhop.model.solvers.simulate.simulate`.
 
@@ -364,6 +370,7 @@ def simulate_crossing(
     """
     span = Span() if span is None else span
     traffic = Traffic() if traffic is None else traffic
+    default = solver is None
     solver = Auto() if solver is None else solver
     for name, value, cls in (("span", span, Span), ("traffic", traffic, Traffic), ("solver", solver, Solver)):
         if not isinstance(value, cls):
@@ -376,6 +383,25 @@ def simulate_crossing(
         raise ParameterError("structure", type(structure).__name__, "must be a CrossingStructure")
     cache = resolve_cache(cache)
     problem = crossing_problem(structure, traffic.profile, cache)
+    note = ""
+    if default and structure.riding:
+        solver, note = _force_tolerance(solver, span, structure.N, float(g))
     result = solver.solve(Run(problem, (span, float(g)), traffic, cache, progress=progress))
     result.stats.setdefault("scheme", f"{solver.name}, as given")
+    result.stats["scheme"] += note
     return result
+
+
+def _force_tolerance(solver: Auto, span: Span, N: int, g: float) -> tuple[Auto, str]:
+    """The default solver with its absolute tolerance tightened for a riding mass's contact force.
+
+    A riding mass's force R = m (g - a_deck) reads the deck's acceleration, to which mode k's
+    amplitude error contributes omega_k^2 times itself: with atol on the modes, R is off by up to
+    about m omega_N^2 atol (measured at N = 20 on the 25 m span, atol 1e-10: 2.6e-3 m g, while the
+    displacements were within 2e-7 of a tight reference). atol <= rtol g / omega_N^2 makes R as
+    accurate, relatively, as the displacements (there: 1.3e-7 m g, 2.7x the CPU time)."""
+    omega = float(span.frequencies(N)[-1])
+    atol = min(solver.atol, solver.rtol * g / omega**2)
+    if atol >= solver.atol:
+        return solver, ""
+    return dataclasses.replace(solver, atol=atol), f"; atol {atol:.2g} for the riding mass's contact force (rtol g / omega_N^2)"

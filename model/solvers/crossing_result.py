@@ -14,6 +14,11 @@ from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.traffic import Traffic
 
+#: The most an output step may turn the fastest mode [rad] for maxima between output points: a
+#: cubic Hermite's relative error on a sine is about turn^4 / 384 (measured at N = 20: dt = 0.1 ms,
+#: 1.2 rad, 6e-4 low; 1 ms, 12 rad, 5 % high).
+RESOLVED_TURN = 1.25
+
 
 @dataclass
 class CrossingResult:
@@ -96,10 +101,30 @@ class CrossingResult:
 
     # -- summaries ------------------------------------------------------------------------------------
 
+    def _mid(self) -> np.ndarray:
+        return np.sin(self.span.wavenumbers(self.N) * self.span.L / 2.0)
+
     @property
     def max_deflection(self) -> float:
-        """Largest mid-span deflection [m] (downward)."""
-        return float(np.max(self.w_mid))
+        """Largest mid-span deflection [m] (downward), between output points too
+        (:meth:`midspan_deflection_peak`)."""
+        return self.midspan_deflection_peak()[0]
+
+    def midspan_deflection_peak(self) -> tuple[float, float]:
+        """The largest mid-span deflection [m] and when [s]: on each output step the cubic through
+        the two points' deflections and velocities (both states: exact to O(h^4))."""
+        value, when = hermite_peak(self.t, self.w_mid, self.x[:, self.N : 2 * self.N] @ self._mid())
+        return float(value[0]), float(when[0])
+
+    def deflection_peak(self, points: int = 101) -> tuple[float, float, float]:
+        """The largest deflection anywhere on the span [m] (downward), where [m] and when [s]
+        (over ``points`` positions; in time between output points as
+        :meth:`midspan_deflection_peak`)."""
+        x = np.linspace(0.0, self.span.L, points)
+        modes = np.sin(np.outer(x, self.span.wavenumbers(self.N)))
+        value, when = hermite_peak(self.t, modes @ self.T.T, modes @ self.x[:, self.N : 2 * self.N].T)
+        i = int(np.argmax(value))
+        return float(value[i]), float(x[i]), float(when[i])
 
     @property
     def static_deflection(self) -> float:
@@ -111,25 +136,55 @@ class CrossingResult:
         """Dynamic amplification factor: max mid-span deflection / max static one [-]."""
         return self.max_deflection / self.static_deflection
 
+    @property
+    def acceleration_resolved(self) -> bool:
+        """Whether the output step resolves the fastest mode (omega_N dt <= :data:`RESOLVED_TURN`):
+        then the accelerations' maxima are found between output points; otherwise they are read at
+        the output points only (a cubic through points a fast mode turns between would invent
+        peaks: measured at N = 20, dt = 1 ms, +5 %), and :meth:`acceleration_note` says so."""
+        return float(self.span.frequencies(self.N)[-1]) * self.traffic.dt <= RESOLVED_TURN
+
+    def acceleration_note(self) -> str:
+        """How the accelerations' maxima were read."""
+        omega = float(self.span.frequencies(self.N)[-1])
+        if self.acceleration_resolved:
+            return "between output points (cubic through the accelerations and their derivatives)"
+        return (f"at the output points only: mode {self.N} ({omega / (2 * math.pi):.0f} Hz) turns {omega * self.traffic.dt:.1f} rad per output step; "
+                f"dt <= {RESOLVED_TURN / omega:.2g} s finds the peaks between them")  # fmt: skip
+
+    def _acc_slopes(self, modes: np.ndarray) -> np.ndarray:
+        return modes @ self.signals["Tddd"].T if self.acceleration_resolved else np.zeros((modes.shape[0], self.t.size))
+
+    def midspan_acceleration_peak(self) -> tuple[float, float]:
+        """The largest |mid-span acceleration| [m/s^2] and when [s]: between output points from the
+        cubic through the accelerations and their time derivatives where the output step resolves
+        every mode (:attr:`acceleration_resolved`), at the output points otherwise."""
+        mid = self._mid()[None, :]
+        return _abs_peak(self.t, mid @ self.signals["Tdd"].T, self._acc_slopes(mid))[1:]
+
     def deck_acceleration(self, points: int = 101) -> tuple[float, float, float]:
         """The largest |acceleration| of the deck anywhere on the span [m/s^2], where [m] and when
-        [s] (over ``points`` positions, from the modal accelerations at the output points)."""
+        [s] (over ``points`` positions; in time between output points as
+        :meth:`midspan_acceleration_peak`)."""
         x = np.linspace(0.0, self.span.L, points)
-        acc = np.abs(np.sin(np.outer(x, self.span.wavenumbers(self.N))) @ self.signals["Tdd"].T)
-        i, k = np.unravel_index(int(np.argmax(acc)), acc.shape)
-        return float(acc[i, k]), float(x[i]), float(self.t[k])
+        modes = np.sin(np.outer(x, self.span.wavenumbers(self.N)))
+        i, value, when = _abs_peak(self.t, modes @ self.signals["Tdd"].T, self._acc_slopes(modes))
+        return value, float(x[i]), when
 
     def vehicle_summary(self, j: int) -> dict[str, Any]:
-        """Body acceleration RMS and peak over the time on the span, least contact force, switches."""
+        """Over the time on the span, at the output points: the body acceleration's RMS about its
+        mean (``body_acc_rms``), its peak |a| (``body_acc_peak``) and its largest deviation from the
+        mean (``body_acc_peak_deviation``); the least contact force, the switches."""
         mask = self.on_span(j)
-        acc = self.signals["body_acc"][mask, j]
-        acc = acc - np.mean(acc) if acc.size else acc
+        raw = self.signals["body_acc"][mask, j]
+        acc = raw - np.mean(raw) if raw.size else raw
         R = self.signals["R"][:, self.contact_columns(j)]
         lifts = [e.t for e in self.switches(j) if e.name == "lift-off"]
         return {
             "kind": self.kinds[j],
             "body_acc_rms": float(np.sqrt(np.mean(acc**2))) if acc.size else math.nan,
-            "body_acc_peak": float(np.max(np.abs(acc))) if acc.size else math.nan,
+            "body_acc_peak": float(np.max(np.abs(raw))) if raw.size else math.nan,
+            "body_acc_peak_deviation": float(np.max(np.abs(acc))) if acc.size else math.nan,
             "min_contact_force": float(np.min(R)),
             "weight": self.traffic.passages[j].vehicle.weight(self.g),
             "lift_offs": len(lifts),
@@ -138,15 +193,65 @@ class CrossingResult:
 
     def summary(self) -> dict[str, Any]:
         """The figures the ``bridge`` command prints."""
+        w_max, w_t = self.midspan_deflection_peak()
+        a_max, a_t = self.midspan_acceleration_peak()
         return {
-            "max_midspan_deflection": self.max_deflection,
+            "max_midspan_deflection": w_max,
+            "max_midspan_deflection_t": w_t,
             "static_midspan_deflection": self.static_deflection,
-            "amplification": self.amplification,
-            "max_midspan_acceleration": float(np.max(np.abs(self.signals["acc_mid"]))),
+            "amplification": w_max / self.static_deflection,
+            **dict(zip(("max_deck_deflection", "max_deck_deflection_x", "max_deck_deflection_t"), self.deflection_peak())),
+            "max_midspan_acceleration": a_max,
+            "max_midspan_acceleration_t": a_t,
+            "accelerations_read": self.acceleration_note(),
             **dict(zip(("max_deck_acceleration", "max_deck_acceleration_x", "max_deck_acceleration_t"), self.deck_acceleration())),
             "vehicles": [self.vehicle_summary(j) for j in range(len(self.kinds))],
             "events": [e.as_dict() for e in self.events],
         }
+
+
+def hermite_peak(t: np.ndarray, y: np.ndarray, dy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The largest value of each row of ``y`` (k, n) sampled at times ``t`` (n,) [s] with its time
+    derivative ``dy``, and when [s]: on each step of positive length, the cubic Hermite
+    interpolant through the two points' values and slopes (error O(h^4) for a smooth signal);
+    steps of zero length (the two limits recorded at a switch or a stop) join nothing.
+    Returns (value (k,), time (k,))."""
+    t = np.asarray(t, dtype=float)
+    y, dy = np.atleast_2d(y), np.atleast_2d(dy)
+    best = np.argmax(y, axis=1)
+    value, when = y[np.arange(y.shape[0]), best], t[best]
+    h = np.diff(t)
+    step = np.nonzero(h > 0.0)[0]
+    if step.size == 0:
+        return value, when
+    h = h[step]
+    y0, y1, d0, d1 = y[:, step], y[:, step + 1], dy[:, step] * h, dy[:, step + 1] * h
+    a, b, c = 2.0 * (y0 - y1) + d0 + d1, 3.0 * (y1 - y0) - 2.0 * d0 - d1, d0
+    # p(s) = a s^3 + b s^2 + c s + y0 on s in [0, 1]; p'(s) = 3 a s^2 + 2 b s + c.
+    A, B = 3.0 * a, 2.0 * b
+    root = np.sqrt(np.maximum(B * B - 4.0 * A * c, 0.0))
+    q = -0.5 * (B + np.where(B >= 0.0, root, -root))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        roots = [np.where(np.abs(A) > 0.0, q / A, -c / B), np.where(q != 0.0, c / q, np.nan)]
+    for s in roots:
+        inside = (s > 0.0) & (s < 1.0) & (B * B - 4.0 * A * c >= 0.0)
+        s = np.where(inside, s, 0.0)
+        p = np.where(inside, ((a * s + b) * s + c) * s + y0, -np.inf)
+        k = np.argmax(p, axis=1)
+        rows = np.arange(y.shape[0])
+        better = p[rows, k] > value
+        value = np.where(better, p[rows, k], value)
+        when = np.where(better, t[step[k]] + s[rows, k] * h[k], when)
+    return value, when
+
+
+def _abs_peak(t: np.ndarray, y: np.ndarray, dy: np.ndarray) -> tuple[int, float, float]:
+    """The row of the largest |y| (:func:`hermite_peak` on y and -y), the value and when [s]."""
+    up, t_up = hermite_peak(t, y, dy)
+    down, t_down = hermite_peak(t, -y, -dy)
+    value, when = np.where(up >= down, up, down), np.where(up >= down, t_up, t_down)
+    i = int(np.argmax(value))
+    return i, float(value[i]), float(when[i])
 
 
 def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.ndarray, X: np.ndarray, s: np.ndarray, u: np.ndarray,
@@ -164,7 +269,7 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     events = [problem.named(e) for e in events]
     values = signals(t_road[None, :], X.T, s.T, u[None, :], base)
     named = {name: np.asarray(v).T for name, v in zip(CROSSING_SIGNALS, values)}
-    out = {name: (named[name] if name in VEHICLE_SIGNALS or name == "Tdd" else named[name].ravel()) for name in CROSSING_SIGNALS}
+    out = {name: (named[name] if name in VEHICLE_SIGNALS or name in ("Tdd", "Tddd") else named[name].ravel()) for name in CROSSING_SIGNALS}
     bad = ~(np.isfinite(X).all(axis=1) & np.isfinite(out["R"]).all(axis=1))
     if bad.any():
         i = int(np.argmax(bad))
