@@ -29,6 +29,7 @@ from wheelhop.analysis.studies.sweep import SweepFile
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.parameters import from_kmh, to_kmh
 from wheelhop.model.physics.vehicles import MovingForce, Passage
+from wheelhop.model.solvers.crossing import crossing_problem
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
 #: The figures each speed's row carries.
@@ -155,6 +156,8 @@ def format_speeds(rows: list[dict[str, Any]]) -> str:
 # -- drive-by --------------------------------------------------------------------------------------
 
 
+#: When the truck of the parked reading enters the span [s].
+TRUCK_ENTRY = 0.2
 #: Zero padding of the spectra: the window is padded to at least this many times its length.
 PAD_FACTOR = 16
 
@@ -236,7 +239,8 @@ def _on_grid(result: CrossingResult, mask: np.ndarray) -> np.ndarray:
 def drive_by(case: BridgeCase, iso_class: str = "A", seed: int = 0, truck: float = 300e3, parked_window: float = 3.0) -> dict[str, Any]:
     """Drive-by readings of the first vehicle of ``case`` on a smooth and on an ISO 8608 road, and of
     the same vehicle parked at mid-span while a moving force ``truck`` [N] crosses at its speed
-    (the spectrum over ``parked_window`` s from the truck's entry).
+    (the spectrum over ``parked_window`` s from the truck's exit, read against the coupled
+    frequency :func:`parked_frequency`, ``parked_coupled_f_b1``).
 
     Returns a dict with ``true_f_b1`` [Hz], ``marks`` (:func:`marked_frequencies`), ``spectra``
     (per case: ``window_s``, and for ``body_acc`` and ``axle_acc`` the spectrum ``f``, ``X``, the
@@ -256,21 +260,44 @@ def drive_by(case: BridgeCase, iso_class: str = "A", seed: int = 0, truck: float
                                        passages=(dataclasses.replace(first, entry=max(first.entry, approach / first.V)),))  # fmt: skip
         cases.append((label, run_case, lambda r: r.on_span(0)))
     parked = dataclasses.replace(first, V=0.0, path="fixed", entry=0.0)
-    crossing = Passage(MovingForce(truck), V=first.V, entry=0.2, path=first.path)
-    park_case = dataclasses.replace(alone, passages=(parked, crossing), road=RoadSpec("flat"), duration=0.2 + parked_window)
-    cases.append(("parked at mid-span, a truck crossing", park_case, lambda r: r.t >= 0.2))
+    # The parked record is the free vibration after the truck has left the span, the same length at
+    # every truck speed: while the truck is on the span its forcing (at its own speed's frequencies)
+    # pulled the reading off the coupled frequency (measured at 36 km/h over 3 s from the entry:
+    # 4.7760 Hz, at 100 km/h 4.6997 Hz, against 4.7613 Hz).
+    crossing = Passage(MovingForce(truck), V=first.V, entry=TRUCK_ENTRY, path=first.path)
+    gone = TRUCK_ENTRY + alone.span.L / first.V
+    park_case = dataclasses.replace(alone, passages=(parked, crossing), road=RoadSpec("flat"), duration=gone + parked_window)
+    cases.append(("parked at mid-span, a truck crossing", park_case, lambda r: r.t >= gone))
     runs: dict[str, Any] = {}
     for label, run_case, window in progress(cases, "drive-by", total=len(cases)):
         result = run_case.run()
         runs[label] = _readings(result, 0, _on_grid(result, window(result)), case)
+    coupled = parked_frequency(alone)
+    for name in ("body_acc", "axle_acc"):
+        reading = runs["parked at mid-span, a truck crossing"][name]
+        reading["coupled_hz"], reading["coupled_error_hz"] = coupled, reading["peak_hz"] - coupled
     return {
         "true_f_b1": case.span.frequency_hz(1),
+        "parked_coupled_f_b1": coupled,
         "speed_kmh": to_kmh(first.V),
         "marks": marked_frequencies(case, first.V),
         "spectra": runs,
-        "window": "Hann over the time the vehicle is on the span (parked: from the truck's entry)",
+        "window": "Hann over the time the vehicle is on the span (parked: from the truck's exit)",
         "zero_padding": f"to the next power of two >= {PAD_FACTOR} x the window",
     }
+
+
+def parked_frequency(case: BridgeCase) -> float:
+    """The first bridge-like frequency of the span carrying the case's first vehicle parked at
+    mid-span [Hz]: the coupled system's natural frequency nearest f_b1 (its linearisation in
+    contact), the frequency the parked reading should find."""
+    parked = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], V=0.0, path="fixed", entry=0.0),), road=RoadSpec("flat"),
+                                 duration=1.0)  # fmt: skip
+    traffic = parked.traffic()
+    problem = crossing_problem(parked.structure, traffic.profile)
+    f = problem.frequencies((parked.span, parked.g), traffic)
+    f_b1 = case.span.frequency_hz(1)
+    return float(f[np.argmin(np.abs(f - f_b1))])
 
 
 def format_drive_by(found: dict[str, Any]) -> str:

@@ -34,9 +34,12 @@ from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
-from wheelhop.model.solvers.events import Event
+from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
+
+#: A passing within this relative distance of the run's end is at its end (the two sums round apart).
+END_ROUNDING = 1e-12
 
 
 class CrossingProblem:
@@ -116,6 +119,16 @@ class CrossingProblem:
         m = self.model
         return ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)])
 
+    def frequencies(self, params: tuple[Span, float], traffic: Traffic) -> np.ndarray:
+        """The coupled system's natural frequencies [Hz], ascending: the imaginary parts of the
+        eigenvalues of the right-hand side's Jacobian at the static state at t = 0, every contact
+        point in contact (for fixed vehicles, the frequencies of the span carrying them)."""
+        base = self.base_vector(params, traffic)
+        x = self.initial_state(params, traffic, base)
+        J = np.array(self._jacobian(0.0, x, np.ones(self.model.nc), base))
+        f = np.imag(np.linalg.eigvals(J)) / (2.0 * math.pi)
+        return np.sort(f[f > 0.0])
+
     def scheme_facts(self, params: tuple[Span, float], dt: float) -> SchemeFacts:
         """For the solver choice: the span's modes and each vehicle's own dynamics are exact in
         the exponential integrator whatever their frequency (they count as fast), their coupling
@@ -161,7 +174,14 @@ class CrossingProblem:
         return traffic.dt, traffic.tmax(params[0].L)
 
     def stops(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
-        """Where a contact point enters or leaves the span, and the road's kinks under each."""
+        """Where a contact point enters or leaves the span, and the road's kinks under each, inside
+        the run (a point that leaves the span at the run's last instant, ``after = 0``, is not a
+        stop: :meth:`assemble` names that event)."""
+        tmax = traffic.tmax(params[0].L)
+        return [(t, name) for t, name in self._passings(traffic, params) if t < tmax * (1.0 - END_ROUNDING)]
+
+    def _passings(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
+        """Where a contact point enters or leaves the span and the road's kinks, in (0, tmax]."""
         span, _ = params
         tmax = traffic.tmax(span.L)
         stops: dict[float, str] = {}
@@ -173,7 +193,7 @@ class CrossingProblem:
             if times is not None:
                 for t, what in zip(times, ("enters", "leaves")):
                     t += d / p.V  # a point d behind the reference point, as much later
-                    if 0.0 < t < tmax:
+                    if 0.0 < t <= tmax * (1.0 + END_ROUNDING):
                         stops.setdefault(round(t, 15), f"{who} {what} the span")
             for k in traffic.profile.kinks:
                 t = (k - xi0) / w if w else -1.0
@@ -318,8 +338,13 @@ class CrossingProblem:
         return float(base[self.model.base_names.index("load_factor")])
 
     def assemble(self, signals: Any, **parts: Any) -> CrossingResult:
-        """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run."""
-        return assemble_crossing(self, signals, **parts)
+        """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run, with the
+        passings at its last instant (not stops of the loop) among its events."""
+        traffic, params = parts["scenario"], parts["params"]
+        tmax = traffic.tmax(params[0].L)
+        last = [Event(min(t, tmax), EventKind.DISCONTINUITY, name) for t, name in self._passings(traffic, params)
+                if t >= tmax * (1.0 - END_ROUNDING) and name != "road kink"]  # fmt: skip
+        return assemble_crossing(self, signals, **{**parts, "events": [*parts["events"], *last]})
 
 
 def crossing_problem(structure: CrossingStructure, road: Any, cache: Cache | None = None) -> CrossingProblem:

@@ -157,3 +157,22 @@ def test_drive_by_runs_backward_on_the_rough_road() -> None:
     found = drive_by(case)
     assert set(found["spectra"]) == {"smooth", "ISO 8608 class A", "parked at mid-span, a truck crossing"}
     assert found["spectra"]["smooth"]["window_s"] == pytest.approx(25.0 / (50 / 3.6), abs=2e-3)
+
+
+def test_parked_reading_does_not_depend_on_the_truck_speed() -> None:
+    """The parked vehicle's record is the free vibration after the truck has left, the same length
+    at every truck speed: the same reading at 36 and 100 km/h, within one bin of the zero-padded
+    spectrum of the coupled frequency (the linearised span + parked car's, nearest f_b1)."""
+    from wheelhop.analysis.studies.bridge import PAD_FACTOR, drive_by, parked_frequency
+
+    case = dataclasses.replace(BridgeCase(), structure=CrossingStructure(N=3))
+    coupled = parked_frequency(case)
+    assert abs(coupled - case.span.frequency_hz(1)) > 0.005  # the parked car shifts it: the test can tell them apart
+    readings = []
+    for kmh in (36.0, 100.0):
+        parked = drive_by(case.with_speed(kmh / 3.6))["spectra"]["parked at mid-span, a truck crossing"]
+        n = 1 << math.ceil(math.log2(PAD_FACTOR * round(parked["window_s"] / case.dt)))
+        for name in ("body_acc", "axle_acc"):
+            assert abs(parked[name]["coupled_error_hz"]) <= 1.0 / (n * case.dt)
+        readings.append((parked["window_s"], parked["axle_acc"]["peak_hz"], parked["body_acc"]["peak_hz"]))
+    assert readings[0] == readings[1]

@@ -57,11 +57,20 @@ def test_moving_force_follows_frybas_series(alpha: float) -> None:
 
 @pytest.mark.parametrize("alpha", [0.25, 0.5, 0.62, 1.0])
 def test_amplification_factor_against_alpha(alpha: float) -> None:
-    """Largest mid-span deflection / (P L^3 / 48 EI) against Frýba's series (20 terms, passage and
-    free vibration); the output step of 0.1 ms bounds the sampling error of the maximum."""
+    """Largest mid-span deflection / (P L^3 / 48 EI) against the true maximum of Frýba's series (20
+    terms, passage and free vibration, found by a fine search), the maximum found between output
+    points: at 0.1 ms within the solver's tolerance (100 rtol; measured 4e-9 at alpha = 0.62,
+    where the output points alone were 5e-8 low); at the default 1 ms within 5e-6 (measured
+    1.5e-6, the modes above 1 / (2 dt) that no cubic through the points resolves; the output
+    points alone: 2e-5 low)."""
     V, r = force_run(alpha, 20, after=2 * math.pi / SPAN.frequencies(1)[0], dt=1e-4)
+    true = fryba_amplification(alpha, terms=20)
     measured = r.max_deflection / static_midspan(P, SPAN.L, SPAN.EI)
-    assert measured == pytest.approx(fryba_amplification(alpha, terms=20), rel=2e-5)
+    assert measured == pytest.approx(true, rel=100 * RTOL)
+    when = r.midspan_deflection_peak()[1]
+    assert r.t[0] <= when <= r.t[-1] and r.x[np.searchsorted(r.t, when) - 1, 0] > 0.0
+    V, coarse = force_run(alpha, 20, after=2 * math.pi / SPAN.frequencies(1)[0], dt=1e-3)
+    assert coarse.amplification * coarse.static_deflection / static_midspan(P, SPAN.L, SPAN.EI) == pytest.approx(true, rel=5e-6)
     # The same model's static line: the series' static sum of 20 modes, within 2e-5 of all of them.
     assert r.static_deflection == pytest.approx(fryba_static_sum(20) * static_midspan(P, SPAN.L, SPAN.EI), rel=1e-9)
 
@@ -474,3 +483,77 @@ def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_cro
         assert any(e.name == "vehicle 0 (rear) enters the span" for e in r.events)
     with pytest.raises(ParameterError, match="vehicle = 'twin-forces': must be one of quarter-car, sprung-mass, force, mass, twin-force"):
         CrossingStructure(kinds=("twin-forces",))
+
+
+def test_hermite_peak_finds_a_cubic_maximum_between_points() -> None:
+    """On a cubic the Hermite interpolant is exact: its maximum between two output points, and zero
+    length steps (a switch's two limits) join nothing."""
+    from wheelhop.model.solvers.crossing_result import hermite_peak
+
+    t = np.array([0.0, 0.3, 0.3, 1.0, 2.0])
+    y, dy = -((t - 0.55) ** 2) * (t + 1.0), -(2 * (t - 0.55) * (t + 1.0) + (t - 0.55) ** 2)
+    value, when = hermite_peak(t, y, dy)
+    fine = np.linspace(0, 2, 200001)
+    f = -((fine - 0.55) ** 2) * (fine + 1.0)
+    assert value[0] == pytest.approx(f.max(), abs=1e-12) and when[0] == pytest.approx(fine[np.argmax(f)], abs=1e-5)
+
+
+def test_accelerations_between_points_only_where_the_step_resolves_the_modes() -> None:
+    """The largest mid-span acceleration against a run at 10 us (every mode resolved): at 0.1 ms
+    (the fastest mode turning 1.2 rad per step) found between points, within 2e-3 (the points
+    alone 6.5585, 1.3e-3 low; between them 6.5634, against 6.5671); at 1 ms read at the points
+    and said so."""
+    runs = {dt: force_run(0.5, 20, after=0.0, dt=dt)[1] for dt in (1e-5, 1e-4, 1e-3)}
+    true = runs[1e-5].summary()["max_midspan_acceleration"]
+    fine = runs[1e-4]
+    assert fine.acceleration_resolved and fine.summary()["max_midspan_acceleration"] == pytest.approx(true, rel=1e-3)
+    assert fine.summary()["max_midspan_acceleration"] > np.max(np.abs(fine.signals["acc_mid"]))
+    coarse = runs[1e-3]
+    assert not coarse.acceleration_resolved and "output points only" in coarse.summary()["accelerations_read"]
+    assert coarse.summary()["max_midspan_acceleration"] == pytest.approx(np.max(np.abs(coarse.signals["acc_mid"])), rel=1e-15)
+
+
+def test_the_moving_mass_contact_force_is_as_accurate_as_the_displacements() -> None:
+    """The default solver's contact force of a moving mass against tight IDAS (rtol 1e-12): within
+    1e-6 m g (measured 1.6e-7; before atol was tightened for it, 2.6e-3 m g), the deflection within
+    1e-6 of its peak."""
+    mass = MovingMass()
+    traffic = Traffic(passages=(Passage(mass),), after=0.1)
+    structure = CrossingStructure(N=20, kinds=("mass",))
+    r = simulate_crossing(SPAN, traffic, structure=structure)
+    assert "contact force" in r.stats["scheme"]
+    ref = simulate_crossing(SPAN, traffic, structure=structure, solver=IDAS(rtol=1e-12, atol=1e-16))
+    assert r.t.shape == ref.t.shape
+    assert np.max(np.abs(r.signals["R"] - ref.signals["R"])) < 1e-6 * mass.weight(9.81)
+    assert np.max(np.abs(r.w_mid - ref.w_mid)) < 1e-6 * ref.max_deflection
+
+
+@pytest.mark.parametrize("kind", ["quarter-car", "mass"])
+def test_no_negative_contact_force_under_unilateral_contact(kind: str) -> None:
+    """Under unilateral contact no reported contact force is negative (beyond the event
+    location's rounding, 1e-6 of the weight), at a touch-down's two limits as anywhere."""
+    vehicle = Vehicle() if kind == "quarter-car" else MovingMass(0.5 * SPAN.mu * SPAN.L)
+    V = 100 / 3.6 if kind == "quarter-car" else 0.5 * SPAN.critical_speed()
+    road = ParabolicBump(0.8, 0.08, 12.0) if kind == "quarter-car" else Flat()
+    r = simulate_crossing(SPAN, Traffic(passages=(Passage(vehicle, V=V),), road=road, after=0.5), structure=CrossingStructure(N=8, kinds=(kind,)))
+    assert any(e.name == "touch-down" for e in r.switches())
+    assert r.signals["R"].min() > -1e-6 * vehicle.weight(9.81)
+
+
+def test_leaving_at_the_last_instant_is_an_event() -> None:
+    """With after = 0 the run ends as the vehicle leaves: that event is reported all the same."""
+    r = simulate_crossing(SPAN, Traffic(passages=(Passage(MovingForce(P)),), after=0.0), structure=CrossingStructure(N=2, kinds=("force",)))
+    leaves = [e for e in r.events if e.name.endswith("leaves the span")]
+    assert len(leaves) == 1 and leaves[0].t == pytest.approx(r.t[-1], abs=1e-12)
+
+
+def test_body_acceleration_peak_is_the_peak() -> None:
+    """``body_acc_peak`` is max |a| on the span; the deviation from the mean is named for what it is."""
+    r = simulate_crossing(SPAN, Traffic(passages=(Passage(Vehicle()),), after=0.0), structure=CrossingStructure(N=4))
+    acc = r.signals["body_acc"][r.on_span(0), 0]
+    s = r.vehicle_summary(0)
+    assert s["body_acc_peak"] == np.max(np.abs(acc))
+    assert s["body_acc_peak_deviation"] == np.max(np.abs(acc - acc.mean()))
+    summary = r.summary()
+    assert summary["max_deck_deflection"] >= summary["max_midspan_deflection"] > 0.0
+    assert 0.0 <= summary["max_deck_deflection_x"] <= SPAN.L and r.t[0] <= summary["max_midspan_deflection_t"] <= r.t[-1]
