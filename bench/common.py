@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import datetime
+import json
 import os
 import platform
+import resource
 import statistics
 import sys
 import time
@@ -29,20 +32,61 @@ def machine() -> str:
     return f"{model}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def cpu_time() -> float:
+    """CPU time of this process and of its finished children (workers) [s]."""
+    own, children = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
 def timeit(fn: Callable[[], object], repeat: int = 5, warmup: int = 1) -> dict[str, float]:
-    """Wall-clock times of ``fn()`` over ``repeat`` calls after ``warmup`` calls: median, min, max [s]."""
+    """Wall-clock times of ``fn()`` over ``repeat`` calls after ``warmup`` calls: median, min, max [s],
+    and the median CPU time ``cpu`` [s]."""
     for _ in range(warmup):
         fn()
-    times = []
+    times, cpu = [], []
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), cpu_time()
         fn()
         times.append(time.perf_counter() - t)
-    return {"median": statistics.median(times), "min": min(times), "max": max(times)}
+        cpu.append(cpu_time() - c)
+    return {"median": statistics.median(times), "min": min(times), "max": max(times), "cpu": statistics.median(cpu)}
+
+
+class Results:
+    """One benchmark run's figures, written to ``bench/results/<name>.json`` with the machine
+    (``lscpu``'s model name, cores), the date and each figure, so that the README quotes one
+    recorded run."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self.figures: dict[str, object] = {}
+
+    def add(self, label: str, value: object) -> None:
+        self.figures[label] = value
+
+    def write(self) -> Path:
+        out = Path(__file__).resolve().parent / "results" / f"{self.name}.json"
+        out.parent.mkdir(exist_ok=True)
+        data = {"benchmark": self.name, "machine": machine(), "model_name": _lscpu_model(), "cores": os.cpu_count(),
+                "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "figures": self.figures}  # fmt: skip
+        out.write_text(json.dumps(data, indent=2, default=float) + "\n", encoding="utf-8")
+        print(f"written: {out}")
+        return out
+
+
+def _lscpu_model() -> str:
+    import subprocess
+
+    try:
+        text = subprocess.run(["lscpu"], capture_output=True, text=True, check=False, timeout=10).stdout
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    return next((line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("Model name")), "unknown")
 
 
 def report(name: str, stats: dict[str, float], target: float | None = None) -> None:
     """Print one benchmark line: median (min-max) against a target, all in seconds."""
     verdict = "" if target is None else ("  OK" if stats["median"] <= target else "  MISSED")
     goal = "" if target is None else f"  target <= {target:g} s"
-    print(f"{name:<55} {stats['median']:9.4f} s  ({stats['min']:.4f}-{stats['max']:.4f}){goal}{verdict}")
+    cpu = f", CPU {stats['cpu']:.4f} s" if "cpu" in stats else ""
+    print(f"{name:<55} {stats['median']:9.4f} s  ({stats['min']:.4f}-{stats['max']:.4f}{cpu}){goal}{verdict}")

@@ -50,9 +50,22 @@ WHY_YES_DIFFERS = (
     "switches back to contact as soon as k2 dz + c2 dz' > 0, even with the wheel still above the road, "
     "and the paper gives neither its time step nor how it locates switches; the unilateral law touches "
     "down only when the wheel reaches the road and presses on it. Neither rule, located exactly, gives "
-    "the printed values (up to ~30 % apart in acceleration RMS and ~2x in T_LC at some speeds). "
+    "the printed values (up to {acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC, computed above). "
     "wheelhop does not tune parameters or rules to hit them."
 )
+
+
+def yes_gap(rows: Sequence[Table1Row]) -> tuple[float, float]:
+    """How far the YES columns are from the paper's, over both rules and every row: the largest
+    |relative gap| of the acceleration RMS [-] and the largest ratio of T_LC either way [-] (the
+    figures :data:`WHY_YES_DIFFERS` and the README quote)."""
+    acc, tlc = 0.0, 1.0
+    for r in rows:
+        for run in (r.yes, r.yes_paper_rule):
+            acc = max(acc, abs(_relative(run.acc_rms, r.paper.acc_rms_yes)))
+            if run.t_lc > 0.0:
+                tlc = max(tlc, run.t_lc / r.paper.t_lc, r.paper.t_lc / run.t_lc)
+    return acc, tlc
 
 
 def _relative(value: float, reference: float) -> float:
@@ -166,5 +179,6 @@ def format_table(rows: Sequence[Table1Row]) -> str:
         f"NO columns within {NO_TOLERANCE['acc_rms']:.0%} (acceleration) and {NO_TOLERANCE['Q_rms']:.0%} (force) "
         f"of the paper at every speed: {'yes' if ok else 'NO'}"
     )
-    lines.append(WHY_YES_DIFFERS)
+    acc, tlc = yes_gap(rows)
+    lines.append(WHY_YES_DIFFERS.format(acc=100.0 * acc, tlc=tlc))
     return "\n".join(lines)

@@ -44,3 +44,20 @@ def test_table1_unchanged_since_the_redesign() -> None:
     rows = table1(solver=IDAS())
     now = [{"speed_kmh": r.paper.speed_kmh, "no": summary(r.no), "yes": summary(r.yes), "paper_rule": summary(r.yes_paper_rule)} for r in rows]
     same(now, BEFORE["table1"])
+
+
+
+def test_the_yes_gap_in_the_text_is_the_computed_one(rows) -> None:
+    """The text's "up to X % ... Y x" figures are computed from the rows, and the README quotes the
+    same figures."""
+    from pathlib import Path
+
+    from wheelhop.analysis.studies.table1 import yes_gap
+
+    acc, tlc = yes_gap(rows)
+    worst = max(abs(run.acc_rms / r.paper.acc_rms_yes - 1.0) for r in rows for run in (r.yes, r.yes_paper_rule))
+    assert acc == pytest.approx(worst, rel=1e-12) and tlc > 1.0
+    text = format_table(rows)
+    assert f"up to {100 * acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC" in text
+    readme = " ".join((Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8").split())
+    assert f"up to {100 * acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC" in readme

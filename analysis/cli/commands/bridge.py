@@ -19,7 +19,9 @@ KIND = BRIDGE
 def setup(p: argparse.ArgumentParser) -> None:
     add_bridge_case(p)
     p.add_argument(
-        "--speeds", metavar="START:STOP:STEP", help="the amplification factor over these speeds [km/h] (in parallel, resumable with --out)"
+        "--speeds", metavar="START:STOP:STEP",
+        help="the amplification factor over these speeds [km/h], or alpha=START:STOP:STEP in Frýba's speed parameter alpha = pi V / (omega_1 L) "
+        "(in parallel, resumable with --out)",
     )
     p.add_argument("--workers", type=int, default=2, help="worker processes of --speeds (default 2)")
     p.add_argument("--out", metavar="FILE.csv", help="with --speeds: write each speed's row as it finishes; run again to resume")
@@ -46,7 +48,12 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
         if "speed" in resolved.given:
             raise ParameterError(resolved.given["speed"], None, "is varied by --speeds: give it once")
-        speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
+        alpha, _, grid = args.speeds.rpartition("alpha=")
+        if alpha:
+            raise ParameterError("--speeds", args.speeds, "must be START:STOP:STEP [km/h] or alpha=START:STOP:STEP")
+        speeds = parse_axis(f"speed={grid}", random=False, option="--speeds").values
+        if grid != args.speeds:  # alpha = V / critical speed
+            speeds = [a * case.span.critical_speed() * 3.6 for a in speeds]
         check_size(args, "speed", max(speeds), "--speeds")
         check_workers(args.workers)
         if args.out:
