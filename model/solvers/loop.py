@@ -131,10 +131,18 @@ class HybridRun:
         states[which] = states[which].flipped
         self.x = self.problem.reset(which, self.states, states, t, x, self.base)
         self.states = tuple(states)
-        if not at_stop:
-            self.record(t, self.x, q)
         self.events.append(Event(t, EventKind.SWITCH, name, vehicle=which if len(states) > 1 else None))
         self.switch_times.append(t)
+        if states[which] is ContactState.CONTACT and self._fails_at_once(t, which):
+            # A contact that does not hold at its own right limit (a plastic landing after which the deck
+            # pulls away faster than g: the force to stay on it is negative) ends at once: lift-off.
+            states[which] = ContactState.FLIGHT
+            self.x = self.problem.reset(which, self.states, states, t, self.x, self.base)
+            self.states = tuple(states)
+            self.events.append(Event(t, EventKind.SWITCH, ContactState.CONTACT.ending, vehicle=which if len(states) > 1 else None))
+            self.switch_times.append(t)
+        if not at_stop:
+            self.record(t, self.x, q)
         solver = self.solver
         if len(self.switch_times) > solver.max_events:
             raise ChatteringError(f"more than max_events = {solver.max_events} switches", t, self.label)
@@ -143,6 +151,13 @@ class HybridRun:
             raise ChatteringError(
                 f"{recent} switches within {solver.chatter_window} s: the contact chatters (Zeno behaviour)", t, self.label
             )
+
+    def _fails_at_once(self, t: float, which: int) -> bool:
+        """Whether the contact point ``which`` (just switched) has its guard below zero at once, by more
+        than the event location's rounding (1e-6 of the load scale)."""
+        P = self.P(t, self.tmax)
+        level = -1e-6 * self.problem.load_scale(self.params, self.scenario)
+        return self.guard(t, self.x, P) < level and self.problem.switching_contact(t, self.x, P) == which
 
     # -- root finding ------------------------------------------------------------------------------
 

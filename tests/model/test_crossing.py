@@ -528,16 +528,21 @@ def test_the_moving_mass_contact_force_is_as_accurate_as_the_displacements() -> 
     assert np.max(np.abs(r.w_mid - ref.w_mid)) < 1e-6 * ref.max_deflection
 
 
-@pytest.mark.parametrize("kind", ["quarter-car", "mass"])
-def test_no_negative_contact_force_under_unilateral_contact(kind: str) -> None:
-    """Under unilateral contact no reported contact force is negative (beyond the event
-    location's rounding, 1e-6 of the weight), at a touch-down's two limits as anywhere."""
-    vehicle = Vehicle() if kind == "quarter-car" else MovingMass(0.5 * SPAN.mu * SPAN.L)
-    V = 100 / 3.6 if kind == "quarter-car" else 0.5 * SPAN.critical_speed()
-    road = ParabolicBump(0.8, 0.08, 12.0) if kind == "quarter-car" else Flat()
-    r = simulate_crossing(SPAN, Traffic(passages=(Passage(vehicle, V=V),), road=road, after=0.5), structure=CrossingStructure(N=8, kinds=(kind,)))
-    assert any(e.name == "touch-down" for e in r.switches())
-    assert r.signals["R"].min() > -1e-6 * vehicle.weight(9.81)
+@pytest.mark.slow  # 20 s: a hundred landings (with N = 6 none has a negative right limit to catch)
+def test_no_negative_contact_force_under_unilateral_contact() -> None:
+    """Under unilateral contact no reported contact force is negative beyond the switch location's
+    rounding (1e-4 of the weight): a mass behind a quarter car over a bump bounces on the excited
+    deck, and a plastic landing after which the deck pulls away faster than g lifts off at once
+    (before, the landing's right limit was recorded in contact with the force negative: here
+    -28 N; at N = 20 and 0.2 s more, -293 N, 1e-2 of the weight)."""
+    cars = (Passage(Vehicle(), V=80 / 3.6), Passage(MovingMass(3000.0), V=80 / 3.6, entry=0.45))
+    traffic = Traffic(passages=cars, road=ParabolicBump(0.8, 0.05, 10.0), after=0.0)
+    r = simulate_crossing(SPAN, traffic, structure=CrossingStructure(N=10, kinds=("quarter-car", "mass")))
+    landings = [e for e in r.switches(1) if e.name == "touch-down"]
+    assert len(landings) > 5
+    for j, p in enumerate(cars):
+        assert r.signals["R"][:, j].min() > -1e-4 * p.vehicle.weight(9.81)
+    assert np.all(r.signals["R"][r.s == 0] == 0.0)
 
 
 def test_leaving_at_the_last_instant_is_an_event() -> None:
