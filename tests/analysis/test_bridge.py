@@ -176,3 +176,14 @@ def test_parked_reading_does_not_depend_on_the_truck_speed() -> None:
             assert abs(parked[name]["coupled_error_hz"]) <= 1.0 / (n * case.dt)
         readings.append((parked["window_s"], parked["axle_acc"]["peak_hz"], parked["body_acc"]["peak_hz"]))
     assert readings[0] == readings[1]
+
+
+def test_the_readmes_method_list_is_the_registrys() -> None:
+    """The README's synopsis lists every registered solver, in the registry's order."""
+    import re
+
+    from wheelhop.model.solvers.base import SOLVERS
+
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    lists = re.findall(r"\[--method ([a-z0-9|-]+)\]", readme)
+    assert lists and all(names.split("|") == list(SOLVERS.names()) for names in lists)
