@@ -68,7 +68,7 @@ class Results:
         out = Path(__file__).resolve().parent / "results" / f"{self.name}.json"
         out.parent.mkdir(exist_ok=True)
         data = {"benchmark": self.name, "machine": machine(), "model_name": _lscpu_model(), "cores": os.cpu_count(),
-                "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "figures": self.figures}  # fmt: skip
+                "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"), "figures": self.figures}  # fmt: skip
         out.write_text(json.dumps(data, indent=2, default=float) + "\n", encoding="utf-8")
         print(f"written: {out}")
         return out

@@ -10,8 +10,11 @@ LIMITS = {
     "output points": (2_000_000, "more than 2e6 output points take gigabytes; choose a larger --dt"),
     "--max-modes": (60, "each N up to it is a run, and more than 60 modes take minutes each"),
     "--runs": (200, "Monte Carlo runs above 200 take hours"),
-    "speed": (500, "above 500 km/h the quarter car's tyre and patch are outside the model's range, and a bridge's deck road is laid for up to 500 km/h "
-                   "(a moving force or mass has neither tyre nor patch: with --no-limits it runs on a flat deck)"),
+    "speed": (
+        500,
+        "above 500 km/h the quarter car's tyre and patch are outside the model's range, and a bridge's deck road is laid for up to 500 km/h "
+        "(a moving force or mass has neither tyre nor patch: with --no-limits it runs on a flat deck)",
+    ),
 }
 
 

@@ -46,7 +46,6 @@ def test_table1_unchanged_since_the_redesign() -> None:
     same(now, BEFORE["table1"])
 
 
-
 def test_the_yes_gap_in_the_text_is_the_computed_one(rows) -> None:
     """The text's "up to X % ... Y x" figures are computed from the rows, and the README quotes the
     same figures."""

@@ -19,7 +19,8 @@ KIND = BRIDGE
 def setup(p: argparse.ArgumentParser) -> None:
     add_bridge_case(p)
     p.add_argument(
-        "--speeds", metavar="START:STOP:STEP",
+        "--speeds",
+        metavar="START:STOP:STEP",
         help="the amplification factor over these speeds [km/h], or alpha=START:STOP:STEP in Frýba's speed parameter alpha = pi V / (omega_1 L) "
         "(in parallel, resumable with --out)",
     )
