@@ -313,11 +313,14 @@ def format_drive_by(found: dict[str, Any]) -> str:
     for label, r in found["spectra"].items():
         b, a = r["body_acc"], r["axle_acc"]
         lines.append(f"{label:>38} {r['window_s']:9.3f} {b['peak_hz']:13.4f} {b['error_hz']:+8.4f} {a['peak_hz']:13.4f} {a['error_hz']:+8.4f}")
+    parked = found["spectra"]["parked at mid-span, a truck crossing"]
+    lines.append(f"  errors against the true f_b1; parked, against the coupled span + vehicle {found['parked_coupled_f_b1']:.4f} Hz: "
+                 f"body {parked['body_acc']['coupled_error_hz']:+.4f}, axle {parked['axle_acc']['coupled_error_hz']:+.4f} Hz")  # fmt: skip
     return "\n".join(lines)
 
 
 def drive_by_json(found: dict[str, Any]) -> dict[str, Any]:
     """``found`` without the spectra's arrays."""
-    spectra = {label: {"window_s": r["window_s"], **{k: {n: r[k][n] for n in ("peak_hz", "error_hz", "peaks_hz")} for k in ("body_acc", "axle_acc")}}
+    spectra = {label: {"window_s": r["window_s"], **{k: {n: r[k][n] for n in ("peak_hz", "error_hz", "peaks_hz", "coupled_error_hz") if n in r[k]} for k in ("body_acc", "axle_acc")}}
                for label, r in found["spectra"].items()}  # fmt: skip
     return {**{k: v for k, v in found.items() if k != "spectra"}, "spectra": spectra}
