@@ -187,3 +187,10 @@ def test_the_readmes_method_list_is_the_registrys() -> None:
     readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
     lists = re.findall(r"\[--method ([a-z0-9|-]+)\]", readme)
     assert lists and all(names.split("|") == list(SOLVERS.names()) for names in lists)
+
+
+def test_bridge_speeds_in_alpha(capsys: pytest.CaptureFixture[str]) -> None:
+    """``--speeds alpha=...`` runs the speeds with those speed parameters alpha = pi V / (omega_1 L)."""
+    found = run_json(capsys, "bridge", "--vehicle", "force", "--modes", "2", "--speeds", "alpha=0.1:0.2:0.1", "--workers", "1")
+    assert [r["alpha"] for r in found["rows"]] == pytest.approx([0.1, 0.2], rel=1e-12)
+    assert main(["bridge", "--speeds", "10:alpha=0.2:1"]) == 2
