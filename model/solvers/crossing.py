@@ -42,9 +42,12 @@ from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
-from wheelhop.model.solvers.events import Event
+from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
+
+#: A passing within this relative distance of the run's end is at its end (the two sums round apart).
+END_ROUNDING = 1e-12
 
 
 class CrossingProblem:
@@ -94,7 +97,11 @@ class CrossingProblem:
         """``signals(t, x, s, u, base)``: :data:`CROSSING_SIGNALS` at an output point."""
         m = self.model
         N = m.N
-        exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [m.xdot[N : 2 * N]]
+        Tdd = m.xdot[N : 2 * N]
+        # The modal accelerations' time derivative along the flow, so that maxima between output points
+        # can be found from a cubic through two points and their slopes (crossing_result.hermite_peak).
+        Tddd = ca.jtimes(Tdd, m.x, m.xdot) + ca.jacobian(Tdd, m.t)
+        exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
         return ca.Function("crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS))
 
     # -- the linear part (for the exponential integrator) --------------------------------------------
@@ -119,6 +126,16 @@ class CrossingProblem:
     def _jacobian(self) -> ca.Function:
         m = self.model
         return ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)])
+
+    def frequencies(self, params: tuple[Span, float], traffic: Traffic) -> np.ndarray:
+        """The coupled system's natural frequencies [Hz], ascending: the imaginary parts of the
+        eigenvalues of the right-hand side's Jacobian at the static state at t = 0, every contact
+        point in contact (for fixed vehicles, the frequencies of the span carrying them)."""
+        base = self.base_vector(params, traffic)
+        x = self.initial_state(params, traffic, base)
+        J = np.array(self._jacobian(0.0, x, np.ones(self.model.nc), base))
+        f = np.imag(np.linalg.eigvals(J)) / (2.0 * math.pi)
+        return np.sort(f[f > 0.0])
 
     def scheme_facts(self, params: tuple[Span, float], dt: float) -> SchemeFacts:
         """For the solver choice: the span's modes and each vehicle's own dynamics are exact in
@@ -165,7 +182,14 @@ class CrossingProblem:
         return traffic.dt, traffic.tmax(params[0].L)
 
     def stops(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
-        """Where a contact point enters or leaves the span, and the road's kinks under each."""
+        """Where a contact point enters or leaves the span, and the road's kinks under each, inside
+        the run (a point that leaves the span at the run's last instant, ``after = 0``, is not a
+        stop: :meth:`assemble` names that event)."""
+        tmax = traffic.tmax(params[0].L)
+        return [(t, name) for t, name in self._passings(traffic, params) if t < tmax * (1.0 - END_ROUNDING)]
+
+    def _passings(self, traffic: Traffic, params: tuple[Span, float]) -> list[tuple[float, str]]:
+        """Where a contact point enters or leaves the span and the road's kinks, in (0, tmax]."""
         span, _ = params
         tmax = traffic.tmax(span.L)
         stops: dict[float, str] = {}
@@ -177,7 +201,7 @@ class CrossingProblem:
             if times is not None:
                 for t, what in zip(times, ("enters", "leaves")):
                     t += d / p.V  # a point d behind the reference point, as much later
-                    if 0.0 < t < tmax:
+                    if 0.0 < t <= tmax * (1.0 + END_ROUNDING):
                         stops.setdefault(round(t, 15), f"{who} {what} the span")
             for k in traffic.profile.kinks:
                 t = (k - xi0) / w if w else -1.0
@@ -322,8 +346,13 @@ class CrossingProblem:
         return float(base[self.model.base_names.index("load_factor")])
 
     def assemble(self, signals: Any, **parts: Any) -> CrossingResult:
-        """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run."""
-        return assemble_crossing(self, signals, **parts)
+        """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run, with the
+        passings at its last instant (not stops of the loop) among its events."""
+        traffic, params = parts["scenario"], parts["params"]
+        tmax = traffic.tmax(params[0].L)
+        last = [Event(min(t, tmax), EventKind.DISCONTINUITY, name) for t, name in self._passings(traffic, params)
+                if t >= tmax * (1.0 - END_ROUNDING) and name != "road kink"]  # fmt: skip
+        return assemble_crossing(self, signals, **{**parts, "events": [*parts["events"], *last]})
 
 
 @checked()
@@ -364,7 +393,9 @@ def simulate_crossing(
         or :class:`~wheelhop.model.solvers.exponential.Exponential`; default
         :class:`~wheelhop.model.solvers.choose.Auto` (the exponential integrator, or Adams with a
         moving mass or above 1 ms: :func:`~wheelhop.model.solvers.choose.select`), named in
-        ``result.stats["scheme"]``.
+        ``result.stats["scheme"]``; with a riding mass its ``atol`` is tightened to
+        ``rtol g / omega_N^2`` so that the contact force is as accurate as the displacements
+        (a solver given here keeps its own tolerances).
     cache, progress
         As for :func:`~wheelhop.model.solvers.simulate.simulate`.
 
@@ -374,6 +405,7 @@ def simulate_crossing(
     """
     span = Span() if span is None else span
     traffic = Traffic() if traffic is None else traffic
+    default = solver is None
     solver = Auto() if solver is None else solver
     for name, value, cls in (("span", span, Span), ("traffic", traffic, Traffic), ("solver", solver, Solver)):
         if not isinstance(value, cls):
@@ -386,6 +418,25 @@ def simulate_crossing(
         raise ParameterError("structure", type(structure).__name__, "must be a CrossingStructure")
     cache = resolve_cache(cache)
     problem = crossing_problem(structure, traffic.profile, cache)
+    note = ""
+    if default and structure.riding:
+        solver, note = _force_tolerance(solver, span, structure.N, float(g))
     result = solver.solve(Run(problem, (span, float(g)), traffic, cache, progress=progress))
     result.stats.setdefault("scheme", f"{solver.name}, as given")
+    result.stats["scheme"] += note
     return result
+
+
+def _force_tolerance(solver: Auto, span: Span, N: int, g: float) -> tuple[Auto, str]:
+    """The default solver with its absolute tolerance tightened for a riding mass's contact force.
+
+    A riding mass's force R = m (g - a_deck) reads the deck's acceleration, to which mode k's
+    amplitude error contributes omega_k^2 times itself: with atol on the modes, R is off by up to
+    about m omega_N^2 atol (measured at N = 20 on the 25 m span, atol 1e-10: 2.6e-3 m g, while the
+    displacements were within 2e-7 of a tight reference). atol <= rtol g / omega_N^2 makes R as
+    accurate, relatively, as the displacements (there: 1.3e-7 m g, 2.7x the CPU time)."""
+    omega = float(span.frequencies(N)[-1])
+    atol = min(solver.atol, solver.rtol * g / omega**2)
+    if atol >= solver.atol:
+        return solver, ""
+    return dataclasses.replace(solver, atol=atol), f"; atol {atol:.2g} for the riding mass's contact force (rtol g / omega_N^2)"
