@@ -8,7 +8,7 @@ import dataclasses
 from typing import Any
 
 from wheelhop.analysis.cli.flags import Resolved, merge, named
-from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.limits import Size, check_budget, points
 
 
 class ConfigKind:
@@ -20,7 +20,7 @@ class ConfigKind:
         if not getattr(args, "params", None):
             return Config()
         with named(args.params, ": "):
-            return Config.load(args.params)
+            return Config.from_toml(settings_text(args.params), source=args.params)
 
     def canonical(self, name: str) -> str:
         from wheelhop.analysis.studies.config import LEGACY_NAMES
@@ -41,10 +41,20 @@ class ConfigKind:
 
         return set(Config.names()) | set(LEGACY_NAMES)
 
-    def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
+    def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+        """Modes, output points, stored values and the road's samples (of ``--road``, for the
+        commands that have it)."""
         config = resolved.case
-        check_size(args, "N", config.structure.N, resolved.source("N"))
-        check_size(args, "output points", round(config.scenario.tmax / config.scenario.dt), "tmax / dt")
+        N, scenario = config.structure.N, config.scenario
+        count = points(scenario.tmax, scenario.dt)
+        window = f"{resolved.source('tmax')} / {resolved.source('dt')}"
+        found = [Size("modes", N, resolved.source("N")), Size("output points", count, window),
+                 Size("result values", count * (4 + 2 * N), f"{window} x states")]  # fmt: skip
+        if getattr(args, "road", None) is not None and hasattr(args, "compiled"):  # the commands with --road and a run
+            from wheelhop.analysis.cli.options import road_from
+
+            found.append(Size("road samples", road_from(args).sample_count(scenario, config.iso8608), f"--road {args.road}"))
+        return found
 
 
 class BridgeKind:
@@ -57,15 +67,14 @@ class BridgeKind:
         from wheelhop.analysis.studies.bridge_case import BridgeCase, passage_from
         from wheelhop.model.errors import ParameterError
         from wheelhop.model.fields import parse_toml
-        from wheelhop.model.physics.parameters import read_text
         from wheelhop.model.physics.vehicles import VEHICLES
 
-        case = BridgeCase.load(args.params) if getattr(args, "params", None) else BridgeCase()
+        case = BridgeCase.from_toml(settings_text(args.params), source=args.params) if getattr(args, "params", None) else BridgeCase()
         vehicles, vehicle = getattr(args, "vehicles", None), getattr(args, "vehicle", None)
         if vehicles and vehicle:
             raise ParameterError("--vehicle", vehicle, "and --vehicles both name the vehicles: give one")
         if vehicles:
-            data = parse_toml(read_text(vehicles), vehicles)
+            data = parse_toml(settings_text(vehicles, "--vehicles"), vehicles)
             if set(data) != {"vehicles"} or not data["vehicles"]:
                 raise ParameterError("--vehicles", vehicles, "must hold [[vehicles]] tables and nothing else")
             case = dataclasses.replace(case, passages=tuple(passage_from(v, f"{vehicles}: vehicles[{i}]") for i, v in enumerate(data["vehicles"])))
@@ -102,11 +111,58 @@ class BridgeKind:
         owners = (Span, CrossingStructure, *(cls for _, cls in VEHICLES.items()))
         return {f.name for cls in owners for f in dataclasses.fields(cls)} | set(TRAFFIC_FIELDS) | {"g", *PASSAGE_FIELDS}
 
-    def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
+    def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+        """Modes, speeds, output points, stored values and the deck road's samples."""
+        from wheelhop.analysis.cli.options import given_road_options, road_from
+        from wheelhop.model.traffic import Traffic
+
         case = resolved.case
-        check_size(args, "N", case.structure.N, resolved.source("N"))
-        for p in case.passages:
-            check_size(args, "speed", p.V * 3.6, resolved.source("speed"))
+        N = case.structure.N
+        found = [Size("modes", N, resolved.source("N"))]
+        found += [Size("speed", p.V * 3.6, resolved.source("speed")) for p in case.passages]
+        tmax = Traffic(passages=case.passages, approach=case.approach, after=case.after, duration=case.duration, dt=case.dt).tmax(case.span.L)
+        crossing = f"the crossing time ({', '.join(resolved.given[k] for k in ('L', 'speed') if k in resolved.given)})".replace(" ()", "")
+        window = f"{resolved.given.get('duration') or crossing} / {resolved.source('dt')}"
+        count = points(tmax, case.dt)
+        states = 2 * N + sum(len(p.vehicle.crossing_states) for p in case.passages)
+        found += [Size("output points", count, window), Size("result values", count * states, f"{window} x states")]
+        given = hasattr(args, "road") and (args.road is not None or given_road_options(args))  # the commands with --road
+        road = road_from(args, case.road) if given else case.road
+        found.append(Size("road samples", road.sample_count(*deck_scenario(case)), "the deck's road"))
+        return found
+
+
+def deck_scenario(case: Any, approach: float | None = None, entry: float | None = None) -> tuple[Any, Any]:
+    """The scenario (and ISO 8608 settings) a bridge case builds its deck's road for, as
+    :meth:`BridgeCase.traffic` does (``approach``, ``entry``: the first vehicle's, if changed)."""
+    from wheelhop.analysis.studies.bridge_case import FASTEST
+    from wheelhop.model.scenario import Bump, Scenario
+
+    approach = case.approach if approach is None else approach
+    entries = [p.entry for p in case.passages]
+    if entry is not None:
+        entries[0] = entry
+    window = case.duration if case.duration is not None else max(entries) + case.after
+    reach = approach + case.span.L + FASTEST * window
+    return Scenario(V=1.0, tmax=reach + 1.0, bump=Bump(t0=approach)), None
+
+
+def settings_text(path: str, flag: str = "--params") -> str:
+    """The text of a settings file (given by ``flag``), refused if it cannot be read, is not TOML
+    or holds no settings (an empty file, or one of comments only, would silently run the
+    defaults); errors name the flag and the file."""
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.fields import parse_toml
+    from wheelhop.model.physics.parameters import read_text
+
+    try:
+        text = read_text(path)
+        data = parse_toml(text, path)
+    except ParameterError as exc:
+        raise ParameterError(flag, path, exc.rule) from None
+    if not data:
+        raise ParameterError(flag, path, f"holds no settings: give the settings to change, or leave {flag} out to run the defaults")
+    return text
 
 
 CONFIG = ConfigKind()
@@ -115,11 +171,18 @@ BRIDGE = BridgeKind()
 
 def case_from(args: argparse.Namespace) -> Resolved:
     """The command's case (``.case``; its kind is the parser's ``case_kind``) and how each field
-    was given, its sizes checked against the limits."""
+    was given, its sizes (:func:`budget`) checked against the limits before any work."""
     kind = args.case_kind
     resolved = merge(args, kind)
-    kind.check_sizes(args, resolved)
+    check_budget(args, budget(args, resolved))
     return resolved
 
 
-__all__ = ["BRIDGE", "CONFIG", "BridgeKind", "ConfigKind", "case_from"]
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """The sizes of a command's work, measured before any: its case kind's, and those of its own
+    options (its module's ``budget(args, resolved)``, if it declares one)."""
+    own = getattr(args, "command_budget", None)
+    return [*args.case_kind.sizes(args, resolved), *(own(args, resolved) if own is not None else ())]
+
+
+__all__ = ["BRIDGE", "CONFIG", "BridgeKind", "ConfigKind", "budget", "case_from", "deck_scenario"]

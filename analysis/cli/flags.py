@@ -108,8 +108,9 @@ class CaseKind(Protocol):
     def names(self) -> set[str]:
         """The names ``--set`` accepts."""
 
-    def check_sizes(self, args: argparse.Namespace, resolved: Resolved) -> None:
-        """Refuse sizes above the limits (``--no-limits`` lets them through)."""
+    def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Any]:
+        """The sizes of the case's work (:class:`~wheelhop.analysis.cli.limits.Size`), for the
+        budget."""
 
 
 @dataclass(frozen=True)

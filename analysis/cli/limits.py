@@ -1,27 +1,86 @@
-"""Sizes above which a command takes minutes or gigabytes; ``--no-limits`` lets them through."""
+"""The size budget of every command: sizes above which a command takes minutes or gigabytes.
+
+Every command's case goes through :func:`~wheelhop.analysis.cli.cases.case_from`, which measures
+it before any work: the case kind's sizes (:meth:`sizes` of the kinds in ``cases.py``: modes,
+output points, result values, the road's samples) and the command's own (its module's ``budget``:
+runs, workers, ...), each a :class:`Size` naming how the user gave it. :func:`check_budget`
+refuses the first above its :data:`LIMITS` in one line with the reason and the way round;
+``--no-limits`` lets them all through.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import Any
 
-#: Sizes above which a command takes minutes or gigabytes, and why; ``--no-limits`` lets them through.
-LIMITS = {
-    "N": (60, "more than 60 beam modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2"),
-    "output points": (2_000_000, "more than 2e6 output points take gigabytes; choose a larger --dt"),
-    "--max-modes": (60, "each N up to it is a run, and more than 60 modes take minutes each"),
-    "--runs": (200, "Monte Carlo runs above 200 take hours"),
-    "speed": (500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)"),
+
+@dataclass(frozen=True)
+class Limit:
+    """A budget entry: the largest size let through, why, and the way round."""
+
+    limit: float
+    why: str
+    way_round: str
+
+
+#: The budget entries; ``--no-limits`` lets any of them through.
+LIMITS: dict[str, Limit] = {
+    "modes": Limit(60, "more than 60 modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2", "choose fewer modes"),
+    "output points": Limit(2_000_000, "more than 2e6 output points take minutes and gigabytes", "choose a larger dt or a shorter window"),
+    "result values": Limit(1e8, "more than 1e8 stored values (output points x states) take gigabytes", "choose a larger dt, a shorter window or fewer modes"),
+    "road samples": Limit(200_000, "a road of more than 2e5 samples takes minutes to build its spline (CasADi's bspline: 1.6 s CPU at 1e5, 53 s at 4e5)",
+                          "choose a shorter road (span, window) or a coarser sample spacing"),  # fmt: skip
+    "runs": Limit(1000, "more than 1000 runs take hours", "choose fewer runs or a coarser grid"),
+    "workers": Limit(max(2, os.cpu_count() or 1), f"more worker processes than this machine's {os.cpu_count() or 1} cores only slow the runs down",
+                     "choose fewer workers"),  # fmt: skip
+    "speed": Limit(500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)", "choose a lower speed"),
 }
 
 
-def check_size(args: argparse.Namespace, name: str, value: float, source: str | None = None) -> None:
-    """Refuse a size above :data:`LIMITS` unless ``--no-limits`` was given; ``source`` names
-    where the value came from (default ``name``)."""
+@dataclass(frozen=True)
+class Size:
+    """One size of a command's work: its budget entry, its value and how the user gave it (the
+    option as typed, e.g. ``--modes``, ``--set duration``, or the quantity, ``tmax / dt``)."""
+
+    entry: str
+    value: float
+    source: str
+    way_round: str | None = None  # instead of the entry's own
+
+
+
+
+def check_budget(args: argparse.Namespace, sizes: Iterable[Size]) -> None:
+    """Refuse the first size above its limit unless ``--no-limits`` was given."""
+    if getattr(args, "no_limits", False):
+        return
+    for size in sizes:
+        check_size(args, size.entry, size.value, size.source, size.way_round)
+
+
+def check_size(args: argparse.Namespace, entry: str, value: float, source: str | None = None, way_round: str | None = None) -> None:
+    """Refuse one size above its :data:`LIMITS` entry unless ``--no-limits`` was given; ``source``
+    names where the value came from (default the entry), ``way_round`` what to change (default
+    the entry's)."""
     from wheelhop.model.errors import ParameterError
 
-    limit, why = LIMITS[name]
-    if value > limit and not getattr(args, "no_limits", False):
-        raise ParameterError(source or name, value, f"is above {limit:g}: {why}; add --no-limits to run it anyway")
+    limit = LIMITS[entry]
+    if not getattr(args, "no_limits", False) and not value <= limit.limit:
+        shown = int(value) if isinstance(value, float) and value.is_integer() and abs(value) < 1e18 else value
+        raise ParameterError(source or entry, shown, f"is above {limit.limit:g} {entry}: {limit.why}; {way_round or limit.way_round}, or add --no-limits to run it anyway")
 
 
-__all__ = ["LIMITS", "check_size"]
+def points(window: float, dt: float) -> float:
+    """Output points of a window [s] at step dt [s] (inf if either is not a number)."""
+    try:
+        count = window / dt
+    except (TypeError, ZeroDivisionError):
+        return math.inf
+    return math.floor(count) + 1 if math.isfinite(count) else math.inf
+
+
+__all__ = ["LIMITS", "Limit", "Size", "check_budget", "check_size", "points"]

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import errno
+import os
+import re
 import signal
 import sys
 import warnings
@@ -27,10 +29,17 @@ LIBRARY_NAMES = {"figure": "plot", "path": "save", "assignment": "assignments", 
 
 
 class _Parser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are a single line, like the rest of the CLI's."""
+    """An ArgumentParser whose errors are a single line, like the rest of the CLI's, and that
+    takes a value starting with a minus sign as a value (``--speeds -10:20:10``, ``--seed -1``),
+    so that the error names the option and its value, not a missing argument: no option of the
+    CLI starts with a digit."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+        self._negative_number_matcher = re.compile(r"^-(\d|\.\d|inf|nan)", re.IGNORECASE)  # argparse's: integers and decimals only
 
     def error(self, message: str) -> NoReturn:
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {printable(' '.join(message.split()))}\n")
 
 
 class Terminated(Exception):
@@ -65,7 +74,7 @@ def configure(p: argparse.ArgumentParser, name: str) -> argparse.ArgumentParser:
     command.setup(p)
     own = {spec.dest for spec in field_flags(p)}
     names = {a.dest: a.option_strings[-1] for a in p._actions if a.option_strings and a.dest not in own}  # argparse lists no actions publicly
-    p.set_defaults(option_names=names)
+    p.set_defaults(option_names=names, command_budget=getattr(command, "budget", None))
     return p
 
 
@@ -77,6 +86,10 @@ def command_parser(name: str) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``wheelhop`` command; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    if argv and argv[0].startswith("-") and argv[0] not in ("-h", "--help", "--version"):
+        command = next((a for a in argv if a in COMMANDS), "COMMAND")
+        _error("", f"{argv[0]} is an option of a command: options follow the command (wheelhop {command} {argv[0]} ...)", name="wheelhop")
+        return EXIT_BAD_INPUT
     parser = build_parser(argv)
     try:
         args, extra = parser.parse_known_args(argv)
@@ -106,10 +119,29 @@ def main(argv: Sequence[str] | None = None) -> int:
         warnings.simplefilter("always", WheelhopWarning)
         warnings.showwarning = _warning_printer(args.command, out, warnings.showwarning)
         try:
-            return _run(args, out, signals)
+            code = _run(args, out, signals)
         finally:
             for s, h in previous.items():
                 signal.signal(s, h)
+    if code == EXIT_INTERRUPTED:
+        _abandon_native_calls(code)
+    return code
+
+
+def _abandon_native_calls(code: int) -> None:
+    """End the process now if an interrupted native call still runs in its thread (see
+    :func:`~wheelhop.model.physics.profile.interruptible`): the interpreter's shutdown would
+    otherwise wait on CasADi's teardown under it. Everything the command cleans up (workers,
+    compilers, temporary files) was cleaned up as the interrupt unwound."""
+    import threading
+
+    from wheelhop.model.physics.profile import NATIVE_THREAD
+
+    if any(t.name == NATIVE_THREAD and t.is_alive() for t in threading.enumerate()):
+        for stream in (sys.stdout, sys.stderr):
+            if stream is not None:
+                stream.flush()
+        os._exit(code)
 
 
 def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
@@ -120,7 +152,11 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     except (ParameterError, ProfileError) as exc:
         field = getattr(exc, "field", "")
         flag = args.option_names.get(LIBRARY_NAMES.get(field, field), "")
-        _error(args.command, f"{flag}: {exc}" if flag and not str(exc).startswith(flag) else str(exc))
+        if flag and isinstance(exc, ParameterError) and field != flag:  # the option as typed, in the field's place
+            message = str(ParameterError(flag, exc.value, exc.rule))
+        else:
+            message = f"{flag}: {exc}" if flag and not str(exc).startswith(flag) else str(exc)
+        _error(args.command, message)
         return EXIT_BAD_INPUT
     except WheelhopError as exc:
         if signals:  # the failure is the interrupt, as a native solver saw it
@@ -148,7 +184,7 @@ def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -
     def show(message: Warning | str, category: type[Warning], filename: str, lineno: int, file: object = None,
              line: str | None = None) -> None:  # fmt: skip
         if issubclass(category, WheelhopWarning):
-            text = " ".join(str(message).split())
+            text = printable(" ".join(str(message).split()))
             out.warnings.append(text)
             if sys.stderr is not None:
                 print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
@@ -158,11 +194,17 @@ def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -
     return show
 
 
-def _error(command: str, message: str, prefix: bool = True) -> None:
-    line = " ".join(message.split())  # one line, whatever the message holds
+def _error(command: str, message: str, prefix: bool = True, name: str | None = None) -> None:
+    line = printable(" ".join(message.split()))  # one line, whatever the message holds
     if sys.stderr is None:  # started with stderr closed: the exit code still tells
         return
-    print(f"wheelhop {command}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+    print(f"{name or f'wheelhop {command}'}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+
+
+def printable(text: str) -> str:
+    """``text`` with each character that does not print (a NUL byte, a control character read from
+    a file) escaped as Python writes it (``\\x00``)."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
 def _main_thread() -> bool:

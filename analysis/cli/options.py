@@ -209,6 +209,25 @@ def solver_from(args: argparse.Namespace) -> Any:
     return cls(**settings)
 
 
+#: Local worker processes when --workers is not given.
+DEFAULT_WORKERS = 2
+
+
+def add_workers(parser: argparse.ArgumentParser, what: str = "local worker processes") -> None:
+    """``--workers N`` (default :data:`DEFAULT_WORKERS`; see :func:`workers_from`)."""
+    parser.add_argument("--workers", type=int, help=f"{what} (default {DEFAULT_WORKERS}; at most the machine's cores, see --no-limits)")
+
+
+def workers_from(args: argparse.Namespace) -> int:
+    """The local workers: ``--workers``, else the default; refused beside ``--scheduler``, whose
+    cluster runs the runs on its own workers (a value given would be ignored)."""
+    from wheelhop.model.errors import ParameterError
+
+    if args.workers is not None and getattr(args, "scheduler", None):
+        raise ParameterError("--workers", args.workers, "applies to local runs: with --scheduler the cluster's own workers run them")
+    return DEFAULT_WORKERS if args.workers is None else args.workers
+
+
 def check_plot(args: argparse.Namespace) -> None:
     """Refuse a bad ``--plot`` path before any work."""
     if getattr(args, "plot", None):

@@ -67,9 +67,17 @@ class RoadSpec:
 
     def profile_for(self, scenario: Scenario, iso: ISO8608 | None = None) -> RoadProfile:
         """The road profile for a scenario."""
+        return ROADS[self.name].from_options(self.context(scenario, iso), **dict(self.options))
+
+    def sample_count(self, scenario: Scenario, iso: ISO8608 | None = None) -> int:
+        """The samples :meth:`profile_for` would store, counted without building the road."""
+        return ROADS[self.name].sample_count(self.context(scenario, iso), **dict(self.options))
+
+    @staticmethod
+    def context(scenario: Scenario, iso: ISO8608 | None = None) -> RoadContext:
+        """What the unset options default to in ``scenario``."""
         bump = scenario.bump
-        context = RoadContext(bump.LE, bump.hE, scenario.V * bump.t0, scenario.distance, iso)
-        return ROADS[self.name].from_options(context, **dict(self.options))
+        return RoadContext(bump.LE, bump.hE, scenario.V * bump.t0, scenario.distance, iso)
 
     def scenario(self, scenario: Scenario, iso: ISO8608 | None = None) -> Scenario:
         """``scenario`` driving this road (unchanged if that is the road it drives already)."""

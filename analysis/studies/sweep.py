@@ -89,6 +89,21 @@ def parse_axis(text: str, random: bool, option: str = "vary") -> Axis:
     return axis
 
 
+def parse_range(name: str, spec: str, option: str) -> Axis:
+    """The values of an option that names its field itself (``--speeds START:STOP:STEP`` or
+    ``a,b,c``): :func:`parse_axis` of ``name=spec``, its errors naming ``option`` and the text as
+    typed (``spec``), with the syntax of the option, not ``--vary``'s."""
+    try:
+        return parse_axis(f"{name}={spec}", random=False, option=option)
+    except ParameterError as exc:
+        if exc.field not in (option, name):
+            raise
+        value = spec if exc.value == f"{name}={spec}" else exc.value
+        rule = exc.rule.replace("NAME=START:STOP:STEP, NAME=a,b,c or NAME=LOW:HIGH", "START:STOP:STEP or a,b,c")
+        rule = rule.replace("NAME=START:STOP:STEP", "START:STOP:STEP or a,b,c").replace(f"{name}=", "")
+        raise ParameterError(option, value, rule if exc.field == option else f"{name} {rule}") from None
+
+
 def check_axis(axis: Axis) -> None:
     """Check every value of an axis against its field's own rule. Rules that tie several fields
     together (the static tyre deflection below r0) are checked run by run: a run that breaks one
@@ -256,7 +271,8 @@ def format_summary(rows: list[dict[str, Any]], out: str, failed_in_file: int = 0
     """How many runs were written and failed, with the first failures, and how many failed runs
     the file holds (from this and earlier invocations)."""
     failed = [r for r in rows if r["status"] != "ok"]
-    lines = [f"{len(rows)} new runs written to {out} ({len(failed)} failed)"]
+    earlier = max(total - len(rows), 0)
+    lines = [f"{len(rows)} new runs written to {out} ({len(failed)} failed); it holds {total} runs, {earlier} of them from earlier invocations"]
     lines += [f"  run {r['id']} failed: {r['error']}" for r in failed[:5]]
     if failed_in_file:
         lines.append(f"  {out} holds {failed_in_file} failed runs of {total}: rerun with --retry-failed to run them again")

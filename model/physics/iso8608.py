@@ -147,3 +147,10 @@ class ISO8608Profile(TabularProfile):
         settings (``context.iso8608``)."""
         spec = context.iso8608 or ISO8608()
         return cls(values.get("road_class", "C"), context.run_length + spec.dx, seed=values.get("seed", 0), spec=spec)
+
+    @classmethod
+    def sample_count(cls, context: RoadContext, **values: Any) -> int:
+        """The samples over the run's length (see :meth:`from_options`)."""
+        spec = context.iso8608 or ISO8608()
+        length = context.run_length + spec.dx
+        return int(math.ceil(length / spec.dx)) + 1 if math.isfinite(length) else 2**63

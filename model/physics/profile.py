@@ -16,18 +16,21 @@ import hashlib
 import math
 import os
 import re
+import threading
 import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import casadi as ca
 import numpy as np
 
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
+
+T = TypeVar("T")
 
 
 class Source(enum.Enum):
@@ -192,6 +195,12 @@ class RoadProfile(ABC):
         defaults or ``context``."""
         return cls(**{o.field: values[o.name] if o.name in values else o.resolve(context) for o in cls.road_options()})
 
+    @classmethod
+    def sample_count(cls, context: RoadContext, **values: Any) -> int:
+        """The samples :meth:`from_options` would store, counted without building the road (a
+        size budget reads it first); 0 for a road given by a formula."""
+        return 0
+
 
 class _ShapeProfile(Checked, RoadProfile):
     """A profile given by a formula; its checked dataclass fields are its parameters ``theta``."""
@@ -283,7 +292,7 @@ class TabularProfile(RoadProfile):
         self.distance = d - d[0]
         self.samples = z
         self.name = name
-        self._spline = ca.interpolant(_identifier(name) + "_spline", "bspline", [self.distance], self.samples)
+        self._spline = interruptible(ca.interpolant, _identifier(name) + "_spline", "bspline", [self.distance], self.samples)
 
     def symbolic(self, xi: ca.SX, theta: ca.SX) -> ca.SX:
         return self._spline(xi)
@@ -314,6 +323,43 @@ class TabularProfile(RoadProfile):
     @classmethod
     def from_options(cls, context: RoadContext, **values: Any) -> TabularProfile:
         return cls.from_csv(Path(values["profile"]))
+
+    @classmethod
+    def sample_count(cls, context: RoadContext, **values: Any) -> int:
+        """The file's lines (0 if it cannot be read: reading it names the fault)."""
+        try:
+            with open(values["profile"], "rb") as fh:
+                return sum(block.count(b"\n") for block in iter(lambda: fh.read(1 << 20), b""))
+        except (OSError, KeyError, TypeError):
+            return 0
+
+
+#: The name of the threads :func:`interruptible` runs native calls in.
+NATIVE_THREAD = "wheelhop native call"
+
+
+def interruptible(call: Callable[..., T], *args: Any) -> T:
+    """``call(*args)``, where a signal can interrupt it: CasADi's long native calls (a spline over
+    millions of samples) release the GIL but never look at signals, so in the main thread the
+    call runs in a daemon thread while the main thread waits, and Ctrl-C or SIGTERM raise their
+    exceptions at once (the abandoned call ends with the process). Elsewhere it runs in place."""
+    if threading.current_thread() is not threading.main_thread():
+        return call(*args)
+    box: dict[str, Any] = {}
+
+    def run() -> None:
+        try:
+            box["value"] = call(*args)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the caller's thread
+            box["error"] = exc
+
+    worker = threading.Thread(target=run, name=NATIVE_THREAD, daemon=True)
+    worker.start()
+    while worker.is_alive():
+        worker.join(0.05)
+    if "error" in box:
+        raise box["error"]
+    return box["value"]
 
 
 def _path(value: Any) -> str:

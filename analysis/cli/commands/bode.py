@@ -6,6 +6,8 @@ import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.flags import Resolved
+from wheelhop.analysis.cli.limits import Size
 from wheelhop.analysis.cli.output import Output
 
 HELP = "frequency responses from road height, rigid and deformable road"
@@ -22,6 +24,11 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--load-width", dest="both_load_widths", action="store_true", help="also show the other load width (consistent beside the paper's)"
     )
+
+
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """The frequencies."""
+    return [Size("output points", args.points, "--points", "choose fewer --points")]
 
 
 def run(args: argparse.Namespace, out: Output) -> int:

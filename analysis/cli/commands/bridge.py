@@ -8,8 +8,9 @@ import dataclasses
 from wheelhop.analysis.cli.cases import BRIDGE, case_from
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
 from wheelhop.analysis.cli.exits import EXIT_FAILED
-from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import add_road, check_plot, given_road_options, road_from
+from wheelhop.analysis.cli.flags import Resolved
+from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import add_road, add_workers, check_plot, given_road_options, road_from, workers_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "vehicles crossing a bridge: deflection, amplification factor (over speeds), accelerations, lift-off"
@@ -21,10 +22,24 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--speeds", metavar="START:STOP:STEP", help="the amplification factor over these speeds [km/h] (in parallel, resumable with --out)"
     )
-    p.add_argument("--workers", type=int, default=2, help="worker processes of --speeds (default 2)")
+    add_workers(p, "worker processes of --speeds")
     p.add_argument("--out", metavar="FILE.csv", help="with --speeds: write each speed's row as it finishes; run again to resume")
     p.add_argument("--retry-failed", action="store_true", help="with --out: run the file's failed speeds again")
     add_road(p, default=None)
+
+
+def _speeds(args: argparse.Namespace) -> tuple[float, ...]:
+    from wheelhop.analysis.studies.sweep import parse_range
+
+    return parse_range("speed", args.speeds, "--speeds").values
+
+
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """With --speeds: a run per speed, the workers, the largest speed."""
+    if args.speeds is None:
+        return []
+    speeds = _speeds(args)
+    return [Size("runs", len(speeds), "--speeds"), Size("workers", workers_from(args), "--workers"), Size("speed", max(speeds), "--speeds")]
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
@@ -34,26 +49,25 @@ def run(args: argparse.Namespace, out: Output) -> int:
     case = resolved.case
     if args.road is not None or given_road_options(args):
         case = dataclasses.replace(case, road=road_from(args, case.road))  # shape options alone change the case's own road
-    if args.speeds is None and (args.out is not None):
-        raise ParameterError("--out", args.out, "applies to --speeds only")
+    for given, flag in ((args.out, "--out"), (args.workers, "--workers")):
+        if args.speeds is None and given is not None:
+            raise ParameterError(flag, given, "applies to --speeds only")
     if args.retry_failed and args.out is None:
         raise ParameterError("--retry-failed", True, "applies to --speeds with --out only")
     check_plot(args)
     if args.speeds is not None:
         from wheelhop.analysis.studies.bridge import format_speeds, speed_sweep
         from wheelhop.analysis.studies.parallel import check_workers
-        from wheelhop.analysis.studies.sweep import parse_axis
 
         if "speed" in resolved.given:
             raise ParameterError(resolved.given["speed"], None, "is varied by --speeds: give it once")
-        speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
-        check_size(args, "speed", max(speeds), "--speeds")
-        check_workers(args.workers)
+        speeds = _speeds(args)
+        workers = check_workers(workers_from(args))
         if args.out:
             from wheelhop.model.files import check_writable
 
             check_writable(args.out)
-        rows = speed_sweep(case, speeds, args.workers, args.out, retry_failed=args.retry_failed)
+        rows = speed_sweep(case, speeds, workers, args.out, retry_failed=args.retry_failed)
         if args.plot:
             from wheelhop.analysis.studies.bridge_plots import speeds_figure
             from wheelhop.analysis.studies.plots import save_figure

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
-from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.flags import Resolved
+from wheelhop.analysis.cli.limits import Size, points
 from wheelhop.analysis.cli.options import add_contact, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
@@ -22,6 +23,13 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--static-correction", action="store_true", help="also run each N with the modes above it kept quasi-statically")
 
 
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """Each N up to --max-modes is a run."""
+    scenario = resolved.case.scenario
+    return [Size("modes", args.max_modes, "--max-modes"),
+            Size("result values", points(scenario.tmax, scenario.dt) * (4 + 2 * args.max_modes), "tmax / dt x states of --max-modes")]  # fmt: skip
+
+
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.convergence import convergence, format_table
     from wheelhop.model.errors import ParameterError
@@ -29,7 +37,6 @@ def run(args: argparse.Namespace, out: Output) -> int:
     config = case_from(args).case
     if args.max_modes < 1:
         raise ParameterError("--max-modes", args.max_modes, "must be >= 1")
-    check_size(args, "--max-modes", args.max_modes)
     check_plot(args)
     rows = convergence(config.params, config.structure, config.scenario, range(1, args.max_modes + 1), contact=args.contact,
                        static_correction=args.static_correction)  # fmt: skip

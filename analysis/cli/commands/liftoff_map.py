@@ -6,9 +6,9 @@ import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.exits import EXIT_FAILED
-from wheelhop.analysis.cli.flags import named, refuse_given
-from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import add_contact, add_modes, check_plot, solver_from
+from wheelhop.analysis.cli.flags import Resolved, refuse_given
+from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import add_contact, add_modes, add_workers, check_plot, solver_from, workers_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "where the wheel leaves the road over speed and bump height (or another field)"
@@ -22,35 +22,45 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--tol", type=float, default=1e-3, help="bisection tolerance of the onset (default 0.001, i.e. 1 mm for hE)")
     add_modes(p, "number of beam modes")
     add_contact(p, switching_only=True)
-    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    add_workers(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster")
     p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
+
+
+def _axes(args: argparse.Namespace) -> tuple[tuple[float, ...], tuple]:
+    """The speeds and the values of --param."""
+    from wheelhop.analysis.studies.sweep import parse_range
+    from wheelhop.model.errors import ParameterError
+
+    speeds = parse_range("speed", args.speeds, "--speeds").values
+    default = "0.01:0.20:0.01" if args.param == "hE" else None
+    if args.values is None and default is None:
+        raise ParameterError("--range", None, f"is required with --param {args.param}")
+    return speeds, parse_range(args.param, args.values or default, "--range").values
+
+
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """A bisection per cell (speeds x values), the workers, the largest speed."""
+    speeds, values = _axes(args)
+    found = [Size("runs", len(speeds) * len(values), "--speeds x --range (the map's cells)"), Size("speed", max(speeds), "--speeds")]
+    return found + ([Size("workers", workers_from(args), "--workers")] if args.scheduler is None else [])
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.liftoff_map import format_map, liftoff_map
     from wheelhop.analysis.studies.parallel import ALIASES, RunSetup, check_workers, connect
     from wheelhop.analysis.studies.roads import RoadSpec
-    from wheelhop.analysis.studies.sweep import parse_axis
-    from wheelhop.model.errors import ParameterError
 
     resolved = case_from(args)
-    with named("--speeds"):
-        speeds = parse_axis(f"speed={args.speeds}", random=False, option="--speeds").values
-    check_size(args, "speed", max(speeds), "--speeds")
-    default = "0.01:0.20:0.01" if args.param == "hE" else None
-    if args.values is None and default is None:
-        raise ParameterError("--range", None, f"is required with --param {args.param}")
-    with named("--range"):
-        values = parse_axis(f"{args.param}={args.values or default}", random=False, option="--range").values
+    speeds, values = _axes(args)
     refuse_given(resolved, {"V": "--speeds", ALIASES.get(args.param, args.param): f"--param {args.param}"})
     setup = RunSetup(resolved.case, RoadSpec(), args.contact, solver_from(args))
     check_plot(args)
     client = connect(args.scheduler) if args.scheduler else None
     if client is None:
-        check_workers(args.workers)
+        check_workers(workers_from(args))
     try:
-        found = liftoff_map(setup, speeds, args.param, values, args.tol, args.workers, client)
+        found = liftoff_map(setup, speeds, args.param, values, args.tol, workers_from(args), client)
     finally:
         if client is not None:
             client.close()

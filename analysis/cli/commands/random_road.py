@@ -6,7 +6,8 @@ import argparse
 import math
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
-from wheelhop.analysis.cli.limits import check_size
+from wheelhop.analysis.cli.flags import Resolved
+from wheelhop.analysis.cli.limits import Size, points
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
@@ -23,6 +24,20 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the first profile (default 0)")
 
 
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """The runs, each run's output points and its road's samples (settle time included)."""
+    import inspect
+
+    from wheelhop.analysis.studies.random_road import monte_carlo
+
+    config = resolved.case
+    window = inspect.signature(monte_carlo).parameters["settle"].default + args.duration
+    dx = config.iso8608.dx
+    return [Size("runs", args.runs, "--runs"), Size("output points", points(window, config.scenario.dt), "--duration / dt"),
+            Size("result values", points(window, config.scenario.dt) * (4 + 2 * config.structure.N), "--duration / dt x states"),
+            Size("road samples", points(config.scenario.V * window, dx), "--duration x speed / dx", "choose a shorter --duration")]  # fmt: skip
+
+
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.random_road import RoadSpectrum, format_study, random_road_study
     from wheelhop.model.errors import ParameterError
@@ -30,10 +45,8 @@ def run(args: argparse.Namespace, out: Output) -> int:
     config = case_from(args).case
     if args.runs < 1:
         raise ParameterError("--runs", args.runs, "must be >= 1")
-    check_size(args, "--runs", args.runs)
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ParameterError("--duration", args.duration, "must be > 0 s")
-    check_size(args, "output points", round(args.duration / config.scenario.dt), "--duration / dt")
     if args.seed < 0:
         raise ParameterError("--seed", args.seed, "must be an integer >= 0")
     check_plot(args)

@@ -6,9 +6,9 @@ import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.exits import EXIT_FAILED
-from wheelhop.analysis.cli.flags import named, refuse_given
-from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import add_contact, add_road, add_run, check_plot, road_from, solver_from
+from wheelhop.analysis.cli.flags import Resolved, named, refuse_given
+from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import add_contact, add_road, add_run, add_workers, check_plot, road_from, solver_from, workers_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "many runs over a grid or a random design, in parallel, resumable"
@@ -21,28 +21,48 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--vary", action="append", required=True, metavar="NAME=START:STOP:STEP",
                    help="a field (or speed, km/h) to vary: START:STOP:STEP, a,b,c, or LOW:HIGH with --samples")  # fmt: skip
     p.add_argument("--samples", type=int, help="a seeded random design of this many runs over the --vary ranges")
-    p.add_argument("--design-seed", type=int, default=0, help="seed of the random design (default 0)")
+    p.add_argument("--design-seed", type=int, help="seed of the random design of --samples (default 0)")
     p.add_argument("--out", required=True, metavar="FILE.csv", help="results, one row per run (resumable)")
-    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    add_workers(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (needs wheelhop[dask])")
     p.add_argument("--retry-failed", action="store_true", help="run the failed runs of the file again")
     add_road(p)
 
 
+def _axes(args: argparse.Namespace) -> list:
+    from wheelhop.analysis.studies.sweep import parse_axis
+
+    with named("--vary"):
+        return [parse_axis(text, random=args.samples is not None, option="--vary") for text in args.vary]
+
+
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """The runs (the grid's or --samples), the workers, the largest speed and modes varied."""
+    from wheelhop.analysis.studies.sweep import design_size
+
+    axes = _axes(args)
+    runs = design_size(axes, args.samples)
+    found = [Size("runs", runs, "--samples" if args.samples is not None else "--vary (the grid's runs)")]
+    found += [Size("workers", workers_from(args), "--workers")] if args.scheduler is None else []
+    found += [Size("speed", max(a.values), "--vary speed") for a in axes if a.name == "speed"]
+    found += [Size("modes", max(a.values), "--vary N") for a in axes if a.name == "N"]
+    return found
+
+
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.parallel import ALIASES, RunSetup
-    from wheelhop.analysis.studies.sweep import format_summary, parse_axis, plan_sweep, sweep
+    from wheelhop.analysis.studies.sweep import format_summary, plan_sweep, sweep
+    from wheelhop.model.errors import ParameterError
 
     resolved = case_from(args)
-    with named("--vary"):
-        axes = [parse_axis(text, random=args.samples is not None, option="--vary") for text in args.vary]
-    for axis in axes:
-        if axis.name == "speed":
-            check_size(args, "speed", max(axis.values), "--vary speed")
+    axes = _axes(args)
     refuse_given(resolved, {ALIASES.get(a.name, a.name): f"--vary {a.name}" for a in axes})
     setup = RunSetup(resolved.case, road_from(args), args.contact, solver_from(args))
     check_plot(args)
-    plan = plan_sweep(setup, axes, args.out, args.samples, args.design_seed, args.workers, args.scheduler)
+    if args.design_seed is not None and args.samples is None:
+        raise ParameterError("--design-seed", args.design_seed, "applies to a random design: give --samples, or leave it out for the grid")
+    seed = 0 if args.design_seed is None else args.design_seed
+    plan = plan_sweep(setup, axes, args.out, args.samples, seed, workers_from(args), args.scheduler)
     rows = list(sweep(plan, retry_failed=args.retry_failed))
     failed = [r for r in rows if r["status"] != "ok"]
     held = plan.file.rows()
