@@ -25,6 +25,7 @@ class Limit:
     limit: float
     why: str
     way_round: str
+    unit: str | None = None  # default: the entry's name
 
 
 #: The budget entries; ``--no-limits`` lets any of them through.
@@ -37,7 +38,7 @@ LIMITS: dict[str, Limit] = {
     "runs": Limit(1000, "more than 1000 runs take hours", "choose fewer runs or a coarser grid"),
     "workers": Limit(max(2, os.cpu_count() or 1), f"more worker processes than this machine's {os.cpu_count() or 1} cores only slow the runs down",
                      "choose fewer workers"),  # fmt: skip
-    "speed": Limit(500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)", "choose a lower speed"),
+    "speed": Limit(500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)", "choose a lower speed", "km/h"),
 }
 
 
@@ -70,8 +71,7 @@ def check_size(args: argparse.Namespace, entry: str, value: float, source: str |
 
     limit = LIMITS[entry]
     if not getattr(args, "no_limits", False) and not value <= limit.limit:
-        shown = int(value) if isinstance(value, float) and value.is_integer() and abs(value) < 1e18 else value
-        raise ParameterError(source or entry, shown, f"is above {limit.limit:g} {entry}: {limit.why}; {way_round or limit.way_round}, or add --no-limits to run it anyway")
+        raise ParameterError(source or entry, value, f"is above {limit.limit:g} {limit.unit or entry}: {limit.why}; {way_round or limit.way_round}, or add --no-limits to run it anyway")
 
 
 def points(window: float, dt: float) -> float:

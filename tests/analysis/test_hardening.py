@@ -29,14 +29,14 @@ BAD_INPUT = [
     (["simulate", "--speed", "1e6"], "--speed = 1000000.0: is above 500"),
     (["simulate", "--modes", "500"], "--modes = 500: is above 60"),
     (["simulate", "--dt", "1e-9"], "error: --dt = 1e-09: must be >= 1e-05 s"),
-    (["simulate", "--tmax", "1e7"], "tmax / dt = 10000000000: is above 2e+06"),
+    (["simulate", "--tmax", "1e7"], "--tmax / dt = 10000000001: is above 2e+06"),
     (["simulate", "--road", "iso8608", "--seed", "-1"], "seed = -1: must be an integer >= 0"),
     (["simulate", "--road", "sine", "--wavelength", "0"], "sine wavelength = 0.0: must be > 0"),
     (["simulate", "--profile", "p.csv"], "is not an option of the road 'bump'"),
     (["simulate", "--plot", "afile/x.png"], "afile is a file, not a folder"),
     (["simulate", "--save", "afile/x.npz"], "afile is a file, not a folder"),
     (["simulate", "--plot", "x.xyz"], "extension must be one of"),
-    (["simulate", "--params", "broken.toml"], "broken.toml: is not valid TOML"),
+    (["simulate", "--params", "broken.toml"], "--params = 'broken.toml': is not valid TOML"),
     (["simulate", "--set", "m1=abc"], "--set m1 = 'abc': must be a number"),
     (["simulate", "--set", "V=1", "--set", "V=2"], "sets V a second time"),
     (["simulate", "--compiled", "--method", "paper-rk4"], "--compiled = True: picks its own scheme: give no --method"),
@@ -45,19 +45,19 @@ BAD_INPUT = [
     (["bode", "--fmin", "10", "--fmax", "1"], "must satisfy 0 < fmin < fmax"),
     (["bode", "--load-width", "-1"], "bode: error: unrecognized arguments: -1"),
     (["random-road", "--seed", "-1"], "--seed = -1: must be an integer >= 0"),
-    (["random-road", "--duration", "1e9"], "--duration / dt = 1000000000000: is above 2e+06"),
-    (["random-road", "--runs", "1000"], "--runs = 1000: is above 200"),
+    (["random-road", "--duration", "1e9"], "--duration / dt = 1000000005001: is above 2e+06"),
+    (["random-road", "--runs", "5000"], "--runs = 5000: is above 1000"),
     (["preview", "--u-max", "-1"], "error: --u-max = -1.0: must be > 0"),
     (["iri", "p.csv", "--set", "m1=100"], "does not apply to the IRI, whose car is the golden car"),
     (["iri", "broken.toml"], "the header must be 'distance_m,height_m'"),
     (["sweep", "--vary", "speed=5,10", "--workers", "0", "--out", "s.csv"], "workers = 0: must be an integer >= 1"),
     (["sweep", "--vary", "speed=5,10", "--scheduler", "notanaddress", "--out", "s.csv"], "scheduler = 'notanaddress'"),
-    (["sweep", "--vary", "speed=5,10", "--design-seed", "-1", "--samples", "3", "--out", "s.csv"], "design_seed = -1"),
+    (["sweep", "--vary", "speed=5,10", "--design-seed", "-1", "--samples", "3", "--out", "s.csv"], "--design-seed = -1"),
     (["sweep", "--vary", "speed=5,10", "--vary", "V=3,4", "--out", "s.csv"], "each field may be varied once"),
     (["sweep", "--vary", "V=3,4", "--set", "V=5", "--out", "s.csv"], "--set V: is varied by --vary V"),
     (["sweep", "--vary", "speed=5,10", "--out", "afile/s.csv"], "afile is a file, not a folder"),
-    (["liftoff-map", "--range=-0.1:0.1:0.05"], "hE = -0.1: must be > 0"),
-    (["liftoff-map", "--range=0.1:0.2"], "--range = 'hE=0.1:0.2': a grid needs"),
+    (["liftoff-map", "--range=-0.1:0.1:0.05"], "--range = -0.1: hE must be > 0"),
+    (["liftoff-map", "--range=0.1:0.2"], "--range = '0.1:0.2': a grid needs START:STOP:STEP or a,b,c"),
     (["liftoff-map", "--speeds", "5:900:100"], "--speeds = 805.0: is above 500"),
     (["liftoff-map", "--tol", "0"], "tol = 0.0: must be > 0"),
     (["statics", "--set", "N=1.5"], "--set N = '1.5': must be an integer"),
@@ -67,7 +67,7 @@ BAD_INPUT = [
     (["simulate", "--contact", "glued"], "argument --contact: invalid choice: 'glued'"),
     (["simulate", "--law", "flat"], "argument --law: invalid choice: 'flat'"),
     (["simulate", "--road", "cobbles"], "argument --road: invalid choice: 'cobbles'"),
-    (["simulate", "--road", "csv"], "--profile: profile: is required with the road 'csv'"),
+    (["simulate", "--road", "csv"], "--profile: is required with the road 'csv'"),
     (["simulate", "--road", "csv", "--profile", "/nonexistent.csv"], "cannot read profile"),
     (["simulate", "--modes", "-2"], "error: --modes = -2: must be an integer >= 0"),
     (["simulate", "--save", "out.xlsx", "--tmax", "0.1"], "must end in .npz or .csv"),
@@ -94,7 +94,7 @@ BAD_INPUT = [
     (["bridge", "--speeds", "10:5:5"], "needs STEP > 0 and STOP >= START"),
     (["bridge", "--out", "x.csv"], "--out = 'x.csv': applies to --speeds only"),
     (["bridge", "--vehicle", "bus"], "argument --vehicle: invalid choice: 'bus'"),
-    (["bridge", "--params", "broken.toml"], "broken.toml: is not valid TOML"),
+    (["bridge", "--params", "broken.toml"], "--params = 'broken.toml': is not valid TOML"),
     (["bridge", "--speeds", "10:30:10", "--workers", "0"], "workers = 0: must be an integer >= 1"),
     (["bridge", "--speeds", "10:30:10", "--plot", "afile/x.png"], "afile is a file, not a folder"),
     (["bridge", "--speed", "1e4"], "--speed = 10000.0: is above 500"),
@@ -260,3 +260,214 @@ def test_a_write_error_names_the_requested_file_and_leaves_no_temporary(
     err = capsys.readouterr().err.strip().splitlines()
     assert err == [f"wheelhop simulate: error: {os.strerror(errno_)}: fig.png"]
     assert sorted(p.name for p in workdir.iterdir()) == before  # no temporary file, no partial figure
+
+
+# -- class tests of issue 20: the size budget, messages as typed, files and settings taken silently --
+
+#: The options each command needs to run at all (its smallest case); every command is listed, so a
+#: new command must be added here to be walked.
+REQUIRED: dict[str, list[str]] = {
+    "table1": [], "simulate": [], "convergence": [], "modes": [], "bode": [], "random-road": [], "preview": [], "iri": ["p.csv"],
+    "sweep": ["--vary", "speed=5,10", "--out", "s.csv"], "liftoff-map": [], "statics": [], "export": ["--format", "txt", "--out", "d"],
+    "bridge": ["--speeds", "50,100"], "drive-by": [],
+}  # fmt: skip
+
+#: The budget entries every command of a case kind measures (its own options measure more).
+MEASURED = {"CONFIG": {"modes", "output points", "result values"}, "BRIDGE": {"modes", "output points", "result values", "road samples", "speed"}}
+
+#: An oversized value of each budget entry its case kind measures, given by --set.
+OVERSIZED = {"CONFIG": ["N=1000", "tmax=1e5"], "BRIDGE": ["N=300", "duration=1e5", "L=1e6"]}
+
+
+def _kind(name: str) -> str:
+    from wheelhop.analysis.cli.cases import BRIDGE
+
+    return "BRIDGE" if COMMANDS[name].KIND is BRIDGE else "CONFIG"
+
+
+def _refused(argv: list[str], workdir: Path, capsys: pytest.CaptureFixture[str], *parts: str, within: float = 2.0) -> str:
+    """Run ``argv``: exit 2, one line naming ``parts``, nothing written, within 2 s."""
+    before = sorted(p.name for p in workdir.iterdir())
+    started = time.perf_counter()
+    code = main(argv)
+    seconds = time.perf_counter() - started
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1 and err.startswith(f"wheelhop {argv[0]}: error: "), err
+    assert all(part in err for part in parts), (parts, err)
+    assert sorted(p.name for p in workdir.iterdir()) == before
+    assert seconds < within, seconds
+    return err
+
+
+from wheelhop.analysis.cli.table import COMMANDS  # noqa: E402
+
+
+def test_every_command_is_walked() -> None:
+    assert set(REQUIRED) == set(COMMANDS)
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_command_refuses_each_size_of_its_budget(name: str, workdir: Path, capsys: pytest.CaptureFixture[str],
+                                                        monkeypatch: pytest.MonkeyPatch) -> None:  # fmt: skip
+    """Walk every command: measure its case's budget as the CLI does, then lower each entry's limit
+    below the size measured; the command must refuse it in one line that names how the size was
+    given and the way round, before any work."""
+    from wheelhop.analysis.cli import limits
+    from wheelhop.analysis.cli.cases import budget
+    from wheelhop.analysis.cli.flags import merge
+    from wheelhop.analysis.cli.main import build_parser
+
+    argv = [name, *REQUIRED[name]]
+    args = build_parser(argv).parse_args(argv)
+    sizes = budget(args, merge(args))
+    assert MEASURED[_kind(name)] <= {s.entry for s in sizes}, sizes
+    for size in sizes:
+        with monkeypatch.context() as m:
+            limit = limits.Limit(size.value - 1, "a test's limit", "the way round")
+            m.setitem(limits.LIMITS, size.entry, limit)
+            first = next(s for s in sizes if s.entry == size.entry and not s.value <= limit.limit)  # sizes of one entry: the first over it
+            _refused(argv, workdir, capsys, f"{first.source} = {first.value!r}: is above {limit.limit:g}", first.way_round or "the way round", "--no-limits")
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_an_oversized_case_is_refused_up_front(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An oversized value of each entry its case kind measures (drive-by --set L=1e6 and
+    duration=1e9 took minutes and gigabytes; bridge --set duration=5000 ran past 90 s)."""
+    for assignment in OVERSIZED[_kind(name)]:
+        _refused([name, *REQUIRED[name], "--set", assignment], workdir, capsys, f"--set {assignment.partition('=')[0]}", "--no-limits")
+
+
+@pytest.mark.parametrize("argv,source", [
+    (["drive-by", "--set", "L=1e6"], "the crossing time (--set L) / dt"),
+    (["drive-by", "--set", "duration=1e9"], "--set duration / dt"),
+    (["bridge", "--set", "duration=5000"], "--set duration / dt"),
+    (["bridge", "--road", "iso8608", "--set", "duration=2000", "--set", "dt=0.01"], "the deck's road"),
+    (["drive-by", "--set", "after=2000", "--set", "dt=0.01"], "the rough road"),
+    (["simulate", "--road", "iso8608", "--tmax", "3000", "--dt", "0.1"], "--road iso8608"),
+    (["random-road", "--duration", "3000", "--set", "dt=0.1"], "--duration x speed / dx"),
+    (["convergence", "--max-modes", "100"], "--max-modes"),
+    (["bode", "--points", "10000000"], "--points"),
+    (["random-road", "--runs", "5000"], "--runs"),
+    (["sweep", "--vary", "speed=5:30:0.01", "--out", "s.csv"], "--vary (the grid's runs)"),
+    (["sweep", "--vary", "speed=5,10", "--samples", "100000", "--out", "s.csv"], "--samples"),
+    (["liftoff-map", "--range", "0.01:0.2:0.001"], "--speeds x --range"),
+    (["bridge", "--speeds", "5:300:0.1"], "--speeds"),
+], ids=lambda v: " ".join(v) if isinstance(v, list) else None)  # fmt: skip
+def test_each_budget_entry_is_refused_with_its_source(argv: list[str], source: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _refused(argv, workdir, capsys, source, "--no-limits")
+
+
+def _value_options(name: str) -> list[str]:
+    """The options of a command that take a value, as typed (the last spelling)."""
+    import argparse
+
+    from wheelhop.analysis.cli.main import command_parser
+
+    return [a.option_strings[-1] for a in command_parser(name)._actions if a.option_strings and a.nargs != 0 and a.help != argparse.SUPPRESS]
+
+
+@pytest.mark.parametrize("name", [n for n in COMMANDS if "--workers" in _value_options(n)])
+def test_workers_above_the_cores_are_refused(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    _refused([name, *REQUIRED[name], "--workers", "100000"], workdir, capsys, "--workers = 100000", "cores", "--no-limits")
+
+
+#: Options whose value is any new file name (a control character is a valid one): given a path
+#: under a plain file instead.
+NEW_PATHS = {"--out", "--save", "--plot"}
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_bad_option_value_is_named_as_typed_and_printably(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Walk every option of every command that takes a value: a value holding a control character,
+    and one starting with a minus sign, are refused naming the option as typed, the value escaped,
+    never "expected one argument"."""
+    for flag in _value_options(name):
+        for bad in (["afile/\x01x.png"] if flag in NEW_PATHS else ["\x01bad", "-1:x"]):
+            argv = [name, *REQUIRED[name]]
+            if flag in argv:
+                argv[argv.index(flag) + 1] = bad
+            else:
+                argv += [flag, bad]
+            within = 15.0 if flag == "--scheduler" else 2.0  # Dask tries to reach the address
+            err = _refused(argv, workdir, capsys, flag if flag not in NEW_PATHS else "afile", within=within)
+            assert "\x01" not in err and "expected one argument" not in err, err
+            if "\x01" in bad:
+                assert "\\x01" in err, err
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_options_before_the_command_say_that_options_follow_it(name: str, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--set", "m1=abc", name]) == 2
+    err = capsys.readouterr().err
+    assert err.strip().splitlines() == [f"wheelhop: error: --set is an option of a command: options follow the command (wheelhop {name} --set ...)"]
+
+
+@pytest.mark.parametrize("argv,content", [
+    (["statics", "--params", "nul.toml"], "m1 = 1\x00\n"),
+    (["bridge", "--vehicles", "nul.toml"], '[[vehicles]]\nkind = "mass\x00"\n'),
+    (["iri", "nul.toml"], "distance_m,height_m\n0,0\x00\n"),
+    (["simulate", "--road", "csv", "--profile", "nul.toml"], "distance_m,height_m\n0,0\x00\n"),
+], ids=["params", "vehicles", "iri profile", "road profile"])  # fmt: skip
+def test_a_file_holding_a_nul_byte_is_named_printably(argv: list[str], content: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (workdir / "nul.toml").write_text(content)
+    err = _refused(argv, workdir, capsys, "nul.toml")
+    assert "\x00" not in err
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+@pytest.mark.parametrize("content", ["", "# only a comment\n\n"], ids=["empty", "comments only"])
+def test_a_settings_file_without_settings_is_refused(name: str, content: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Every command: an empty --params file would run the defaults silently."""
+    (workdir / "empty.toml").write_text(content)
+    _refused([name, *REQUIRED[name], "--params", "empty.toml"], workdir, capsys, "--params = 'empty.toml': holds no settings")
+    if "--vehicles" in _value_options(name):
+        _refused([name, "--vehicles", "empty.toml"], workdir, capsys, "--vehicles = 'empty.toml': holds no settings")
+
+
+@pytest.mark.parametrize("argv,message", [
+    (["sweep", "--vary", "speed=5,10", "--scheduler", "tcp://localhost:1", "--workers", "2", "--out", "s.csv"], "--workers = 2: applies to local runs"),
+    (["liftoff-map", "--scheduler", "tcp://localhost:1", "--workers", "2"], "--workers = 2: applies to local runs"),
+    (["sweep", "--vary", "speed=5,10", "--design-seed", "3", "--out", "s.csv"], "--design-seed = 3: applies to a random design"),
+    (["bridge", "--workers", "2"], "--workers = 2: applies to --speeds only"),
+    (["bridge", "--vehicles", "extra.toml"], "vehicles[0] wheels: is not a field"),
+    (["bridge", "--params", "wheels.toml"], "wheels.toml: wheels: is not a section"),
+    (["statics", "--params", "wheels.toml"], "wheels.toml: wheels = 4: unknown top-level field"),
+    (["simulate", "--road", "csv", "--profile", "one.csv"], "the header must be 'distance_m,height_m'"),
+], ids=lambda v: " ".join(v) if isinstance(v, list) else None)  # fmt: skip
+def test_settings_that_would_be_ignored_are_refused(argv: list[str], message: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (workdir / "extra.toml").write_text('[[vehicles]]\nkind = "mass"\nwheels = 4\n')
+    (workdir / "wheels.toml").write_text("wheels = 4\n")
+    (workdir / "one.csv").write_text("distance_m\n0\n1\n2\n3\n")
+    _refused(argv, workdir, capsys, message)
+
+
+def test_a_resumed_sweep_says_what_the_file_held(workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    args = ["sweep", "--vary", "k2=40000,30000", "--modes", "0", "--tmax", "0.2", "--workers", "1", "--out", "s.csv"]
+    main(args)
+    assert "2 new runs written to s.csv (2 failed); it holds 2 runs, 0 of them from earlier invocations" in capsys.readouterr().out
+    main(args)
+    assert "0 new runs written to s.csv (0 failed); it holds 2 runs, 2 of them from earlier invocations" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
+    """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
+    signal must end the process within a second, with exit 130 and no process left."""
+    profile = tmp_path / "long.csv"
+    np.savetxt(profile, np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)]), delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
+    cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+
+    def cpu_seconds() -> float:
+        fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    assert _wait_for(lambda: cpu_seconds() > 4.0, 60.0)  # past the imports and the file: in the spline
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    sent = time.perf_counter()
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=30)
+    assert time.perf_counter() - sent < 1.5
+    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)

@@ -43,7 +43,8 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
     """A bisection per cell (speeds x values), the workers, the largest speed."""
     speeds, values = _axes(args)
     found = [Size("runs", len(speeds) * len(values), "--speeds x --range (the map's cells)"), Size("speed", max(speeds), "--speeds")]
-    return found + ([Size("workers", workers_from(args), "--workers")] if args.scheduler is None else [])
+    workers = workers_from(args)  # refused beside --scheduler
+    return found + ([Size("workers", workers, "--workers")] if args.scheduler is None else [])
 
 
 def run(args: argparse.Namespace, out: Output) -> int:

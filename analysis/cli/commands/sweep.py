@@ -43,7 +43,8 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
     axes = _axes(args)
     runs = design_size(axes, args.samples)
     found = [Size("runs", runs, "--samples" if args.samples is not None else "--vary (the grid's runs)")]
-    found += [Size("workers", workers_from(args), "--workers")] if args.scheduler is None else []
+    workers = workers_from(args)  # refused beside --scheduler
+    found += [Size("workers", workers, "--workers")] if args.scheduler is None else []
     found += [Size("speed", max(a.values), "--vary speed") for a in axes if a.name == "speed"]
     found += [Size("modes", max(a.values), "--vary N") for a in axes if a.name == "N"]
     return found
