@@ -15,7 +15,6 @@ import math
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any
 
 
 @dataclass(frozen=True)
@@ -32,12 +31,20 @@ class Limit:
 LIMITS: dict[str, Limit] = {
     "modes": Limit(60, "more than 60 modes take minutes (the paper's case: 13 s at N = 50) and grow faster than N^2", "choose fewer modes"),
     "output points": Limit(2_000_000, "more than 2e6 output points take minutes and gigabytes", "choose a larger dt or a shorter window"),
-    "result values": Limit(1e8, "more than 1e8 stored values (output points x states) take gigabytes", "choose a larger dt, a shorter window or fewer modes"),
-    "road samples": Limit(200_000, "a road of more than 2e5 samples takes minutes to build its spline (CasADi's bspline: 1.6 s CPU at 1e5, 53 s at 4e5)",
-                          "choose a shorter road (span, window) or a coarser sample spacing"),  # fmt: skip
+    "result values": Limit(
+        1e8, "more than 1e8 stored values (output points x states) take gigabytes", "choose a larger dt, a shorter window or fewer modes"
+    ),
+    "road samples": Limit(
+        200_000,
+        "a road of more than 2e5 samples takes minutes to build its spline (CasADi's bspline: 1.6 s CPU at 1e5, 53 s at 4e5)",
+        "choose a shorter road (span, window) or a coarser sample spacing",
+    ),  # fmt: skip
     "runs": Limit(1000, "more than 1000 runs take hours", "choose fewer runs or a coarser grid"),
-    "workers": Limit(max(2, os.cpu_count() or 1), f"more worker processes than this machine's {os.cpu_count() or 1} cores only slow the runs down",
-                     "choose fewer workers"),  # fmt: skip
+    "workers": Limit(
+        max(2, os.cpu_count() or 1),
+        f"more worker processes than this machine's {os.cpu_count() or 1} cores only slow the runs down",
+        "choose fewer workers",
+    ),  # fmt: skip
     "speed": Limit(500, "a road vehicle above 500 km/h is outside the model's range (tyre, patch, road)", "choose a lower speed", "km/h"),
 }
 
@@ -51,8 +58,6 @@ class Size:
     value: float
     source: str
     way_round: str | None = None  # instead of the entry's own
-
-
 
 
 def check_budget(args: argparse.Namespace, sizes: Iterable[Size]) -> None:
@@ -71,7 +76,11 @@ def check_size(args: argparse.Namespace, entry: str, value: float, source: str |
 
     limit = LIMITS[entry]
     if not getattr(args, "no_limits", False) and not value <= limit.limit:
-        raise ParameterError(source or entry, value, f"is above {limit.limit:g} {limit.unit or entry}: {limit.why}; {way_round or limit.way_round}, or add --no-limits to run it anyway")
+        raise ParameterError(
+            source or entry,
+            value,
+            f"is above {limit.limit:g} {limit.unit or entry}: {limit.why}; {way_round or limit.way_round}, or add --no-limits to run it anyway",
+        )
 
 
 def points(window: float, dt: float) -> float:

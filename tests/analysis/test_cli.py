@@ -334,7 +334,8 @@ def test_a_flag_not_given_leaves_the_files_or_sets_value(name: str, spec, source
     got = kind.get(case_from(parser.parse_args([*required, *given])).case, spec.field)
     assert got == (value if isinstance(value, str) else pytest.approx(value, rel=1e-12))
     if source == "file":  # the flag over the file
-        flagged = case_from(parser.parse_args([*required, *given, spec.flag, _flag_value(spec)])).case
+        # --no-limits: at 0.5 km/h drive-by's rough road would be 10 km long (the budget is not tested here)
+        flagged = case_from(parser.parse_args([*required, *given, spec.flag, _flag_value(spec), "--no-limits"])).case
         assert kind.get(flagged, spec.field) != got
 
 

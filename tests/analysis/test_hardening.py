@@ -327,7 +327,8 @@ def test_every_command_refuses_each_size_of_its_budget(name: str, workdir: Path,
             limit = limits.Limit(size.value - 1, "a test's limit", "the way round")
             m.setitem(limits.LIMITS, size.entry, limit)
             first = next(s for s in sizes if s.entry == size.entry and not s.value <= limit.limit)  # sizes of one entry: the first over it
-            _refused(argv, workdir, capsys, f"{first.source} = {first.value!r}: is above {limit.limit:g}", first.way_round or "the way round", "--no-limits")
+            named = f"{first.source} = {first.value!r}: is above {limit.limit:g}"
+            _refused(argv, workdir, capsys, named, first.way_round or "the way round", "--no-limits")
 
 
 @pytest.mark.parametrize("name", list(COMMANDS))
@@ -383,7 +384,7 @@ def test_every_bad_option_value_is_named_as_typed_and_printably(name: str, workd
     and one starting with a minus sign, are refused naming the option as typed, the value escaped,
     never "expected one argument"."""
     for flag in _value_options(name):
-        for bad in (["afile/\x01x.png"] if flag in NEW_PATHS else ["\x01bad", "-1:x"]):
+        for bad in ["afile/\x01x.png"] if flag in NEW_PATHS else ["\x01bad", "-1:x"]:
             argv = [name, *REQUIRED[name]]
             if flag in argv:
                 argv[argv.index(flag) + 1] = bad
@@ -455,7 +456,8 @@ def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) 
     """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
     signal must end the process within a second, with exit 130 and no process left."""
     profile = tmp_path / "long.csv"
-    np.savetxt(profile, np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)]), delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
+    samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
+    np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
     cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
-from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
 HELP = "frequency responses from road height, rigid and deformable road"

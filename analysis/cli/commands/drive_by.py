@@ -7,9 +7,9 @@ import math
 
 from wheelhop.analysis.cli.cases import BRIDGE, case_from, deck_scenario
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
-from wheelhop.analysis.cli.options import check_plot, road_classes
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
 HELP = "drive-by bridge frequencies: spectra of the crossing vehicle's accelerations"
