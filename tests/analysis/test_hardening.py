@@ -17,6 +17,7 @@ import pytest
 from figure_check import assert_drawn_png
 
 from wheelhop.analysis.cli import main
+from wheelhop.analysis.cli.table import COMMANDS
 
 WHEELHOP = [sys.executable, "-m", "wheelhop.analysis.cli"]
 
@@ -298,9 +299,6 @@ def _refused(argv: list[str], workdir: Path, capsys: pytest.CaptureFixture[str],
     assert sorted(p.name for p in workdir.iterdir()) == before
     assert seconds < within, seconds
     return err
-
-
-from wheelhop.analysis.cli.table import COMMANDS  # noqa: E402
 
 
 def test_every_command_is_walked() -> None:
