@@ -41,6 +41,9 @@ class ConfigKind:
 
         return set(Config.names()) | set(LEGACY_NAMES)
 
+    def finish(self, args: argparse.Namespace, resolved: Resolved) -> Resolved:
+        return resolved
+
     def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Size]:
         """Modes, output points, stored values and the road's samples (of ``--road``, for the
         commands that have it)."""
@@ -80,7 +83,27 @@ class BridgeKind:
             case = dataclasses.replace(case, passages=tuple(passage_from(v, f"{vehicles}: vehicles[{i}]") for i, v in enumerate(data["vehicles"])))
         if vehicle:
             case = dataclasses.replace(case, passages=(dataclasses.replace(case.passages[0], vehicle=VEHICLES[vehicle]()),))
-        return case
+        # The deck's road is built once, by finish(), after the budget: every --set would rebuild it,
+        # and a random or measured road over an oversized span takes minutes.
+        return dataclasses.replace(case, road=_flat()) if case.road != _flat() else case
+
+    def deck_road(self, args: argparse.Namespace) -> Any:
+        """The deck's road (a RoadSpec, not built): the file's, with the road options given."""
+        from wheelhop.analysis.cli.options import given_road_options, road_from
+        from wheelhop.analysis.studies.roads import RoadSpec
+        from wheelhop.model.fields import parse_toml
+
+        road = _flat()
+        if getattr(args, "params", None):
+            road = RoadSpec(**parse_toml(settings_text(args.params), args.params).get("road", {"name": "flat"}))  # checked by base()
+        if hasattr(args, "road") and (args.road is not None or given_road_options(args)):  # the commands with --road
+            road = road_from(args, road)
+        return road
+
+    def finish(self, args: argparse.Namespace, resolved: Resolved) -> Resolved:
+        """The case with its deck's road, built now."""
+        road = self.deck_road(args)
+        return resolved if road == resolved.case.road else Resolved(dataclasses.replace(resolved.case, road=road), resolved.given)
 
     def canonical(self, name: str) -> str:
         return name
@@ -113,7 +136,6 @@ class BridgeKind:
 
     def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Size]:
         """Modes, speeds, output points, stored values and the deck road's samples."""
-        from wheelhop.analysis.cli.options import given_road_options, road_from
         from wheelhop.model.traffic import Traffic
 
         case = resolved.case
@@ -126,10 +148,14 @@ class BridgeKind:
         count = points(tmax, case.dt)
         states = 2 * N + sum(len(p.vehicle.crossing_states) for p in case.passages)
         found += [Size("output points", count, window), Size("result values", count * states, f"{window} x states")]
-        given = hasattr(args, "road") and (args.road is not None or given_road_options(args))  # the commands with --road
-        road = road_from(args, case.road) if given else case.road
-        found.append(Size("road samples", road.sample_count(*deck_scenario(case)), "the deck's road"))
+        found.append(Size("road samples", self.deck_road(args).sample_count(*deck_scenario(case)), "the deck's road"))
         return found
+
+
+def _flat() -> Any:
+    from wheelhop.analysis.studies.roads import RoadSpec
+
+    return RoadSpec("flat")
 
 
 def deck_scenario(case: Any, approach: float | None = None, entry: float | None = None) -> tuple[Any, Any]:
@@ -175,7 +201,7 @@ def case_from(args: argparse.Namespace) -> Resolved:
     kind = args.case_kind
     resolved = merge(args, kind)
     check_budget(args, budget(args, resolved))
-    return resolved
+    return kind.finish(args, resolved)
 
 
 def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:

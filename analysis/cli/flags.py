@@ -108,6 +108,9 @@ class CaseKind(Protocol):
     def names(self) -> set[str]:
         """The names ``--set`` accepts."""
 
+    def finish(self, args: argparse.Namespace, resolved: Resolved) -> Resolved:
+        """The case once its budget is checked (what is costly to build, built now)."""
+
     def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Any]:
         """The sizes of the case's work (:class:`~wheelhop.analysis.cli.limits.Size`), for the
         budget."""

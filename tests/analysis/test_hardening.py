@@ -471,3 +471,10 @@ def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) 
     assert time.perf_counter() - sent < 1.5
     assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+
+
+def test_a_case_files_rough_deck_is_measured_before_it_is_built(workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A bridge file's random road over a span made 10 km long by --set: refused at once (each
+    --set used to rebuild the road, a 200k-sample spline, before any check)."""
+    (workdir / "iso.toml").write_text('[span]\nL = 30\n[road]\nname = "iso8608"\nroad_class = "C"\n')
+    _refused(["bridge", "--params", "iso.toml", "--set", "L=1e4"], workdir, capsys, "the deck's road", "road samples", "--no-limits")

@@ -3,14 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 
 from wheelhop.analysis.cli.cases import BRIDGE, case_from
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
 from wheelhop.analysis.cli.exits import EXIT_FAILED
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size
-from wheelhop.analysis.cli.options import add_road, add_workers, check_plot, given_road_options, road_from, workers_from
+from wheelhop.analysis.cli.options import add_road, add_workers, check_plot, workers_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "vehicles crossing a bridge: deflection, amplification factor (over speeds), accelerations, lift-off"
@@ -47,8 +46,6 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
     resolved = case_from(args)
     case = resolved.case
-    if args.road is not None or given_road_options(args):
-        case = dataclasses.replace(case, road=road_from(args, case.road))  # shape options alone change the case's own road
     for given, flag in ((args.out, "--out"), (args.workers, "--workers")):
         if args.speeds is None and given is not None:
             raise ParameterError(flag, given, "applies to --speeds only")
