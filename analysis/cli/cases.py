@@ -45,13 +45,13 @@ class ConfigKind:
         return resolved
 
     def sizes(self, args: argparse.Namespace, resolved: Resolved) -> list[Size]:
-        """Modes, output points, stored values and the road's samples (of ``--road``, for the
+        """Modes, the speed [km/h], output points, stored values and the road's samples (of ``--road``, for the
         commands that have it)."""
         config = resolved.case
         N, scenario = config.structure.N, config.scenario
         count = points(scenario.tmax, scenario.dt)
         window = f"{resolved.source('tmax')} / {resolved.source('dt')}"
-        found = [Size("modes", N, resolved.source("N")), Size("output points", count, window),
+        found = [Size("modes", N, resolved.source("N")), Size("speed", scenario.V * 3.6, f"{resolved.source('V')} in km/h"), Size("output points", count, window),
                  Size("result values", count * (4 + 2 * N), f"{window} x states")]  # fmt: skip
         if getattr(args, "road", None) is not None and hasattr(args, "compiled"):  # the commands with --road and a run
             from wheelhop.analysis.cli.options import road_from

@@ -274,7 +274,7 @@ REQUIRED: dict[str, list[str]] = {
 }  # fmt: skip
 
 #: The budget entries every command of a case kind measures (its own options measure more).
-MEASURED = {"CONFIG": {"modes", "output points", "result values"}, "BRIDGE": {"modes", "output points", "result values", "road samples", "speed"}}
+MEASURED = {"CONFIG": {"modes", "speed", "output points", "result values"}, "BRIDGE": {"modes", "output points", "result values", "road samples", "speed"}}
 
 #: An oversized value of each budget entry its case kind measures, given by --set.
 OVERSIZED = {"CONFIG": ["N=1000", "tmax=1e5"], "BRIDGE": ["N=300", "duration=1e5", "L=1e6"]}
@@ -347,6 +347,7 @@ def test_an_oversized_case_is_refused_up_front(name: str, workdir: Path, capsys:
     (["random-road", "--duration", "3000", "--set", "dt=0.1"], "--duration x speed / dx"),
     (["convergence", "--max-modes", "100"], "--max-modes"),
     (["bode", "--points", "10000000"], "--points"),
+    (["statics", "--set", "V=200"], "--set V"),
     (["random-road", "--runs", "5000"], "--runs"),
     (["sweep", "--vary", "speed=5:30:0.01", "--out", "s.csv"], "--vary (the grid's runs)"),
     (["sweep", "--vary", "speed=5,10", "--samples", "100000", "--out", "s.csv"], "--samples"),
