@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
+from typing import Any
 
 from wheelhop.analysis.cli.cases import BRIDGE, case_from
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
 from wheelhop.analysis.cli.exits import EXIT_FAILED
-from wheelhop.analysis.cli.limits import check_size
-from wheelhop.analysis.cli.options import add_road, check_plot, given_road_options, road_from
+from wheelhop.analysis.cli.flags import Resolved
+from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.options import add_road, add_workers, check_plot, workers_from
 from wheelhop.analysis.cli.output import Output
 
 HELP = "vehicles crossing a bridge: deflection, amplification factor (over speeds), accelerations, lift-off"
@@ -24,10 +25,28 @@ def setup(p: argparse.ArgumentParser) -> None:
         help="the amplification factor over these speeds [km/h], or alpha=START:STOP:STEP in Frýba's speed parameter alpha = pi V / (omega_1 L) "
         "(in parallel, resumable with --out)",
     )
-    p.add_argument("--workers", type=int, default=2, help="worker processes of --speeds (default 2)")
+    add_workers(p, "worker processes of --speeds")
     p.add_argument("--out", metavar="FILE.csv", help="with --speeds: write each speed's row as it finishes; run again to resume")
     p.add_argument("--retry-failed", action="store_true", help="with --out: run the file's failed speeds again")
     add_road(p, default=None)
+
+
+def _speeds(args: argparse.Namespace, case: Any) -> tuple[float, ...]:
+    """--speeds [km/h], or ``alpha=START:STOP:STEP`` (the speed parameter alpha = V / V_cr, the
+    span's critical speed), as km/h."""
+    from wheelhop.analysis.studies.sweep import parse_range
+
+    grid = args.speeds.removeprefix("alpha=")
+    speeds = parse_range("speed", grid, "--speeds").values
+    return tuple(a * case.span.critical_speed() * 3.6 for a in speeds) if grid != args.speeds else speeds
+
+
+def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
+    """With --speeds: a run per speed, the workers, the largest speed."""
+    if args.speeds is None:
+        return []
+    speeds = _speeds(args, resolved.case)
+    return [Size("runs", len(speeds), "--speeds"), Size("workers", workers_from(args), "--workers"), Size("speed", max(speeds), "--speeds")]
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
@@ -35,33 +54,25 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
     resolved = case_from(args)
     case = resolved.case
-    if args.road is not None or given_road_options(args):
-        case = dataclasses.replace(case, road=road_from(args, case.road))  # shape options alone change the case's own road
-    if args.speeds is None and (args.out is not None):
-        raise ParameterError("--out", args.out, "applies to --speeds only")
+    for given, flag in ((args.out, "--out"), (args.workers, "--workers")):
+        if args.speeds is None and given is not None:
+            raise ParameterError(flag, given, "applies to --speeds only")
     if args.retry_failed and args.out is None:
         raise ParameterError("--retry-failed", True, "applies to --speeds with --out only")
     check_plot(args)
     if args.speeds is not None:
         from wheelhop.analysis.studies.bridge import format_speeds, speed_sweep
         from wheelhop.analysis.studies.parallel import check_workers
-        from wheelhop.analysis.studies.sweep import parse_axis
 
         if "speed" in resolved.given:
             raise ParameterError(resolved.given["speed"], None, "is varied by --speeds: give it once")
-        alpha, _, grid = args.speeds.rpartition("alpha=")
-        if alpha:
-            raise ParameterError("--speeds", args.speeds, "must be START:STOP:STEP [km/h] or alpha=START:STOP:STEP")
-        speeds = parse_axis(f"speed={grid}", random=False, option="--speeds").values
-        if grid != args.speeds:  # alpha = V / critical speed
-            speeds = [a * case.span.critical_speed() * 3.6 for a in speeds]
-        check_size(args, "speed", max(speeds), "--speeds")
-        check_workers(args.workers)
+        speeds = _speeds(args, case)
+        workers = check_workers(workers_from(args))
         if args.out:
             from wheelhop.model.files import check_writable
 
             check_writable(args.out)
-        rows = speed_sweep(case, speeds, args.workers, args.out, retry_failed=args.retry_failed)
+        rows = speed_sweep(case, speeds, workers, args.out, retry_failed=args.retry_failed)
         if args.plot:
             from wheelhop.analysis.studies.bridge_plots import speeds_figure
             from wheelhop.analysis.studies.plots import save_figure
