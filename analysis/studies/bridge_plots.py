@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
+from wheelhop.analysis.studies.figure_style import legend_outside, unique_handles
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
@@ -26,7 +27,7 @@ def crossing_figure(result: CrossingResult) -> Figure:
     ax_w.plot(xaxis, 1e3 * result.static_mid, color="k", ls="--", lw=1, label="static (same loads, same model)")
     if moving:
         ax_w.axvspan(0.0, span.L, color="0.93", zorder=0, label="span")
-    ax_w.set(xlabel=xlabel, ylabel="mid-span deflection [mm] (down)", title=f"DAF = {result.amplification:.3f}")
+    ax_w.set(xlabel=xlabel, ylabel="mid-span deflection (down +) [mm]", title=f"mid-span deflection: dynamic amplification factor {result.amplification:.3f}")
     ax_w.invert_yaxis()
     ax_w.legend(loc="best", fontsize=8)
     for j, kind in enumerate(result.kinds):
@@ -34,12 +35,18 @@ def crossing_figure(result: CrossingResult) -> Figure:
         ax_a.plot(result.t, result.signals["body_acc"][:, j], label=f"vehicle {j} ({kind})")
     for e in result.switches():
         ax_R.axvline(e.t, color="C3", lw=0.8, ls=":")
-    ax_R.axhline(0.0, color="k", lw=0.6)
-    ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title="contact forces (dotted: switches)")
-    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$] (down)", title="vehicle accelerations")
+    R = result.signals["R"]
+    if R.size and float(np.min(R)) <= 0.05 * float(np.max(np.abs(R))):  # the force comes down to zero: draw the zero line
+        ax_R.axhline(0.0, color="k", lw=0.6)
+    ax_R.ticklabel_format(axis="y", useOffset=False)  # limits from the data: a 19.5-19.7 kN force, not a flat line at 0-20 kN
+    switches = " (dotted: switches)" if result.switches() else ""
+    ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title=f"contact forces{switches}")
+    ax_a.set(xlabel="time [s]", ylabel="body acceleration (down +) [m/s$^2$]", title="vehicle body accelerations")
     for ax in (ax_R, ax_a):
         ax.set_xlim(result.t[0], result.t[-1])
-        ax.legend(loc="best", fontsize=8)
+    legend_outside(ax_R)  # the accelerations' legend only where its entries differ (several contact points)
+    if unique_handles([ax_a])[1] != unique_handles([ax_R])[1]:
+        legend_outside(ax_a)
     x, w = result.deflection_field(points=121)
     limit = float(np.max(np.abs(w))) or 1.0
     image = ax_field.pcolormesh(x, result.t, 1e3 * w.T, cmap="RdBu_r", vmin=-1e3 * limit, vmax=1e3 * limit, shading="auto", rasterized=True)
@@ -47,7 +54,7 @@ def crossing_figure(result: CrossingResult) -> Figure:
         on = result.on_span(j)
         ax_field.plot(pos[on, j], result.t[on], color="k", lw=1.2)
     ax_field.set(xlabel="x [m]", ylabel="time [s]", title="w(x, t) and the vehicles' paths", xlim=(0.0, span.L), ylim=(result.t[0], result.t[-1]))
-    fig.colorbar(image, ax=ax_field, label="deflection [mm] (down)")
+    fig.colorbar(image, ax=ax_field, label="deflection (down +) [mm]")
     return fig
 
 

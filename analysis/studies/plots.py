@@ -562,6 +562,10 @@ def matrices_figure(params: Parameters, structure: Structure) -> Figure:
         shown = np.where(mat == 0, np.nan, mat)
         image = ax.imshow(shown, cmap="RdBu_r", norm=SymLogNorm(linthresh=linthresh, vmin=-top, vmax=top))
         fig.colorbar(image, ax=ax, label=label(f"entry of {key}", names[key][1]))
+        if n <= 6:
+            for (i, j), v in np.ndenumerate(mat):
+                if v:
+                    ax.text(j, i, f"{v:.3g}", ha="center", va="center", fontsize=7, color="white" if abs(v) > 0.3 * top else "black")
         ax.set_xticks(range(n), labels, fontsize=7)
         ax.set_yticks(range(n), labels, fontsize=7)
         ax.set_xlabel("coordinate (column)")
