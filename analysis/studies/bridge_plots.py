@@ -8,7 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 
-from wheelhop.analysis.studies.figure_style import legend_outside, unique_handles
+from wheelhop.analysis.studies.figure_style import figure_legend, legend_outside, unique_handles
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing_result import CrossingResult
 
@@ -23,11 +23,11 @@ def crossing_figure(result: CrossingResult) -> Figure:
     lead = pos[:, 0]
     moving = np.ptp(lead) > 0.0
     xaxis, xlabel = (lead, "position of vehicle 0 [m]") if moving else (result.t, "time [s]")
-    ax_w.plot(xaxis, 1e3 * result.w_mid, color="C0", label="dynamic")
-    ax_w.plot(xaxis, 1e3 * result.static_mid, color="k", ls="--", lw=1, label="static (same loads, same model)")
+    ax_w.plot(xaxis, 1e3 * result.w_mid, color="C0", label="mid-span deflection, dynamic")
+    ax_w.plot(xaxis, 1e3 * result.static_mid, color="k", ls="--", lw=1, label="mid-span deflection, static (same loads, same model)")
     if moving:
-        ax_w.axvspan(0.0, span.L, color="0.93", zorder=0, label="span")
-    ax_w.set(xlabel=xlabel, ylabel="mid-span deflection (down +) [mm]", title=f"mid-span deflection: dynamic amplification factor {result.amplification:.3f}")
+        ax_w.axvspan(0.0, span.L, color="0.93", zorder=0, label="vehicle 0 on the span")
+    ax_w.set(xlabel=xlabel, ylabel="mid-span deflection (down +) [mm]", title=f"dynamic amplification factor {result.amplification:.3f}")
     ax_w.invert_yaxis()
     ax_w.legend(loc="best", fontsize=8)
     for j, kind in enumerate(result.kinds):
@@ -44,8 +44,9 @@ def crossing_figure(result: CrossingResult) -> Figure:
     ax_a.set(xlabel="time [s]", ylabel="body acceleration (down +) [m/s$^2$]", title="vehicle body accelerations")
     for ax in (ax_R, ax_a):
         ax.set_xlim(result.t[0], result.t[-1])
-    legend_outside(ax_R)  # the accelerations' legend only where its entries differ (several contact points)
-    if unique_handles([ax_a])[1] != unique_handles([ax_R])[1]:
+    ax_w.get_legend().remove()  # one legend below the panels instead, off the data (the call above can go after the merge with "physics")
+    figure_legend(fig, [ax_w, ax_R], ncols=3)
+    if unique_handles([ax_a])[1] != unique_handles([ax_R])[1]:  # the accelerations' own legend where its entries differ (several contact points)
         legend_outside(ax_a)
     x, w = result.deflection_field(points=121)
     limit = float(np.max(np.abs(w))) or 1.0
@@ -69,14 +70,17 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
     failed = [float(r["speed"]) for r in rows if r["status"] != "ok"]
     if failed:
         ax.plot(failed, np.full(len(failed), np.nanmin(daf) if daf.size else 1.0), "x", color="C3", label="failed runs")
-        ax.legend(loc="best")
-    ax.axhline(1.0, color="k", lw=0.6)
-    ax.set(xlabel="speed [km/h]", ylabel="dynamic amplification factor [-]", title="mid-span deflection / static, over speed")
-    if v.size:
-        ax.set_xlim(v.min(), v.max())
+        legend_outside(ax)
+    if daf.size and np.nanmin(daf) - 1.0 < np.ptp(daf):  # the static value 1 drawn where it does not flatten the curve
+        ax.axhline(1.0, color="k", lw=0.6)
+    ax.set(xlabel="speed [km/h]", ylabel="dynamic amplification factor [-]", title="dynamic amplification factor (mid-span deflection / static) over speed")
+    every = np.concatenate([v, failed])
+    if every.size:
+        pad = 0.03 * (np.ptp(every) or 1.0)  # the end markers whole
+        ax.set_xlim(every.min() - pad, every.max() + pad)
     per_kmh = span.critical_parameter(1.0 / 3.6)
     top = ax.secondary_xaxis("top", functions=(lambda s: s * per_kmh, lambda a: a / per_kmh))
-    top.set_xlabel(r"$\alpha = V L / (\pi \sqrt{EI/\mu})$")
+    top.set_xlabel(r"speed parameter $\alpha = V L / (\pi \sqrt{EI/\mu})$ [-]")
     return fig
 
 

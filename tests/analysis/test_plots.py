@@ -186,3 +186,33 @@ def test_export_matrices_keep_their_signs() -> None:
     check_figure(fig, "export")
     K = np.asarray(fig.axes[2].images[0].get_array())
     assert np.nanmin(K) < 0.0 < np.nanmax(K)  # the coupling terms are negative
+
+
+@pytest.fixture(scope="module")
+def crossing():
+    from wheelhop.analysis.studies.bridge_case import BridgeCase
+    from wheelhop.model.physics.crossing import CrossingStructure
+
+    return BridgeCase(structure=CrossingStructure(N=3), dt=2e-3).run()
+
+
+def test_crossing_force_limits_from_the_data(crossing) -> None:
+    """The quarter car's contact force stays within 19.5-19.7 kN: the axis shows that range, not 0-20 kN,
+    and names no switches where there are none."""
+    from wheelhop.analysis.studies.bridge_plots import crossing_figure
+
+    R = crossing.signals["R"][:, 0] / 1e3
+    assert not crossing.switches() and 19.0 < R.min() < R.max() < 20.0
+    fig = crossing_figure(crossing)
+    check_figure(fig, "crossing")
+    ax_R = fig.axes[1]
+    lo, hi = ax_R.get_ylim()
+    assert lo > 19.0 and hi - lo < 2.0 * (R.max() - R.min()) and "switches" not in ax_R.get_title()
+
+
+def test_speeds_figure() -> None:
+    from wheelhop.analysis.studies.bridge_plots import speeds_figure
+    from wheelhop.model.physics.span import Span
+
+    rows = [{"status": "ok", "speed": v, "amplification": 1.0 + 0.001 * v} for v in (40.0, 80.0, 120.0)] + [{"status": "failed", "speed": 160.0}]
+    check_figure(speeds_figure(rows, Span()), "bridge_speeds")
