@@ -89,8 +89,8 @@ def check_labels(fig: Figure) -> None:
             continue
         if _is_colorbar(ax):
             cb = ax._colorbar
-            text = ax.get_ylabel() if cb.orientation == "vertical" else ax.get_xlabel()
-            assert UNIT.search(text), f"colour bar label {text!r} has no unit"
+            axis, text = (ax.yaxis, ax.get_ylabel()) if cb.orientation == "vertical" else (ax.xaxis, ax.get_xlabel())
+            assert text.strip() and (UNIT.search(text) or _categorical(axis)), f"colour bar label {text!r} has no unit"
             continue
         for axes in [ax, *ax.child_axes]:
             for name, axis, text in (("x", axes.xaxis, axes.get_xlabel()), ("y", axes.yaxis, axes.get_ylabel())):

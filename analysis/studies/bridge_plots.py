@@ -39,11 +39,12 @@ def crossing_figure(result: CrossingResult) -> Figure:
     if R.size and float(np.min(R)) <= 0.05 * float(np.max(np.abs(R))):  # the force comes down to zero: draw the zero line
         ax_R.axhline(0.0, color="k", lw=0.6)
     ax_R.ticklabel_format(axis="y", useOffset=False)  # limits from the data: a 19.5-19.7 kN force, not a flat line at 0-20 kN
-    switches = " (dotted: switches)" if result.switches() else ""
-    ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title=f"contact forces{switches}")
-    ax_a.set(xlabel="time [s]", ylabel="body acceleration (down +) [m/s$^2$]", title="vehicle body accelerations")
+    ax_R.set(xlabel="time [s]", ylabel="contact force [kN]", title="contact forces (dotted: switches)")
+    ax_a.set(xlabel="time [s]", ylabel="body acceleration [m/s$^2$] (down)", title="vehicle accelerations")
     for ax in (ax_R, ax_a):
         ax.set_xlim(result.t[0], result.t[-1])
+    if not result.switches():
+        ax_R.set_title("contact forces")
     ax_w.get_legend().remove()  # one legend below the panels instead, off the data (the call above can go after the merge with "physics")
     figure_legend(fig, [ax_w, ax_R], ncols=3)
     if unique_handles([ax_a])[1] != unique_handles([ax_R])[1]:  # the accelerations' own legend where its entries differ (several contact points)

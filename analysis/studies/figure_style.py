@@ -19,7 +19,7 @@ from matplotlib.ticker import MaxNLocator
 SUPTITLE_SIZE, TITLE_SIZE, LEGEND_SIZE, NOTE_SIZE = 12, 10, 8, 7.5
 
 #: Units as they are written on the figures.
-ACC, FORCE_KN, FORCE_N, SECONDS, MM = "m/s$^2$", "kN", "N", "s", "mm"
+ACC, FORCE_KN, FORCE_N, SECONDS, MM = "m/s²", "kN", "N", "s", "mm"
 
 #: Quantities by the names the results use: (words, unit).
 QUANTITIES: dict[str, tuple[str, str]] = {
@@ -66,8 +66,8 @@ def unit(name: str) -> str:
 
 
 def axis_label(name: str) -> str:
-    """The axis label of the quantity ``name``: words and unit."""
-    return label(words(name), unit(name))
+    """The axis label of the quantity ``name``: words and unit (a choice, such as the pressure law, has names, not a unit)."""
+    return words(name) if _field_meta(name).get("kind") == "choice" else label(words(name), unit(name))
 
 
 def _symbol(name: str) -> str:

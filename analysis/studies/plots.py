@@ -303,7 +303,7 @@ def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], s
             axes[0, j].loglog(f_hz, np.abs(H), color=f"C{k}", lw=1.2, label=name)
             axes[1, j].semilogx(f_hz, np.degrees(np.unwrap(np.angle(H))), color=f"C{k}", lw=1.2)
         title(axes[0, j], f"road height to {words(out)}")
-        axes[0, j].set_ylabel(label("gain |H|", UNITS.get(out, unit(out) + "/m").replace("^2", "$^2$")))
+        axes[0, j].set_ylabel(label("gain |H|", UNITS.get(out, unit(out) + "/m").replace("^2", "²")))
         axes[1, j].set_ylabel(label("phase", "deg"))
         axes[1, j].set_xlabel(label("frequency f", "Hz"))
         top = axes[0, j].secondary_xaxis("top", functions=(lambda f: speed / np.maximum(f, 1e-12), lambda lam: speed / np.maximum(lam, 1e-12)))
@@ -328,7 +328,7 @@ def random_road_figure(params: Parameters, structure: Structure, road, study: di
     poles = np.linalg.eigvals(mechanical_part(sys))
     freqs = np.abs(poles[poles.imag > 0]) / (2 * np.pi)  # the oscillating modes (the wheel hop is overdamped by c2)
     freqs = np.sort(freqs[(freqs >= f[0]) & (freqs <= f[-1])])
-    for ax, key, u in ((axes[0], "body_acc", "(m/s$^2$)$^2$/Hz"), (axes[1], "Q_dyn", "N$^2$/Hz")):
+    for ax, key, u in ((axes[0], "body_acc", "(m/s²)²/Hz"), (axes[1], "Q_dyn", "N²/Hz")):
         positive = psd[key] > 0
         ax.loglog(f[positive], psd[key][positive], color="C0", label="response PSD (linear model)")
         for edge in (lo, hi):
@@ -510,35 +510,52 @@ def iri_figure(result, profile: tuple[np.ndarray, np.ndarray] | None = None) -> 
 
 def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
     """Each result column against the first varied quantity (coloured by the second, one colour
-    bar); failed runs marked."""
-    from matplotlib.colors import Normalize
+    bar; a choice such as the pressure law is shown by its names); failed runs marked."""
+    from matplotlib.colors import BoundaryNorm, Normalize
 
     fig = new_figure(15, 4.6)
     axes = fig.subplots(1, 3)
     ok = [r for r in rows if r.get("status") == "ok"]
     bad = [r for r in rows if r.get("status") == "failed"]
     first = names[0]
-    colour = None
+    x, x_names = _coded([r[first] for r in ok + bad])
+    x_ok, x_bad = x[: len(ok)], x[len(ok) :]
+    c = c_names = norm = colour = None
     if len(names) > 1 and ok:
-        c = np.array([float(r[names[1]]) for r in ok])
-        norm = Normalize(float(c.min()), float(c.max()) if c.max() > c.min() else float(c.min()) + 1.0)
-    for ax, key, scale, u in zip(axes, ("acc_rms", "Q_rms", "t_lc"), (1.0, 1e-3, 1.0), (ACC, FORCE_KN, "s")):
-        x = [float(r[first]) for r in ok]
-        y = [scale * float(r[key]) for r in ok]
-        if len(names) > 1 and ok:
-            colour = ax.scatter(x, y, c=c, norm=norm, s=16, cmap="viridis")
+        c, c_names = _coded([r[names[1]] for r in ok])
+        if c_names:
+            norm = BoundaryNorm(np.arange(-0.5, len(c_names) + 0.5), len(c_names))
         else:
-            ax.scatter(x, y, s=16, color="C0")
-        for k, r in enumerate(bad):
-            ax.axvline(float(r[first]), color="C3", lw=0.6, alpha=0.6, label="failed run" if k == 0 else None)
+            norm = Normalize(float(c.min()), float(c.max()) if c.max() > c.min() else float(c.min()) + 1.0)
+    for ax, key, scale, u in zip(axes, ("acc_rms", "Q_rms", "t_lc"), (1.0, 1e-3, 1.0), (ACC, FORCE_KN, "s")):
+        y = np.array([scale * float(r[key]) for r in ok])
+        if c is not None:
+            colour = ax.scatter(x_ok, y, c=c, norm=norm, s=16, cmap=_colormap("viridis", len(c_names)) if c_names else "viridis")
+        else:
+            ax.scatter(x_ok, y, s=16, color="C0")
+        for k, xb in enumerate(x_bad):
+            ax.axvline(xb, color="C3", lw=0.6, alpha=0.6, label="failed run" if k == 0 else None)
+        if x_names:
+            ax.set_xticks(range(len(x_names)), x_names)
         ax.set_xlabel(axis_label(first))
         ax.set_ylabel(label(words(key), u))
         title(ax, words(key))
     if colour is not None:
-        fig.colorbar(colour, ax=list(axes), label=axis_label(names[1]))
+        bar = fig.colorbar(colour, ax=list(axes), label=axis_label(names[1]), ticks=range(len(c_names)) if c_names else None)
+        if c_names:
+            bar.set_ticklabels(c_names)
     failed = f", {len(bad)} failed (red lines)" if bad else ""
     suptitle(fig, f"sweep over {' and '.join(words(n) for n in names)}: {plural(len(ok), 'run')}{failed}")
     return fig
+
+
+def _coded(values: list) -> tuple[np.ndarray, list[str] | None]:
+    """Numbers as floats (names None); names (a choice field) as their index among the sorted names."""
+    try:
+        return np.array([float(v) for v in values]), None
+    except ValueError:
+        names = sorted({str(v) for v in values})
+        return np.array([float(names.index(str(v))) for v in values]), names
 
 
 def matrices_figure(params: Parameters, structure: Structure) -> Figure:

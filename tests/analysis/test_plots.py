@@ -216,3 +216,13 @@ def test_speeds_figure() -> None:
 
     rows = [{"status": "ok", "speed": v, "amplification": 1.0 + 0.001 * v} for v in (40.0, 80.0, 120.0)] + [{"status": "failed", "speed": 160.0}]
     check_figure(speeds_figure(rows, Span()), "bridge_speeds")
+
+
+def test_sweep_over_a_choice_names_it() -> None:
+    """A choice (the pressure law) as the colour: its names on the one colour bar, values read from the CSV's text."""
+    rows = [{"status": "ok", "speed": str(s), "pressure_law": law, "acc_rms": str(1.0 + 0.1 * s + k), "Q_rms": str(1e3 * s), "t_lc": "0.0"}
+            for s in (5, 10) for k, law in enumerate(("uniform", "parabola"))]  # fmt: skip
+    fig = plots.sweep_figure(rows, ["speed", "pressure_law"])
+    check_figure(fig, "sweep_choice")
+    bar = next(ax for ax in fig.axes if getattr(ax, "_colorbar", None))
+    assert [t.get_text() for t in bar.get_yticklabels()] == ["parabola", "uniform"]
