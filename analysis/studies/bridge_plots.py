@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+from matplotlib.ticker import MaxNLocator, NullLocator
 
 from wheelhop.analysis.studies.figure_style import figure_legend, legend_outside, unique_handles
 from wheelhop.model.physics.span import Span
@@ -86,27 +86,45 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
 
 
 def drive_by_figure(found: dict[str, Any]) -> Figure:
-    """Body and axle acceleration spectra of each drive-by case, the marked frequencies drawn."""
+    """Body and axle acceleration spectra of each drive-by case, the marked frequencies drawn (those
+    that depend on the vehicle's speed only where it moves), the identified peak marked above the
+    spectrum, one legend for the figure."""
+    from wheelhop.analysis.studies.figure_style import LEGEND_SIZE, SUPTITLE_SIZE, TITLE_SIZE
+
     cases = list(found["spectra"])
-    fig = Figure(figsize=(12, 3.2 * len(cases)), layout="constrained")
+    height = 3.0 * len(cases) + 1.0
+    fig = Figure(figsize=(12, height))  # a fixed layout: the constrained one took a third of the drawing time
     axes = np.atleast_2d(fig.subplots(len(cases), 2))
+    fig.subplots_adjust(left=0.07, right=0.99, top=1.0 - 0.62 / height, bottom=0.95 / height, hspace=0.5, wspace=0.16)
     marks = found["marks"]
     top = 3.0 * max(max(marks["bridge"][:2]), max(marks["vehicle"] or [0.0]))
-    styles = {"bridge": ("C3", "-"), "shifted": ("C1", "--"), "driving": ("C2", ":"), "vehicle": ("C4", "-.")}
+    # kind -> (legend entry, colour, line style, drawn for a parked vehicle); the driving frequency nV/L for n = 1 only
+    styles = {"bridge": ("bridge frequencies $f_{bn}$", "C3", "-", True), "shifted": ("shifted $f_{bn} \\mp nV/2L$ (moving)", "C1", "--", False),
+              "driving": ("driving frequency V/L (moving)", "C2", ":", False), "vehicle": ("vehicle frequencies", "C4", "-.", True)}  # fmt: skip
+    shown = {**marks, "driving": marks["driving"][:1]}
     for row, label in enumerate(cases):
+        parked = label.startswith("parked")
         for col, name in enumerate(("body_acc", "axle_acc")):
             ax = axes[row, col]
             r = found["spectra"][label][name]
             keep = r["f"] <= top
-            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], 1e-12), color="C0", lw=1)
-            for kind, freqs in marks.items():
-                color, ls = styles[kind]
-                for i, f in enumerate(freqs):
-                    if 0.0 < f <= top:
-                        ax.axvline(f, color=color, ls=ls, lw=0.9, label=kind if i == 0 else None)
-            ax.axvline(r["peak_hz"], color="k", lw=1.4, alpha=0.5, label=f"identified {r['peak_hz']:.3f} Hz")
-            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s$^2$]",
-                   title=f"{label}: {'body' if name == 'body_acc' else 'axle'} ({found['spectra'][label]['window_s']:.2f} s window)")  # fmt: skip
+            # Six decades below the peak: the marks' neighbourhood, not the rounding floor (and few ticks to lay out).
+            floor = max(float(np.max(r["X"][keep], initial=0.0)), 1e-300) * 1e-6
+            ax.semilogy(r["f"][keep], np.maximum(r["X"][keep], floor), color="C0", lw=1, label="amplitude spectrum")
+            for kind, freqs in shown.items():
+                entry, color, ls, at_rest = styles[kind]
+                for f in freqs:
+                    if 0.0 < f <= top and (at_rest or not parked):
+                        ax.axvline(f, color=color, ls=ls, lw=0.9, label=entry)
+            peak = r["peak_hz"]
+            ax.plot([peak], [2.5 * float(np.interp(peak, r["f"], r["X"]))], "v", color="k", ms=6, label="identified peak")
+            ax.set_ylim(floor, 12.0 * float(np.max(r["X"][keep], initial=floor)))
+            part = "body" if name == "body_acc" else "axle"
+            ax.set(xlim=(0.0, top), xlabel="frequency [Hz]", ylabel="amplitude [m/s²]")
+            ax.set_title(f"{label}: {part}, peak {peak:.3f} Hz ({found['spectra'][label]['window_s']:.2f} s window)", fontsize=TITLE_SIZE)
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-            ax.legend(loc="upper right", fontsize=7)
+            ax.yaxis.set_minor_locator(NullLocator())  # a decade's minor ticks cost most of the drawing, and tell little here
+    fig.suptitle(f"drive-by spectra at {found['speed_kmh']:g} km/h; the span's first frequency $f_{{b1}}$ = {found['true_f_b1']:.3f} Hz", fontsize=SUPTITLE_SIZE)
+    handles, labels = unique_handles(list(axes.flat))
+    fig.legend(handles, labels, loc="lower center", ncols=6, fontsize=LEGEND_SIZE, frameon=False, bbox_to_anchor=(0.5, 0.0))
     return fig

@@ -226,3 +226,21 @@ def test_sweep_over_a_choice_names_it() -> None:
     check_figure(fig, "sweep_choice")
     bar = next(ax for ax in fig.axes if getattr(ax, "_colorbar", None))
     assert [t.get_text() for t in bar.get_yticklabels()] == ["parabola", "uniform"]
+
+
+def test_drive_by_one_legend_and_no_speed_lines_when_parked() -> None:
+    """Three cases, six panels, one legend; the parked vehicle's panels carry no line that depends on a speed."""
+    from wheelhop.analysis.studies.bridge import drive_by
+    from wheelhop.analysis.studies.bridge_case import BridgeCase
+    from wheelhop.analysis.studies.bridge_plots import drive_by_figure
+    from wheelhop.model.physics.crossing import CrossingStructure
+
+    found = drive_by(BridgeCase(structure=CrossingStructure(N=3)).with_speed(from_kmh(36.0)))
+    fig = drive_by_figure(found)
+    check_figure(fig, "drive_by")
+    assert len(fig.legends) == 1 and not any(ax.get_legend() for ax in fig.axes)
+    assert "36 km/h" in fig.get_suptitle()
+    speed_lines = {found["marks"]["shifted"][0], found["marks"]["driving"][0]}
+    for ax in fig.axes[-2:]:  # parked at mid-span
+        assert not speed_lines & {float(line.get_xdata()[0]) for line in ax.lines}
+    assert speed_lines <= {float(line.get_xdata()[0]) for line in fig.axes[0].lines}
