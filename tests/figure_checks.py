@@ -12,8 +12,8 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.container import BarContainer
 from matplotlib.collections import PathCollection, QuadMesh
+from matplotlib.container import BarContainer
 from matplotlib.figure import Figure
 from matplotlib.image import AxesImage
 from matplotlib.lines import Line2D
@@ -108,7 +108,9 @@ def check_within(fig: Figure) -> None:
     tight = fig.get_tightbbox(renderer)
     w, h = fig.get_size_inches()
     tol = 2.0 / fig.dpi
-    assert tight.x0 >= -tol and tight.y0 >= -tol and tight.x1 <= w + tol and tight.y1 <= h + tol, f"artists outside the figure: {tight} in a {w} x {h} in figure"
+    assert tight.x0 >= -tol and tight.y0 >= -tol and tight.x1 <= w + tol and tight.y1 <= h + tol, (
+        f"artists outside the figure: {tight} in a {w} x {h} in figure"
+    )
 
 
 def check_legends(fig: Figure) -> None:
@@ -172,7 +174,9 @@ def check_ylimits(fig: Figure) -> None:
         span = float(y.max() - y.min())
         tol = 1e-9 * max(abs(lo), abs(hi), span)
         if not cut:
-            assert lo - tol <= y.min() and y.max() <= hi + tol, f"data {y.min():g}..{y.max():g} outside the limits {lo:g}..{hi:g} of {ax.get_title()!r}"
+            assert lo - tol <= y.min() and y.max() <= hi + tol, (
+                f"data {y.min():g}..{y.max():g} outside the limits {lo:g}..{hi:g} of {ax.get_title()!r}"
+            )
         if span > 1e-12 * max(abs(lo), abs(hi)):
             if not _bars(ax) and not _images(ax):  # bars start at zero; an image's cells set the limits
                 assert hi - lo <= SPAN_RATIO * span, f"limits {lo:g}..{hi:g} far wider than the data {y.min():g}..{y.max():g} of {ax.get_title()!r}"

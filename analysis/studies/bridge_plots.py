@@ -74,7 +74,11 @@ def speeds_figure(rows: list[dict[str, Any]], span: Span) -> Figure:
         legend_outside(ax)
     if daf.size and np.nanmin(daf) - 1.0 < np.ptp(daf):  # the static value 1 drawn where it does not flatten the curve
         ax.axhline(1.0, color="k", lw=0.6)
-    ax.set(xlabel="speed [km/h]", ylabel="dynamic amplification factor [-]", title="dynamic amplification factor (mid-span deflection / static) over speed")
+    ax.set(
+        xlabel="speed [km/h]",
+        ylabel="dynamic amplification factor [-]",
+        title="dynamic amplification factor (mid-span deflection / static) over speed",
+    )
     every = np.concatenate([v, failed])
     if every.size:
         pad = 0.03 * (np.ptp(every) or 1.0)  # the end markers whole
@@ -124,7 +128,10 @@ def drive_by_figure(found: dict[str, Any]) -> Figure:
             ax.set_title(f"{label}: {part}, peak {peak:.3f} Hz ({found['spectra'][label]['window_s']:.2f} s window)", fontsize=TITLE_SIZE)
             ax.xaxis.set_major_locator(MaxNLocator(integer=True))
             ax.yaxis.set_minor_locator(NullLocator())  # a decade's minor ticks cost most of the drawing, and tell little here
-    fig.suptitle(f"drive-by spectra at {found['speed_kmh']:g} km/h; the span's first frequency $f_{{b1}}$ = {found['true_f_b1']:.3f} Hz", fontsize=SUPTITLE_SIZE)
+    fig.suptitle(
+        f"drive-by spectra at {found['speed_kmh']:g} km/h; the span's first frequency $f_{{b1}}$ = {found['true_f_b1']:.3f} Hz",
+        fontsize=SUPTITLE_SIZE,
+    )
     handles, labels = unique_handles(list(axes.flat))
     fig.legend(handles, labels, loc="lower center", ncols=6, fontsize=LEGEND_SIZE, frameon=False, bbox_to_anchor=(0.5, 0.0))
     return fig

@@ -213,7 +213,11 @@ def simulation_figure(result: SimulationResult, bonded: SimulationResult | None 
 # -- Table 1 ---------------------------------------------------------------------------------------
 
 #: Table 1's series: key suffix -> (label, colour, marker style); the time histories use the same labels.
-_YES, _YES_RULE, _YES_PAPER = "with loss of contact: wheelhop (unilateral)", "with loss of contact: wheelhop (paper's rule)", "with loss of contact: paper"
+_YES, _YES_RULE, _YES_PAPER = (
+    "with loss of contact: wheelhop (unilateral)",
+    "with loss of contact: wheelhop (paper's rule)",
+    "with loss of contact: paper",
+)
 _NO, _NO_PAPER = "without loss of contact: wheelhop (bonded)", "without loss of contact: paper"
 
 
@@ -267,7 +271,10 @@ def convergence_figure(rows: list[dict], reference: int, paper_N: int) -> Figure
             axes[0].plot(N, [r[f"t_lc{suffix}"] for r in rows], marker, color=color, label=name)
     axes[0].set_ylabel(label("time without contact $T_{LC}$", "s"))
     title(axes[0], "time without contact")
-    for ax, key, quantity, u, scale in ((axes[1], "acc_rms", "body acceleration RMS", ACC, 1.0), (axes[2], "Q_rms", "tyre force RMS", FORCE_KN, 1e-3)):
+    for ax, key, quantity, u, scale in (
+        (axes[1], "acc_rms", "body acceleration RMS", ACC, 1.0),
+        (axes[2], "Q_rms", "tyre force RMS", FORCE_KN, 1e-3),
+    ):
         values = []
         for (suffix, marker, color, name), short in zip(series, ("unilateral", "bonded", "corrected")):
             base = key if suffix == "_sc" else f"{key}{suffix}"  # the correction against the uncorrected reference
@@ -380,7 +387,9 @@ def modes_figure(found: list, state: object) -> Figure:
     image = ax_shapes.imshow(shapes, cmap="RdBu_r", vmin=-1.0, vmax=1.0, aspect="auto")
     if shapes.size <= 120:
         for (i, j), v in np.ndenumerate(shapes):
-            ax_shapes.text(j, i, f"{0.0 if abs(v) < 0.005 else v:.2f}", ha="center", va="center", fontsize=7, color="white" if abs(v) > 0.6 else "black")
+            ax_shapes.text(
+                j, i, f"{0.0 if abs(v) < 0.005 else v:.2f}", ha="center", va="center", fontsize=7, color="white" if abs(v) > 0.6 else "black"
+            )
     ax_shapes.set_xticks(range(len(coordinates)), [_coordinate_name(c) for c in coordinates], rotation=45 if len(coordinates) > 6 else 0,
                          ha="right" if len(coordinates) > 6 else "center", fontsize=8)  # fmt: skip
     ax_shapes.set_yticks(range(len(found)), [_mode_name(m, short=True) for m in found], fontsize=8)

@@ -174,7 +174,9 @@ def test_iri_shows_the_profile() -> None:
 
 
 def test_sweep_one_colour_bar() -> None:
-    rows = [{"status": "ok", "speed": s, "c2": c, "acc_rms": 1.0 + 0.1 * s, "Q_rms": 1e3 * s, "t_lc": 0.01 * s} for s in (5, 10, 15) for c in (100, 200)]
+    rows = [
+        {"status": "ok", "speed": s, "c2": c, "acc_rms": 1.0 + 0.1 * s, "Q_rms": 1e3 * s, "t_lc": 0.01 * s} for s in (5, 10, 15) for c in (100, 200)
+    ]
     rows.append({"status": "failed", "speed": 20, "c2": 100})
     fig = plots.sweep_figure(rows, ["speed", "c2"])
     check_figure(fig, "sweep")
