@@ -246,3 +246,37 @@ def test_drive_by_one_legend_and_no_speed_lines_when_parked() -> None:
     for ax in fig.axes[-2:]:  # parked at mid-span
         assert not speed_lines & {float(line.get_xdata()[0]) for line in ax.lines}
     assert speed_lines <= {float(line.get_xdata()[0]) for line in fig.axes[0].lines}
+
+
+def _figure_with(defect: str):
+    """A one-panel figure, well made but for ``defect``."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(6, 4), layout="constrained")
+    ax = fig.subplots()
+    t = np.linspace(0.0, 1.0, 200)
+    y = 19.6 + 0.1 * np.sin(2 * np.pi * t)  # a force of 19.5-19.7 kN
+    ax.plot(t, y, label="force")
+    ax.plot(t, y + 0.01, label="force" if defect == "repeated entry" else "force, shifted")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("tyre force" if defect == "no unit" else "tyre force [kN]")
+    ax.set_title("Q_dyn" if defect == "code name" else "tyre force")
+    if defect == "forced to zero":
+        ax.set_ylim(0.0, 20.0)
+    if defect == "data cut":
+        ax.set_ylim(19.55, 19.65)
+    if defect == "outside":
+        ax.text(1.3, 0.5, "a note beyond the edge", transform=ax.transAxes)
+    if defect == "legend over data":
+        ax.legend(loc="center")
+    else:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+@pytest.mark.parametrize("defect", ["no unit", "code name", "forced to zero", "data cut", "outside", "legend over data", "repeated entry"])
+def test_the_checks_catch_what_they_check(defect: str) -> None:
+    """The checks pass a well-made figure and fail it for each defect they look for."""
+    check_figure(_figure_with("none"), "checks_good")
+    with pytest.raises(AssertionError):
+        check_figure(_figure_with(defect), f"checks_{defect.replace(' ', '_')}")
