@@ -373,7 +373,7 @@ def modes_figure(found: list, state: object) -> Figure:
     """The poles in the complex plane, one legend entry per pole, and each mode's shape over the
     coordinates (normalised to a largest entry of 1, signs kept)."""
     fig = new_figure(14, 5.2)
-    ax_poles, ax_shapes = fig.subplots(1, 2, width_ratios=[1.0, 1.0])
+    ax_poles, ax_shapes = fig.subplots(1, 2, width_ratios=[0.8, 1.0])
     for k, m in enumerate(found):
         lam = m.eigenvalue
         ax_poles.plot(lam.real, abs(lam.imag) / (2 * np.pi), "x" if m.real else "o", ms=8, mew=2, color=f"C{k % 10}", label=_mode_name(m))
@@ -517,31 +517,39 @@ def iri_figure(result, profile: tuple[np.ndarray, np.ndarray] | None = None) -> 
     return fig
 
 
-def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
-    """Each result column against the first varied quantity (coloured by the second, one colour
-    bar; a choice such as the pressure law is shown by its names); failed runs marked."""
-    from matplotlib.colors import BoundaryNorm, Normalize
+#: Up to this many values of a sweep's second quantity are drawn as one line each; more, as colours.
+SWEEP_SERIES = 8
 
-    fig = new_figure(15, 4.6)
+
+def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
+    """Each result column against the first varied quantity; the second (where varied) as one
+    line per value (up to :data:`SWEEP_SERIES` values, a choice such as the pressure law by its
+    names) or as the colour of each point (one colour bar); failed runs marked."""
+    from matplotlib.colors import Normalize
+
+    fig = new_figure(15, 4.8)
     axes = fig.subplots(1, 3)
     ok = [r for r in rows if r.get("status") == "ok"]
     bad = [r for r in rows if r.get("status") == "failed"]
     first = names[0]
     x, x_names = _coded([r[first] for r in ok + bad])
     x_ok, x_bad = x[: len(ok)], x[len(ok) :]
-    c = c_names = norm = colour = None
+    c = c_names = levels = colour = None
     if len(names) > 1 and ok:
         c, c_names = _coded([r[names[1]] for r in ok])
-        if c_names:
-            norm = BoundaryNorm(np.arange(-0.5, len(c_names) + 0.5), len(c_names))
-        else:
-            norm = Normalize(float(c.min()), float(c.max()) if c.max() > c.min() else float(c.min()) + 1.0)
+        levels = np.unique(c) if c_names or np.unique(c).size <= SWEEP_SERIES else None
     for ax, key, scale, u in zip(axes, ("acc_rms", "Q_rms", "t_lc"), (1.0, 1e-3, 1.0), (ACC, FORCE_KN, "s")):
         y = np.array([scale * float(r[key]) for r in ok])
-        if c is not None:
-            colour = ax.scatter(x_ok, y, c=c, norm=norm, s=16, cmap=_colormap("viridis", len(c_names)) if c_names else "viridis")
+        if levels is not None:
+            for k, level in enumerate(levels):
+                sel = np.nonzero(c == level)[0]
+                sel = sel[np.argsort(x_ok[sel], kind="stable")]
+                ax.plot(x_ok[sel], y[sel], "o-", ms=4, lw=1, color=f"C{k % 10}", label=_level(names[1], level, c_names))
+        elif c is not None:
+            colour = ax.scatter(x_ok, y, c=c, norm=Normalize(float(c.min()), float(c.max())), s=16, cmap="viridis")
         else:
-            ax.scatter(x_ok, y, s=16, color="C0")
+            order = np.argsort(x_ok, kind="stable")
+            ax.plot(x_ok[order], y[order], "o-", ms=4, lw=1, color="C0")
         for k, xb in enumerate(x_bad):
             ax.axvline(xb, color="C3", lw=0.6, alpha=0.6, label="failed run" if k == 0 else None)
         if x_names:
@@ -550,12 +558,19 @@ def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
         ax.set_ylabel(label(words(key), u))
         title(ax, words(key))
     if colour is not None:
-        bar = fig.colorbar(colour, ax=list(axes), label=axis_label(names[1]), ticks=range(len(c_names)) if c_names else None)
-        if c_names:
-            bar.set_ticklabels(c_names)
+        fig.colorbar(colour, ax=list(axes), label=axis_label(names[1]))
+    figure_legend(fig, [axes[0]], ncols=min(SWEEP_SERIES // 2, 4) + 1)
     failed = f", {len(bad)} failed (red lines)" if bad else ""
     suptitle(fig, f"sweep over {' and '.join(words(n) for n in names)}: {plural(len(ok), 'run')}{failed}")
     return fig
+
+
+def _level(name: str, value: float, names: list[str] | None) -> str:
+    """A legend entry for one value of a swept quantity: ``"tyre damping c_2 = 30000 N s/m"``."""
+    if names:
+        return f"{words(name)}: {names[int(value)]}"
+    u = unit(name)
+    return f"{words(name)} = {value:g}" + ("" if u == "-" else f" {u}")
 
 
 def _coded(values: list) -> tuple[np.ndarray, list[str] | None]:

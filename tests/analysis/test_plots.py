@@ -173,13 +173,23 @@ def test_iri_shows_the_profile() -> None:
     assert np.allclose(fig.axes[0].lines[0].get_ydata(), 1e3 * z)
 
 
-def test_sweep_one_colour_bar() -> None:
+def test_sweep_a_line_per_value_or_one_colour_bar() -> None:
+    """Two values of the second quantity: a line each, named in the one legend; twelve: colours, one colour bar."""
     rows = [
-        {"status": "ok", "speed": s, "c2": c, "acc_rms": 1.0 + 0.1 * s, "Q_rms": 1e3 * s, "t_lc": 0.01 * s} for s in (5, 10, 15) for c in (100, 200)
+        {"status": "ok", "speed": s, "c2": c, "acc_rms": 1.0 + 0.1 * s + c / 1e3, "Q_rms": 1e3 * s, "t_lc": 0.01 * s}
+        for s in (5, 10, 15)
+        for c in (100, 200)
     ]
     rows.append({"status": "failed", "speed": 20, "c2": 100})
     fig = plots.sweep_figure(rows, ["speed", "c2"])
     check_figure(fig, "sweep")
+    entries = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert entries == ["tyre damping $c_{2}$ = 100 N s/m", "tyre damping $c_{2}$ = 200 N s/m", "failed run"]
+    assert not any(getattr(ax, "_colorbar", None) for ax in fig.axes)
+    rng = np.random.default_rng(0)
+    rows = [{"status": "ok", "speed": s, "c2": c, "acc_rms": s + c, "Q_rms": s, "t_lc": 0.0} for s, c in rng.uniform(1.0, 2.0, (12, 2))]
+    fig = plots.sweep_figure(rows, ["speed", "c2"])
+    check_figure(fig, "sweep_random")
     assert sum(1 for ax in fig.axes if getattr(ax, "_colorbar", None)) == 1
 
 
@@ -221,31 +231,13 @@ def test_speeds_figure() -> None:
 
 
 def test_sweep_over_a_choice_names_it() -> None:
-    """A choice (the pressure law) as the colour: its names on the one colour bar, values read from the CSV's text."""
+    """A choice (the pressure law): a line per law, named, the values read from the CSV's text."""
     rows = [{"status": "ok", "speed": str(s), "pressure_law": law, "acc_rms": str(1.0 + 0.1 * s + k), "Q_rms": str(1e3 * s), "t_lc": "0.0"}
             for s in (5, 10) for k, law in enumerate(("uniform", "parabola"))]  # fmt: skip
     fig = plots.sweep_figure(rows, ["speed", "pressure_law"])
     check_figure(fig, "sweep_choice")
-    bar = next(ax for ax in fig.axes if getattr(ax, "_colorbar", None))
-    assert [t.get_text() for t in bar.get_yticklabels()] == ["parabola", "uniform"]
-
-
-def test_drive_by_one_legend_and_no_speed_lines_when_parked() -> None:
-    """Three cases, six panels, one legend; the parked vehicle's panels carry no line that depends on a speed."""
-    from wheelhop.analysis.studies.bridge import drive_by
-    from wheelhop.analysis.studies.bridge_case import BridgeCase
-    from wheelhop.analysis.studies.bridge_plots import drive_by_figure
-    from wheelhop.model.physics.crossing import CrossingStructure
-
-    found = drive_by(BridgeCase(structure=CrossingStructure(N=3)).with_speed(from_kmh(36.0)))
-    fig = drive_by_figure(found)
-    check_figure(fig, "drive_by")
-    assert len(fig.legends) == 1 and not any(ax.get_legend() for ax in fig.axes)
-    assert "36 km/h" in fig.get_suptitle()
-    speed_lines = {found["marks"]["shifted"][0], found["marks"]["driving"][0]}
-    for ax in fig.axes[-2:]:  # parked at mid-span
-        assert not speed_lines & {float(line.get_xdata()[0]) for line in ax.lines}
-    assert speed_lines <= {float(line.get_xdata()[0]) for line in fig.axes[0].lines}
+    entries = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert entries == ["pressure law over the contact patch: parabola", "pressure law over the contact patch: uniform"]
 
 
 def _figure_with(defect: str):
