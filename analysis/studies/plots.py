@@ -439,7 +439,7 @@ def preview_figure(runs: dict[str, SimulationResult]) -> Figure:
         ax.set_xlim(*window)
         robust_ylim(ax, [signal(r)[_inside(r.t, window)] for r in runs.values()], unit=u)
     suptitle(fig, f"preview control: {describe_run(next(iter(runs.values())), figures=False)}")
-    figure_legend(fig, [axes[0]], where="lower", ncols=min(len(runs), 5))
+    figure_legend(fig, [axes[0]], where="lower", ncols=min(len(runs), 8))
     return fig
 
 
