@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullLocator
 
 from wheelhop.analysis.studies.figure_style import (
     ACC,
@@ -315,6 +316,8 @@ def bode_figure(f_hz: np.ndarray, responses: dict[str, dict[str, np.ndarray]], s
         axes[1, j].set_xlabel(label("frequency f", "Hz"))
         top = axes[0, j].secondary_xaxis("top", functions=(lambda f: speed / np.maximum(f, 1e-12), lambda lam: speed / np.maximum(lam, 1e-12)))
         top.set_xlabel(label(f"road wavelength at {to_kmh(speed):.0f} km/h", "m"))
+        top.xaxis.set_minor_locator(NullLocator())  # minor ticks on log axes cost most of the drawing; the decades suffice here
+        axes[0, j].yaxis.set_minor_locator(NullLocator())
     figure_legend(fig, [axes[0, 0]])
     return fig
 
@@ -346,6 +349,7 @@ def random_road_figure(params: Parameters, structure: Structure, road, study: di
         top = float(psd[key][positive].max()) if positive.any() else 1.0
         ax.set_ylim(top * 1e-6, top * 3)
         ax.set_xlim(f[0], f[-1])
+        ax.yaxis.set_minor_locator(NullLocator())
         ax.set_xlabel(label("frequency f", "Hz"))
         ax.set_ylabel(label("power spectral density", u))
         title(ax, f"{words(key)}")
