@@ -127,6 +127,16 @@ def test_modes_one_legend_entry_per_pole_and_the_shapes() -> None:
     assert np.asarray(shapes).min() < 0.0
 
 
+def test_modes_in_flight_with_the_rigid_body_poles() -> None:
+    from wheelhop.analysis.studies.modes import modes
+    from wheelhop.model.linearise import linearise
+    from wheelhop.model.physics.contact import ContactState
+
+    found = modes(linearise(Parameters(), Structure(N=1), ContactState.FLIGHT), Parameters())
+    assert any(m.label == "rigid-body motion" for m in found)
+    check_figure(plots.modes_figure(found, ContactState.FLIGHT), "modes_flight")
+
+
 def test_bode() -> None:
     from wheelhop.analysis.studies.frequency import bode_study
 
@@ -139,7 +149,10 @@ def test_random_road() -> None:
     from wheelhop.analysis.studies.random_road import RoadSpectrum, random_road_study
 
     road = RoadSpectrum("C", from_kmh(15.0))
-    study = random_road_study(Parameters(), road, Structure(N=1), 1, 2.0, 0)
+    from wheelhop.model.errors import WheelhopWarning
+
+    with pytest.warns(WheelhopWarning, match="Monte Carlo window"):  # 2 s: short on purpose, for the figure only
+        study = random_road_study(Parameters(), road, Structure(N=1), 1, 2.0, 0)
     check_figure(plots.random_road_figure(Parameters(), Structure(N=1), road, study), "random_road")
 
 
@@ -161,6 +174,20 @@ def test_liftoff_map_legend_outside_the_cells() -> None:
     fig = plots.liftoff_map_figure(found)
     check_figure(fig, "liftoff_map")
     assert any("0.001 m" in t.get_text() for legend in fig.legends for t in legend.get_texts())
+
+
+def test_liftoff_map_over_an_integer_field() -> None:
+    """The number of beam modes as the map's axis: integer ticks, "the first integer" as the onset's rule."""
+    onset = [
+        {"speed_kmh": 5.0, "onset": None, "evaluations": 1, "note": "lift-off across the range"},
+        {"speed_kmh": 10.0, "onset": 2, "evaluations": 2, "note": ""},
+    ]
+    found = {"speeds_kmh": [5.0, 10.0], "name": "N", "values": [1, 2, 3], "t_lc": [[0.1, 0.2]] * 3, "lift_offs": [[1, 2]] * 3, "onset": onset,
+             "tolerance": 1, "unit": "-", "failures": []}  # fmt: skip
+    fig = plots.liftoff_map_figure(found)
+    check_figure(fig, "liftoff_map_N")
+    ticks = [t for t in fig.axes[0].get_yticks() if fig.axes[0].get_ylim()[0] <= t <= fig.axes[0].get_ylim()[1]]
+    assert np.allclose(ticks, np.round(ticks)) and "the first integer" in fig.legends[0].get_texts()[0].get_text()
 
 
 def test_iri_shows_the_profile() -> None:
