@@ -70,6 +70,11 @@ def axis_label(name: str) -> str:
     return words(name) if _field_meta(name).get("kind") == "choice" else label(words(name), unit(name))
 
 
+def is_count(name: str) -> bool:
+    """True if the quantity ``name`` is an integer field (a count such as the number of beam modes N)."""
+    return _field_meta(name).get("kind") == "int"
+
+
 def _symbol(name: str) -> str:
     """A field's name as a symbol (mathtext: ``$m_{1}$`` for ``m1``); "" for a long name."""
     if "_" in name or len(name) > 4:

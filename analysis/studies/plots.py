@@ -19,6 +19,7 @@ from wheelhop.analysis.studies.figure_style import (
     axis_label,
     figure_legend,
     integer_ticks,
+    is_count,
     label,
     legend_outside,
     new_figure,
@@ -558,6 +559,8 @@ def sweep_figure(rows: list[dict], names: list[str]) -> Figure:
             ax.axvline(xb, color="C3", lw=0.6, alpha=0.6, label="failed run" if k == 0 else None)
         if x_names:
             ax.set_xticks(range(len(x_names)), x_names)
+        elif is_count(first):
+            integer_ticks(ax.xaxis)
         ax.set_xlabel(axis_label(first))
         ax.set_ylabel(label(words(key), u))
         title(ax, words(key))

@@ -257,6 +257,15 @@ def test_speeds_figure() -> None:
     check_figure(speeds_figure(rows, Span()), "bridge_speeds")
 
 
+def test_sweep_over_a_count_has_integer_ticks() -> None:
+    rows = [{"status": "ok", "N": n, "acc_rms": 4.8 + 0.1 / n, "Q_rms": 1.6e4, "t_lc": 0.1} for n in (1, 2, 3)]
+    fig = plots.sweep_figure(rows, ["N"])
+    check_figure(fig, "sweep_N")
+    fig.canvas.draw()
+    ticks = [t for t in fig.axes[0].get_xticks() if fig.axes[0].get_xlim()[0] <= t <= fig.axes[0].get_xlim()[1]]
+    assert np.allclose(ticks, np.round(ticks))
+
+
 def test_sweep_over_a_choice_names_it() -> None:
     """A choice (the pressure law): a line per law, named, the values read from the CSV's text."""
     rows = [{"status": "ok", "speed": str(s), "pressure_law": law, "acc_rms": str(1.0 + 0.1 * s + k), "Q_rms": str(1e3 * s), "t_lc": "0.0"}
