@@ -9,7 +9,7 @@ width eps -> 0. With Q = k2 dz + c2 dz' (the tyre's spring-damper force, Eq. 2):
 ========== ======================== ================================================== =====================================
 law        contact ends (lift-off)  flight ends (touch-down)                           smooth switch s_eps
 ========== ======================== ================================================== =====================================
-unilateral Q falls to 0             the wheel touches and presses: dz > 0 and Q > 0   sigma(Q / eps) sigma(k2 dz / eps)
+unilateral Q falls to 0             the wheel touches and presses: dz > 0 and Q > 0    sigma(Q / eps) sigma(k2 dz / eps)
 paper      Q falls to 0             Q > 0 again (section 3.5, step 10), even if dz < 0 sigma(Q / eps)
 bonded     never (s = 1)            -                                                  1
 ========== ======================== ================================================== =====================================

@@ -1,13 +1,13 @@
 """Mechanical energy of the vehicle-road system and the powers that change it.
 
 With the beam's modal equations multiplied by (b L / 2) (the modal mass of a mode is
-rho b h L / 2), the system's energy
+rho b h L / 2), the system's energy::
 
     E = 1/2 m1 u1'^2 + 1/2 m2 u2'^2 + 1/2 (rho b h L/2) sum T_k'^2               (kinetic)
       + 1/2 k1 (u1 - u2)^2 + 1/2 s k2 dz^2 + 1/2 (b L/2) sum H_k T_k^2             (elastic)
       - m1 g u1 - m2 g u2 - sum rho g b h (2 L / ((2k-1) pi)) T_k                   (gravity)
 
-obeys, within a contact mode,
+obeys, within a contact mode::
 
     dE/dt = - D + P_road + P_actuator + P_patch,
 

@@ -1,6 +1,6 @@
 """A small optimal-control layer: dynamics, a least-squares stage cost and path constraints on a
 time grid, transcribed by a swappable :class:`~wheelhop.ocp.optimal.discretisation.Discretisation`
-into one NLP and solved by CasADi's SQP with a Gauss-Newton Hessian.
+into one NLP and solved by CasADi's SQP with a Gauss-Newton Hessian::
 
     minimise   sum_k h_k |W_r r(x_k, u_k, t_k, p)|^2 + E(x_K, t_K, p) + soft-constraint penalties
     subject to x_0 = x0, the discretised dynamics, u_lo <= u_k <= u_hi,

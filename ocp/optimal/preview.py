@@ -1,7 +1,7 @@
 """Full-preview optimal control of the active suspension across a bump, and its hybrid variant.
 
 The road ahead is known over the whole horizon. The problem, on the simulator's own symbolic
-problem with the actuator force u between body and wheel:
+problem with the actuator force u between body and wheel::
 
     minimise   integral (acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt + w_T (E(x_end) - E(x0))
     subject to |u| <= u_max, |travel - travel0| <= travel_max, and, to keep the wheel on the road,

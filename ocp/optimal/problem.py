@@ -2,7 +2,7 @@
 and tyre-force constraints, the force bounds and the terminal term, on a
 :class:`~wheelhop.ocp.optimal.plant.Plant`. The full-preview OCP and its hybrid and multi-phase
 variants (:mod:`wheelhop.ocp.optimal.preview`, :mod:`wheelhop.ocp.optimal.multiphase`) and the
-NMPC (:mod:`wheelhop.ocp.controllers.nmpc`) all build their problems here:
+NMPC (:mod:`wheelhop.ocp.controllers.nmpc`) all build their problems here::
 
     minimise   integral (acc^2 + w_u u^2 + w_Q (Q - Q0)^2) dt + w_T (E(x_end) - E(x0))
     subject to |u| <= u_max, |travel - travel0| <= travel_max, and, to keep the wheel on the road,
