@@ -13,6 +13,10 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from wheelhop.model import __version__  # noqa: E402
 
+# ``python -m wheelhop.analysis.cli`` runs the CLI when its ``__main__`` is imported; autosummary's
+# walk over the packages imports every module, so stand a blank module in for that one.
+sys.modules.setdefault("wheelhop.analysis.cli.__main__", __import__("types").ModuleType("wheelhop.analysis.cli.__main__"))
+
 project = "wheelhop"
 author = "the wheelhop authors"
 copyright = "2026, the wheelhop authors"
