@@ -16,6 +16,10 @@ from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 
+#: Folders of the site that hold no pages: the theme's templates in ``_static`` (Jinja macros, not HTML).
+SKIP = ("_static", "_sources", "_images", "_downloads")
+
+
 class _Links(HTMLParser):
     def __init__(self) -> None:
         super().__init__(convert_charrefs=True)
@@ -40,7 +44,7 @@ def _parse(path: Path) -> _Links:
 
 def check(site: Path) -> list[str]:
     """The broken local links of the site, as ``page: link (reason)``."""
-    pages = {p: _parse(p) for p in site.rglob("*.html")}
+    pages = {p: _parse(p) for p in site.rglob("*.html") if p.relative_to(site).parts[0] not in SKIP}
     broken = []
     for page, parsed in pages.items():
         for link in parsed.links:
@@ -71,7 +75,7 @@ def main(argv: list[str]) -> int:
     broken = check(site)
     for line in broken:
         print(line)
-    pages = sum(1 for _ in site.rglob("*.html"))
+    pages = sum(1 for p in site.rglob("*.html") if p.relative_to(site).parts[0] not in SKIP)
     print(f"{len(broken)} broken local link(s) in {pages} pages", file=sys.stderr)
     return 1 if broken else 0
 

@@ -63,7 +63,7 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "abort_on_example_error": True,
     "matplotlib_animations": False,
-    "image_scrapers": ("matplotlib", "gallery_scraper.scraper"),
+    "image_scrapers": ("gallery_scraper.scraper", "matplotlib"),
     "reset_modules": ("matplotlib",),
     "show_memory": False,
     "min_reported_time": 0,
@@ -80,6 +80,7 @@ import tempfile
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.chdir(tempfile.mkdtemp(prefix="wheelhop-doctest-"))
 """
+doctest_test_doctest_blocks = ""  # the guide's doctest directives only; the docstrings' examples run in tests/test_docs.py
 doctest_default_flags = __import__("doctest").ELLIPSIS | __import__("doctest").NORMALIZE_WHITESPACE
 
 html_theme = "pydata_sphinx_theme"

@@ -3,7 +3,8 @@
 The study functions (``wheelhop.analysis.studies.plots``, ``bridge_plots``) return
 :class:`matplotlib.figure.Figure` objects made directly, not through pyplot (no global figure
 state in the library), so the gallery's matplotlib scraper, which asks pyplot, does not see them.
-This one saves every such figure held by a variable of the example after each block, once.
+This one saves every such figure held by a variable of the example after each block, once; it
+runs before the matplotlib scraper, so that it can tell pyplot's figures (which have a manager) apart.
 """
 
 from __future__ import annotations
@@ -24,8 +25,12 @@ def scraper(block: Any, block_vars: dict[str, Any], gallery_conf: dict[str, Any]
     saved = _saved.setdefault(source, [])
     new = []
     for value in list(block_vars["example_globals"].values()):
-        if isinstance(value, Figure) and value.canvas.manager is None and not any(value is f for f in saved):
+        if not isinstance(value, Figure) or any(value is f for f in saved):
+            continue
+        if value.canvas.manager is None:
             new.append(value)
+        else:
+            saved.append(value)  # pyplot's: its scraper saves it (and closes it, so it is never seen as one of ours)
     paths = []
     for fig, path in zip(new, block_vars["image_path_iterator"]):
         fig.savefig(path, dpi=100)
