@@ -15,7 +15,6 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
-
 #: Folders of the site that hold no pages: the theme's templates in ``_static`` (Jinja macros, not HTML).
 SKIP = ("_static", "_sources", "_images", "_downloads")
 

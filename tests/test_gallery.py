@@ -44,11 +44,13 @@ def test_link_checker_finds_broken_links(tmp_path: Path) -> None:
     )
     (site / "sub" / "page.html").write_text('<h1 id="there">x</h1><a href="../index.html">back</a>', encoding="utf-8")
     broken = _check_links().check(site)
-    assert sorted(broken) == sorted([
-        "index.html: sub/page.html#nowhere (no such anchor)",
-        "index.html: missing.html (no such file)",
-        "index.html: img.png (no such file)",
-    ])
+    assert sorted(broken) == sorted(
+        [
+            "index.html: sub/page.html#nowhere (no such anchor)",
+            "index.html: missing.html (no such file)",
+            "index.html: img.png (no such file)",
+        ]
+    )
     (site / "img.png").write_bytes(b"")
     (site / "missing.html").write_text("", encoding="utf-8")
     (site / "sub" / "page.html").write_text('<h1 id="there"></h1><h2 id="nowhere"></h2>', encoding="utf-8")
