@@ -126,6 +126,19 @@ def _generate(app):
         (out / "validation_results.rst").write_text(".. note:: The checks were not run in this build (WHEELHOP_DOCS_VALIDATION=0).\n")
 
 
+def _fix_cli_main_backlinks(app, exception):
+    """viewcode records the back-links of :mod:`wheelhop.analysis.cli.main` under its package's name
+    (the package re-exports the function ``main`` as the module's name), so the anchors of its source
+    page point at ``wheelhop.analysis.cli.NAME``; point them at the objects' own ids."""
+    if exception is not None or app.builder.format != "html":
+        return
+    page = Path(app.outdir) / "_modules" / "wheelhop" / "analysis" / "cli" / "main.html"
+    if page.exists():
+        text = page.read_text(encoding="utf-8")
+        page.write_text(__import__("re").sub(r"(generated/wheelhop\.analysis\.cli\.main\.\w+\.html#)wheelhop\.analysis\.cli\.(?!main\.)", r"\1wheelhop.analysis.cli.main.", text), encoding="utf-8")
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", _escape_bars, priority=100)
     app.connect("builder-inited", _generate)
+    app.connect("build-finished", _fix_cli_main_backlinks)

@@ -7,7 +7,6 @@ The span's first frequency read from the accelerations of a vehicle crossing it
 deck, on an ISO 8608 class A road, and parked at mid-span while a 300 kN force crosses.
 """
 
-
 from wheelhop.analysis.studies.bridge import drive_by, format_drive_by
 from wheelhop.analysis.studies.bridge_case import BridgeCase
 from wheelhop.analysis.studies.bridge_plots import drive_by_figure
