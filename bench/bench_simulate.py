@@ -58,7 +58,9 @@ def main() -> None:
     report("N = 50, unilateral", timeit(lambda: simulate(paper, structure=big), repeat=3), 3.0)
 
     for method, label in (("RK45", "solve_ivp RK45"), ("DOP853", "solve_ivp DOP853"), ("LSODA", "solve_ivp LSODA")):
-        base = timeit(lambda: simulate_baseline(paper, Scenario(), 5, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0)
+        base = timeit(
+            lambda method=method: simulate_baseline(paper, Scenario(), 5, "unilateral", rtol=1e-8, atol=1e-10, method=method), repeat=3, warmup=0
+        )
         report(f"baseline {label}, same tolerances", base)
         print(f"{'':<55} ratio baseline / wheelhop = {base['median'] / case['median']:.1f}x default path, "
               f"{base['median'] / fast['median']:.1f}x compiled  (target >= 20x)")  # fmt: skip
@@ -66,7 +68,9 @@ def main() -> None:
     probe = subprocess.run([sys.executable, "-c", MEMORY_PROBE], capture_output=True, text=True, check=True)
     mem = json.loads(probe.stdout.strip().splitlines()[-1])
     verdict = "OK" if mem["peak_mb"] <= 300 else "MISSED"
-    print(f"{'60 s ISO 8608 class C at 60 km/h, 1 ms output':<55} peak {mem['peak_mb']:.0f} MB over {mem['points']} points  target <= 300 MB  {verdict}")
+    print(
+        f"{'60 s ISO 8608 class C at 60 km/h, 1 ms output':<55} peak {mem['peak_mb']:.0f} MB over {mem['points']} points  target <= 300 MB  {verdict}"
+    )
 
 
 if __name__ == "__main__":

@@ -45,8 +45,10 @@ def main() -> None:
     report("paper case, IDAS", idas)
     report("paper case, default path (Auto)", plain)
     report("paper case, compiled path", fast)
-    print(f"{'':<55} ratio against IDAS {idas['median'] / fast['median']:.2f}x, against the default path "
-          f"{plain['median'] / fast['median']:.2f}x (target >= 3x)")
+    print(
+        f"{'':<55} ratio against IDAS {idas['median'] / fast['median']:.2f}x, against the default path "
+        f"{plain['median'] / fast['median']:.2f}x (target >= 3x)"
+    )
     local_plain = timed_sweep(1000, compiled=False)
     local_fast = timed_sweep(1000, compiled=True)
     print(f"target: 1000 runs <= 60 s: plain {'OK' if local_plain <= 60 else 'MISSED'}, compiled {'OK' if local_fast <= 60 else 'MISSED'}")

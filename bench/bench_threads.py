@@ -58,7 +58,10 @@ def main() -> None:
                     cpu, wall, method = measure(N, kernel_threads, args.repeat, solver)
                     rows.append((busy, N, method, kernel_threads, cpu, wall))
                     label = "default" if kernel_threads is None else str(kernel_threads)
-                    print(f"{'busy' if busy else 'quiet'} core  N = {N:<3} {method:<12} BLAS threads {label:<8} CPU {cpu:7.3f} s  wall {wall:7.3f} s", flush=True)
+                    print(
+                        f"{'busy' if busy else 'quiet'} core  N = {N:<3} {method:<12} BLAS threads {label:<8} CPU {cpu:7.3f} s  wall {wall:7.3f} s",
+                        flush=True,
+                    )
         finally:
             if spinner is not None:
                 spinner.kill()

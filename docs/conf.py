@@ -135,7 +135,12 @@ def _fix_cli_main_backlinks(app, exception):
     page = Path(app.outdir) / "_modules" / "wheelhop" / "analysis" / "cli" / "main.html"
     if page.exists():
         text = page.read_text(encoding="utf-8")
-        page.write_text(__import__("re").sub(r"(generated/wheelhop\.analysis\.cli\.main\.\w+\.html#)wheelhop\.analysis\.cli\.(?!main\.)", r"\1wheelhop.analysis.cli.main.", text), encoding="utf-8")
+        page.write_text(
+            __import__("re").sub(
+                r"(generated/wheelhop\.analysis\.cli\.main\.\w+\.html#)wheelhop\.analysis\.cli\.(?!main\.)", r"\1wheelhop.analysis.cli.main.", text
+            ),
+            encoding="utf-8",
+        )
 
 
 def setup(app):

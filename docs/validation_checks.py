@@ -51,9 +51,11 @@ def table1_check() -> str:
         e_acc, e_q = acc / p.acc_rms_no - 1, q / p.Q_rms_no - 1
         worst_acc, worst_q = max(worst_acc, abs(e_acc)), max(worst_q, abs(e_q))
         rows.append([f"{p.speed_kmh:g}", f"{acc:.4f} ({p.acc_rms_no:.4f})", f"{e_acc:+.2%}", f"{q:.0f} ({p.Q_rms_no:.0f})", f"{e_q:+.2%}"])
-    head = ("**Table 1, bonded (\"NO\") columns** against the values printed in :cite:t:`vucong2020` "
-            f"(N = 5, uniform law, the default solver). Largest gap: {worst_acc:.2%} in body acceleration RMS, "
-            f"{worst_q:.2%} in tyre force RMS. The \"YES\" columns are not reproduced (see :doc:`guide/model`).\n\n")
+    head = (
+        '**Table 1, bonded ("NO") columns** against the values printed in :cite:t:`vucong2020` '
+        f"(N = 5, uniform law, the default solver). Largest gap: {worst_acc:.2%} in body acceleration RMS, "
+        f'{worst_q:.2%} in tyre force RMS. The "YES" columns are not reproduced (see :doc:`guide/model`).\n\n'
+    )
     return head + _table(["V [km/h]", "acc RMS NO [m/s²] (paper)", "gap", "Q RMS NO [N] (paper)", "gap"], rows)
 
 
@@ -73,10 +75,14 @@ def solve_ivp_check() -> str:
             dt = max((abs(a - b) for a, b in zip(t_ours, t_ref)), default=0.0) if len(t_ours) == len(t_ref) else float("nan")
             rows.append([str(N), contact, f"{abs(ours.acc_rms / ref.acc_rms - 1):.1e}", f"{abs(ours.Q_rms / ref.Q_rms - 1):.1e}",
                          f"{len(t_ours)} / {len(t_ref)}", f"{dt:.1e}"])  # fmt: skip
-    head = ("**An independent implementation with scipy's solve_ivp** (``tests/reference_solve_ivp.py``: numpy equations "
-            "written from the paper, DOP853 at rtol 1e-10, its own event location) against wheelhop's IDAS at rtol 1e-10, "
-            "the paper's case at 20 km/h.\n\n")
-    return head + _table(["N", "contact law", "acc RMS, relative", "Q RMS, relative", "switches (wheelhop / reference)", "largest switch-time gap [s]"], rows)
+    head = (
+        "**An independent implementation with scipy's solve_ivp** (``tests/reference_solve_ivp.py``: numpy equations "
+        "written from the paper, DOP853 at rtol 1e-10, its own event location) against wheelhop's IDAS at rtol 1e-10, "
+        "the paper's case at 20 km/h.\n\n"
+    )
+    return head + _table(
+        ["N", "contact law", "acc RMS, relative", "Q RMS, relative", "switches (wheelhop / reference)", "largest switch-time gap [s]"], rows
+    )
 
 
 def fryba_check() -> str:
@@ -94,9 +100,11 @@ def fryba_check() -> str:
         measured = r.max_deflection / static_midspan(P, span.L, span.EI)
         reference = fryba_amplification(alpha, terms=N)
         rows.append([f"{alpha:g}", f"{measured:.6f}", f"{reference:.6f}", f"{measured / reference - 1:+.1e}"])
-    head = (f"**Frýba's moving force** :cite:p:`fryba1999`: the amplification factor max w(L/2) / (P L³ / 48 EI) of a "
-            f"constant force crossing the undamped 25 m span, {N} modes, IDAS, 0.1 ms output, against his series of the "
-            "same terms (passage and free vibration).\n\n")
+    head = (
+        f"**Frýba's moving force** :cite:p:`fryba1999`: the amplification factor max w(L/2) / (P L³ / 48 EI) of a "
+        f"constant force crossing the undamped 25 m span, {N} modes, IDAS, 0.1 ms output, against his series of the "
+        "same terms (passage and free vibration).\n\n"
+    )
     return head + _table(["alpha", "wheelhop", "Frýba's series", "relative difference"], rows)
 
 
@@ -119,9 +127,11 @@ def yang_lin_check() -> str:
         _, a_ref = yly_vehicle_response(r.t[on], m, k, span.L, span.EI, span.mu, V)
         error = np.max(np.abs(r.signals["body_acc"][on, 0] - a_ref)) / np.max(np.abs(a_ref))
         rows.append([f"{ratio:g}", f"{error:.2%}"])
-    head = ("**Yang, Lin & Yau's sprung mass** :cite:p:`yang2004`: the vehicle's acceleration over the crossing (one mode) "
-            "against their closed form under the moving-force assumption, which neglects the vehicle's mass against the "
-            "span's: the gap is of the order of the mass ratio and falls with it.\n\n")
+    head = (
+        "**Yang, Lin & Yau's sprung mass** :cite:p:`yang2004`: the vehicle's acceleration over the crossing (one mode) "
+        "against their closed form under the moving-force assumption, which neglects the vehicle's mass against the "
+        "span's: the gap is of the order of the mass ratio and falls with it.\n\n"
+    )
     return head + _table(["vehicle / span mass ratio", "largest acceleration gap, relative to its peak"], rows)
 
 
@@ -157,11 +167,20 @@ def iri_check() -> str:
     scenario = Scenario(V=car.iri_speed, tmax=(p.size - 1) * dx / car.iri_speed, dt=2e-4, road=TabularProfile(x[: p.size], p))
     result = simulate(params, scenario, structure=Structure(N=0), contact=Bonded())
     simulated = 1e3 * np.trapezoid(np.abs(result.qd[:, 0] - result.qd[:, 1]), result.t) / ((p.size - 1) * dx)
-    rows.append(["five sines, 300 m", f"{reference:.4f}", f"{simulated:.4f} (wheelhop's simulator driving the golden car)", f"{reference / simulated - 1:+.1e}"])
-    head = ("**The IRI** (ASTM E1926 :cite:p:`astme1926`): the golden car's state-transition recursion against the "
-            "closed-form steady state on sines, and against wheelhop's own hybrid simulator driving the golden car "
-            "(rigid road, bonded, no tyre damping) over the same smoothed profile. No measured reference profile ships "
-            "with wheelhop (the World Bank's test sections are not in the repository).\n\n")
+    rows.append(
+        [
+            "five sines, 300 m",
+            f"{reference:.4f}",
+            f"{simulated:.4f} (wheelhop's simulator driving the golden car)",
+            f"{reference / simulated - 1:+.1e}",
+        ]
+    )
+    head = (
+        "**The IRI** (ASTM E1926 :cite:p:`astme1926`): the golden car's state-transition recursion against the "
+        "closed-form steady state on sines, and against wheelhop's own hybrid simulator driving the golden car "
+        "(rigid road, bonded, no tyre damping) over the same smoothed profile. No measured reference profile ships "
+        "with wheelhop (the World Bank's test sections are not in the repository).\n\n"
+    )
     return head + _table(["profile", "IRI [m/km]", "reference [m/km]", "relative difference"], rows)
 
 

@@ -10,12 +10,12 @@ it short; ``wheelhop preview --speed 15`` runs the same comparison at N = 5.
 """
 
 from wheelhop.analysis.studies.plots import preview_figure
-from wheelhop.analysis.studies.preview import DEFAULT_CONTROLLERS, format_table, preview_study
+from wheelhop.analysis.studies.preview import format_table, preview_study
 from wheelhop.model import Parameters, Scenario, Structure, from_kmh
 from wheelhop.ocp.case import ControlCase
 
 case = ControlCase.build(Parameters(), Scenario(V=from_kmh(15)), Structure(N=0))
 print(case.describe_limits())
-rows, runs = preview_study(case, DEFAULT_CONTROLLERS, show_progress=False)
+rows, runs = preview_study(case, show_progress=False)  # every registered controller
 print(format_table(rows, case.scenario.V, case.limits))
 fig = preview_figure(runs)

@@ -46,9 +46,7 @@ def model_functions(model: QuarterCarModel) -> dict[str, ca.Function]:
 
 
 @checked()
-def static_matrices(
-    params: Parameters, structure: Structure | QuarterCarModel | None = None, cache: Cache | None = None
-) -> dict[str, np.ndarray]:
+def static_matrices(params: Parameters, structure: Structure | QuarterCarModel | None = None, cache: Cache | None = None) -> dict[str, np.ndarray]:
     """Numeric M, C, K, F at the static state, with q0, the parameter vector and the input matrix
     (the model built once, kept in ``cache``; None: the default cache).
 
@@ -80,8 +78,7 @@ def render_text(model: QuarterCarModel) -> str:
     names = model.state_names()[: model.n]
     width = "b_L" if model.structure.load_width == "paper" else "b"
     lines = [
-        f"wheelhop symbolic model: N = {model.N} beam modes, pressure law '{model.pressure.name}', "
-        f"load width '{model.structure.load_width}'",
+        f"wheelhop symbolic model: N = {model.N} beam modes, pressure law '{model.pressure.name}', load width '{model.structure.load_width}'",
         f"q = [{', '.join(names)}]   (Eq. 30; displacements positive down)",
         "M q'' + C q' + K q = F + B_u u   (Eq. 29; u = actuator force, B_u = [-1, 1, 0, ...])",
         "",
@@ -171,9 +168,7 @@ def export_model(
         import scipy.io
 
         path = out / "static_matrices.mat"
-        write_with_atomic(
-            path, lambda tmp: scipy.io.savemat(tmp, {**data, "state_names": meta["state_names"]}), ".mat"
-        )
+        write_with_atomic(path, lambda tmp: scipy.io.savemat(tmp, {**data, "state_names": meta["state_names"]}), ".mat")
     return [path]
 
 

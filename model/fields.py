@@ -151,7 +151,7 @@ class Composite(Checked):
             if issubclass(sub, Composite):
                 items = sub.field_index().items()
             else:
-                items = (((g.name, ((g.name,), dict(g.metadata))) for g in checked_fields(sub)))
+                items = ((g.name, ((g.name,), dict(g.metadata))) for g in checked_fields(sub))
             for leaf, (path, meta) in items:
                 index[leaf] = ((name, *path), meta)
         return index

@@ -73,9 +73,7 @@ def linearise(
     problem.structure.refuse_static_correction("linearise")
     model = problem.model
     st = static_state(params, model)
-    A, Br, Brd, Bu, C, Dr, Drd, Du = (
-        np.array(v) for v in problem.jacobians(st.x0, float(state), 0.0, 0.0, 0.0, model.parameter_vector(params))
-    )
+    A, Br, Brd, Bu, C, Dr, Drd, Du = (np.array(v) for v in problem.jacobians(st.x0, float(state), 0.0, 0.0, 0.0, model.parameter_vector(params)))
     nx = A.shape[0]
     # r_C = -z_r (r_C is positive down) and dr_C/dt = -road_velocity.
     A_aug = np.zeros((nx + 1, nx + 1))
@@ -88,9 +86,7 @@ def linearise(
     C_aug = np.column_stack([C, -Dr])
     D_aug = np.column_stack([-Drd, Du])
     states = model.state_names() + ["z_r"]
-    return control.ss(
-        A_aug, B_aug, C_aug, D_aug, states=states, inputs=list(INPUTS), outputs=list(OUTPUTS), name="wheelhop"
-    )
+    return control.ss(A_aug, B_aug, C_aug, D_aug, states=states, inputs=list(INPUTS), outputs=list(OUTPUTS), name="wheelhop")
 
 
 @checked()

@@ -91,7 +91,9 @@ class Registry(Generic[T]):
         for name, registered in self._items.items():
             if item is registered or (isinstance(registered, type) and type(item) is registered):
                 return name
-        raise ParameterError(self.field, self._describe(item), f"is not a registered {self.kind}; register it with {self.kind.upper()}S.register(name)")
+        raise ParameterError(
+            self.field, self._describe(item), f"is not a registered {self.kind}; register it with {self.kind.upper()}S.register(name)"
+        )
 
     def names(self) -> tuple[str, ...]:
         """The registered names, in the order registered."""

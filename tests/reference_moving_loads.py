@@ -203,9 +203,7 @@ def _unit_forced_response(t: FloatArray, Omega: float, omega_n: float) -> tuple[
     return y, dy
 
 
-def fryba_modal(
-    t: ArrayLike, j: int, P: float, L: float, EI: float, mu: float, V: float
-) -> tuple[FloatArray, FloatArray]:
+def fryba_modal(t: ArrayLike, j: int, P: float, L: float, EI: float, mu: float, V: float) -> tuple[FloatArray, FloatArray]:
     """Exact modal amplitude ``T_j(t)`` and rate of the undamped beam under a moving constant force.
 
     While the force is on the span (``0 <= t <= tau = L / V``), with ``Omega_j = j omega = j pi V / L``
@@ -262,9 +260,7 @@ def fryba_modal(
     return np.where(on, T, 0.0), np.where(on, dT, 0.0)
 
 
-def fryba_deflection(
-    x: ArrayLike, t: ArrayLike, P: float, L: float, EI: float, mu: float, V: float, terms: int
-) -> FloatArray:
+def fryba_deflection(x: ArrayLike, t: ArrayLike, P: float, L: float, EI: float, mu: float, V: float, terms: int) -> FloatArray:
     """Deflection ``w(x, t) = sum_{j=1}^{terms} T_j(t) sin(j pi x / L)`` of the undamped beam.
 
     ``T_j`` from :func:`fryba_modal` (forced for ``t <= L/V``, free after).  The series converges
@@ -370,9 +366,7 @@ def _grid_max(f, t0: float, t1: float, n: int) -> float:
     return best
 
 
-def fryba_amplification(
-    alpha: float, terms: int = 20, include_free: bool = True, points_per_period: int = 40
-) -> float:
+def fryba_amplification(alpha: float, terms: int = 20, include_free: bool = True, points_per_period: int = 40) -> float:
     """Dynamic amplification ``max_t w(L/2, t) / (P L^3 / (48 EI))`` of the undamped beam.
 
     ``w`` is the series of :func:`fryba_deflection` with ``terms`` modes (the odd ones count at
@@ -441,9 +435,7 @@ def fryba_amplification(
 # --------------------------------------------------------------------------------------------
 
 
-def _yly_terms(
-    m_v: float, k_v: float, L: float, EI: float, mu: float, V: float, g: float
-) -> tuple[float, float, np.ndarray, np.ndarray]:
+def _yly_terms(m_v: float, k_v: float, L: float, EI: float, mu: float, V: float, g: float) -> tuple[float, float, np.ndarray, np.ndarray]:
     """``(omega_v, amplitude, frequencies, coefficients)`` of the contact-point series
     ``u_c = amplitude * sum_k c_k cos(Omega_k t)``."""
     omega_v = math.sqrt(k_v / m_v)
@@ -459,9 +451,7 @@ def _yly_terms(
     return omega_v, amplitude, freqs, coeffs
 
 
-def yly_contact_displacement(
-    t: ArrayLike, m_v: float, L: float, EI: float, mu: float, V: float, g: float = 9.81
-) -> FloatArray:
+def yly_contact_displacement(t: ArrayLike, m_v: float, L: float, EI: float, mu: float, V: float, g: float = 9.81) -> FloatArray:
     """Bridge displacement under the moving sprung mass, first mode, moving-force assumption.
 
     ``u_c(t) = T_1(t) sin(omega t)`` with ``T_1`` the first-mode response to ``P = m_v g``

@@ -128,7 +128,7 @@ def simulate_baseline(
     for stop in [*kinks, tmax]:
         while t < stop - 1e-12:
             events = [guard] if contact != "bonded" else None
-            sol = solve_ivp(lambda tt, yy: model.rhs(tt, yy, s), (t, stop), y, method=method,
+            sol = solve_ivp(lambda tt, yy, s=s: model.rhs(tt, yy, s), (t, stop), y, method=method,
                             rtol=rtol, atol=atol, events=events)  # fmt: skip
             nfev += sol.nfev
             if sol.status == 1:
@@ -138,7 +138,7 @@ def simulate_baseline(
                 s = 1.0 - s
                 # Step off the root so the new mode's guard starts positive.
                 t_probe = min(t + 1e-9, stop)
-                y = solve_ivp(lambda tt, yy: model.rhs(tt, yy, s), (t, t_probe), y, method=method,
+                y = solve_ivp(lambda tt, yy, s=s: model.rhs(tt, yy, s), (t, t_probe), y, method=method,
                               rtol=rtol, atol=atol).y[:, -1]  # fmt: skip
                 t = t_probe
             else:

@@ -14,7 +14,6 @@ import re
 from pathlib import Path
 
 import pytest
-
 from test_architecture import MODULES
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -89,7 +89,11 @@ def add_run(parser: argparse.ArgumentParser, solver: bool = True) -> None:
         add_method(parser)
         events = _setting_field("events")
         takes = ", ".join(name for name, cls in _solvers().items() if _has_setting(cls, "events"))
-        parser.add_argument("--events", choices=events.metadata["choices"], help=f"switch detection of {takes}: {', '.join(events.metadata['choices'])} (default {events.default})")
+        parser.add_argument(
+            "--events",
+            choices=events.metadata["choices"],
+            help=f"switch detection of {takes}: {', '.join(events.metadata['choices'])} (default {events.default})",
+        )
         parser.add_argument("--compiled", action="store_true", help="the compiled fast path (--method compiled: RK4, or the implicit generalised-alpha step for fast beam modes, in C, cached)")  # fmt: skip
 
 

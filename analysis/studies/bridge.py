@@ -317,8 +317,15 @@ def format_drive_by(found: dict[str, Any]) -> str:
     marks = found["marks"]
     lines = [
         f"drive-by at {found['speed_kmh']:g} km/h: true f_b1 = {fb1:.4f} Hz",
-        "  bridge f_bn " + ", ".join(f"{f:.3f}" for f in marks["bridge"]) + " Hz; shifted f_bn -+ nV/2L " + ", ".join(f"{f:.3f}" for f in marks["shifted"]),
-        "  driving nV/L " + ", ".join(f"{f:.3f}" for f in marks["driving"]) + " Hz; vehicle " + ", ".join(f"{f:.3f}" for f in marks["vehicle"]) + " Hz",
+        "  bridge f_bn "
+        + ", ".join(f"{f:.3f}" for f in marks["bridge"])
+        + " Hz; shifted f_bn -+ nV/2L "
+        + ", ".join(f"{f:.3f}" for f in marks["shifted"]),
+        "  driving nV/L "
+        + ", ".join(f"{f:.3f}" for f in marks["driving"])
+        + " Hz; vehicle "
+        + ", ".join(f"{f:.3f}" for f in marks["vehicle"])
+        + " Hz",
         f"  {found['window']}; zero padding {found['zero_padding']}",
         f"{'case':>38} {'window s':>9} {'body peak Hz':>13} {'error':>8} {'axle peak Hz':>13} {'error':>8}",
     ]

@@ -107,7 +107,9 @@ class BridgeCase:
         """A JSON-ready description (for a sweep's resume check and reports)."""
         return {
             "span": dataclasses.asdict(self.span),
-            "vehicles": [{"kind": p.kind, **dataclasses.asdict(p.vehicle), "speed_kmh": p.V * 3.6, "entry": p.entry, "path": p.path} for p in self.passages],
+            "vehicles": [
+                {"kind": p.kind, **dataclasses.asdict(p.vehicle), "speed_kmh": p.V * 3.6, "entry": p.entry, "path": p.path} for p in self.passages
+            ],
             "structure": {"N": self.structure.N, "pressure_law": self.structure.pressure_law, "contact": self.structure.contact},
             "road": self.road.describe(),
             "traffic": {"approach": self.approach, "after": self.after, "duration": self.duration, "dt": self.dt},
@@ -136,7 +138,14 @@ class BridgeCase:
         except TypeError as exc:
             raise ParameterError(f"{source}: [road]", None, f"has an unknown field ({exc})") from None
         g = data.get("g", 9.81)
-        return cls(span=span, passages=passages, structure=structure, road=road_spec, g=check_value("g", g, {"kind": "float", "rule": "> 0", "unit": "m/s^2"}), **traffic)
+        return cls(
+            span=span,
+            passages=passages,
+            structure=structure,
+            road=road_spec,
+            g=check_value("g", g, {"kind": "float", "rule": "> 0", "unit": "m/s^2"}),
+            **traffic,
+        )
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> BridgeCase:

@@ -49,8 +49,7 @@ def convergence(
     ref = rows[-1]
     for row in rows:
         row["change_vs_reference"] = {
-            key: (row[key] - ref[base]) / ref[base] if ref[base] else row[key] - ref[base]
-            for key, base in CHANGES if key in row
+            key: (row[key] - ref[base]) / ref[base] if ref[base] else row[key] - ref[base] for key, base in CHANGES if key in row
         }
     return rows
 

@@ -16,9 +16,6 @@ from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, Controller  # the package's import registers the built-in controllers
 from wheelhop.ocp.settings import ControlLimits, ControlWeights
 
-#: Those the study compares by default: every built-in controller.
-DEFAULT_CONTROLLERS = ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "nmpc", "ocp")
-
 
 @checked()
 def control_cost(result: SimulationResult, weights: ControlWeights) -> float:
@@ -73,12 +70,14 @@ def run_controller(name: str, case: ControlCase, cache: Cache | None = None) -> 
 @checked()
 def preview_study(
     case: ControlCase,
-    controllers: Sequence[str] = DEFAULT_CONTROLLERS,
+    controllers: Sequence[str] | None = None,
     cache: Cache | None = None,
     show_progress: bool = True,
 ) -> tuple[list[dict[str, Any]], dict[str, SimulationResult]]:
-    """Every requested controller (names of :data:`CONTROLLERS`) over the case's road; returns the
-    metrics and the runs by name. ``cache`` defaults to :data:`wheelhop.model.cache.default_cache`."""
+    """Every requested controller (names of :data:`CONTROLLERS`; None: every registered one, in
+    the order registered) over the case's road; returns the metrics and the runs by name.
+    ``cache`` defaults to :data:`wheelhop.model.cache.default_cache`."""
+    controllers = CONTROLLERS.names() if controllers is None else tuple(controllers)
     for name in controllers:
         CONTROLLERS.get(name)  # an unknown name is refused before anything runs
     cache = default_cache if cache is None else cache

@@ -209,7 +209,7 @@ def monte_carlo(
         bonded = simulate(params, scenario, structure=structure, contact="bonded", solver=solver)
         values["body_acc"].append(bonded.rms("acc", settle))
         # The Q quadrature holds Q^2; Q_dyn = Q - Q0, and the window mean of Q is Q0 + mean(Q_dyn).
-        window = (bonded.t >= settle)
+        window = bonded.t >= settle
         mean_Q = np.trapezoid(bonded.Q[window], bonded.t[window]) / duration
         values["Q_dyn"].append(math.sqrt(max(bonded.rms("Q", settle) ** 2 - mean_Q**2, 0.0) + (mean_Q - Q0) ** 2))
         if flight:

@@ -17,10 +17,7 @@ FIGURES = (("acc_rms", "m/s^2", 4), ("Q_rms", "N", 1), ("t_lc", "s", 4), ("acc_p
 def format_run(result: SimulationResult) -> str:
     """The summary figures and the switches of a run."""
     s = result.summary()
-    lines = [
-        f"{result.road['road']} at {to_kmh(result.scenario.V):.1f} km/h, N = {result.structure.N}, "
-        f"{result.contact} contact, {result.method}"
-    ]
+    lines = [f"{result.road['road']} at {to_kmh(result.scenario.V):.1f} km/h, N = {result.structure.N}, {result.contact} contact, {result.method}"]
     for key, unit, digits in FIGURES:
         value = s[key]
         text = f"{value:d}" if isinstance(value, int) else f"{value:.{digits}f}"

@@ -143,7 +143,9 @@ class ISO8608Profile(TabularProfile):
     def road_options(cls) -> tuple[RoadOption, ...]:
         """``road_class`` (default C) and ``seed`` (default 0); the length is the run's."""
         return (
-            RoadOption("road_class", "road_class", {"kind": "choice", "unit": "-", "doc": "ISO 8608 class", "choices": CLASSES}, "C", parse=check_class),
+            RoadOption(
+                "road_class", "road_class", {"kind": "choice", "unit": "-", "doc": "ISO 8608 class", "choices": CLASSES}, "C", parse=check_class
+            ),
             RoadOption("seed", "seed", integer(0, "seed of the random road").metadata, 0),
         )
 

@@ -246,9 +246,7 @@ def check_samples(distance: np.ndarray, height: np.ndarray, name: str, minimum: 
     steps = np.diff(d)
     if np.any(steps <= 0.0):
         row = int(np.argmax(steps <= 0.0))
-        raise ProfileError(
-            f"profile '{name}': distance must increase strictly, but point {row + 2} ({d[row + 1]} m) follows {d[row]} m"
-        )
+        raise ProfileError(f"profile '{name}': distance must increase strictly, but point {row + 2} ({d[row + 1]} m) follows {d[row]} m")
     return d, z
 
 

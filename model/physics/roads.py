@@ -103,7 +103,9 @@ class CosineBump(_Bump):
 class RampedStep(_ShapeProfile):
     """A step up of ``height`` [m] (negative: down) reached over a linear ramp ``ramp`` [m] long."""
 
-    height: float = road_option(quantity(dataclasses.MISSING, "m", "step height (negative: down)", FINITE, label="step height"), source=Source.BUMP_HEIGHT)
+    height: float = road_option(
+        quantity(dataclasses.MISSING, "m", "step height (negative: down)", FINITE, label="step height"), source=Source.BUMP_HEIGHT
+    )
     ramp: float = road_option(quantity(dataclasses.MISSING, "m", "ramp length", label="ramp length"), "length", Source.BUMP_LENGTH)
     start: float = road_option(quantity(0.0, "m", "distance before the step", NONNEGATIVE, label="step start"), source=Source.BUMP_START)
     name: str = field(default="ramped-step", init=False)

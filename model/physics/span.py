@@ -134,7 +134,12 @@ class Span(Checked):
     def modal_damping(self, N: int) -> np.ndarray:
         """The coefficient of T_k' in the modal equations [1/s]:
         2 zeta_k omega_k + a + b omega_b,k^2 + cS / mu."""
-        return 2.0 * self.damping_ratios(N) * self.frequencies(N) + self.rayleigh_a + self.rayleigh_b * self.bending_frequencies(N) ** 2 + self.cS / self.mu
+        return (
+            2.0 * self.damping_ratios(N) * self.frequencies(N)
+            + self.rayleigh_a
+            + self.rayleigh_b * self.bending_frequencies(N) ** 2
+            + self.cS / self.mu
+        )
 
     @property
     def modal_mass(self) -> float:

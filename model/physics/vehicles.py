@@ -132,7 +132,9 @@ class MovingMass(Checked, CrossingVehicle):
         energy = s * (0.5 * m * dw**2 - m * g * p.wC) + (1.0 - s) * (0.5 * m * dzm**2 - m * g * z)
         contact = ContactOutput(R=s * R_if, R_if=R_if, psi=p.phi, guard=ca.if_else(s > 0.5, R_if, ca.fmax(gap, -R_if)), dz=(1.0 - s) * (z - p.wC),
                                 road_power=ca.SX(0.0))  # fmt: skip
-        return VehicleBlock(ydot=ca.vertcat(s * dw + (1.0 - s) * dzm, acc), contacts=[contact], body=acc, axle=acc, energy=energy, dissipation=ca.SX(0.0))
+        return VehicleBlock(
+            ydot=ca.vertcat(s * dw + (1.0 - s) * dzm, acc), contacts=[contact], body=acc, axle=acc, energy=energy, dissipation=ca.SX(0.0)
+        )
 
     @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:
@@ -159,7 +161,9 @@ del _name, _cls
 def kind_of(vehicle: object) -> str:
     """The name under which the vehicle's class is registered in :data:`VEHICLES`."""
     if not isinstance(vehicle, CrossingVehicle):
-        raise ParameterError("vehicle", type(vehicle).__name__, f"must be a vehicle kind ({', '.join(VEHICLES)}): a CrossingVehicle registered in VEHICLES")
+        raise ParameterError(
+            "vehicle", type(vehicle).__name__, f"must be a vehicle kind ({', '.join(VEHICLES)}): a CrossingVehicle registered in VEHICLES"
+        )
     return VEHICLES.name_of(vehicle)
 
 

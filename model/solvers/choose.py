@@ -73,7 +73,10 @@ def select(facts: SchemeFacts, dt: float, settings: SundialsSettings) -> tuple[H
     if fast and facts.split is not None:
         return adams, f"CVODES, Adams ({facts.split}; functional iteration)"
     if fast:
-        return adams, f"CVODES, Adams (output step {dt:g} s above {EXPONENTIAL_DT:g} s, too coarse for the exponential's switch search; functional iteration)"
+        return (
+            adams,
+            f"CVODES, Adams (output step {dt:g} s above {EXPONENTIAL_DT:g} s, too coarse for the exponential's switch search; functional iteration)",
+        )
     return adams, f"CVODES, Adams with functional iteration (oscillatory: {facts.described})"
 
 

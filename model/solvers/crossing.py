@@ -76,8 +76,9 @@ class CrossingProblem:
         # Each contact point's guard and the deck's kinematics as the steppers see them: at the time held
         # inside the call's interval (at a stop, its right limit).
         self._guards = ca.Function("guards", [model.t, model.x, self.P], [ca.substitute(model.guards, model.t, inside)])
-        self._kinematics = ca.Function("kinematics", [model.t, model.x, self.P], ca.substitute(
-            list(model.kinematics.call([model.t, model.x, model.base])), [model.t], [inside]))
+        self._kinematics = ca.Function(
+            "kinematics", [model.t, model.x, self.P], ca.substitute(list(model.kinematics.call([model.t, model.x, model.base])), [model.t], [inside])
+        )
 
     # -- the symbolic problem ------------------------------------------------------------------------
 
@@ -151,14 +152,18 @@ class CrossingProblem:
         """The rules the run adds to its parts' own."""
         kinds = tuple(p.kind for p in traffic.passages)
         if kinds != self.structure.kinds:
-            raise ParameterError("vehicles", ", ".join(kinds), f"do not match the structure this problem was built for ({', '.join(self.structure.kinds)})")
+            raise ParameterError(
+                "vehicles", ", ".join(kinds), f"do not match the structure this problem was built for ({', '.join(self.structure.kinds)})"
+            )
         road = traffic.profile
         if road.key != self.model.road_key or road.theta.size != self.model.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.model.road_key})")
         for (j, _), (_, _, xi0, w) in zip(self.model.contacts, traffic.contact_kinematics(span.L)):
             ends = (xi0, xi0 + w * traffic.tmax(span.L))
             if min(ends) < -1e-9 and math.isfinite(road.extent):  # a formula profile is defined everywhere
-                raise ParameterError("approach", traffic.approach, f"must be >= {-min(ends) + traffic.approach:g} m: vehicle {j} reads the road before xi = 0")
+                raise ParameterError(
+                    "approach", traffic.approach, f"must be >= {-min(ends) + traffic.approach:g} m: vehicle {j} reads the road before xi = 0"
+                )
             road.check_covers(max(ends))
 
     def base_vector(self, params: tuple[Span, float], traffic: Traffic) -> np.ndarray:

@@ -70,9 +70,7 @@ class Exponential(HybridSolver):
     """
 
     name: ClassVar[str] = "exponential"
-    capabilities: ClassVar[frozenset[Capability]] = frozenset(
-        {Capability.EVENTS, Capability.LINEAR_PART, Capability.ACTUATOR, Capability.CROSSINGS}
-    )
+    capabilities: ClassVar[frozenset[Capability]] = frozenset({Capability.EVENTS, Capability.LINEAR_PART, Capability.ACTUATOR, Capability.CROSSINGS})
     lacks = {Capability.STATIC_CORRECTION: "its residual state has no linear model of its own"}
 
     substeps: int = integer(2, "exponential steps per output step", minimum=1, maximum=1024)

@@ -148,9 +148,7 @@ class HybridRun:
             raise ChatteringError(f"more than max_events = {solver.max_events} switches", t, self.label)
         recent = sum(1 for e in self.switch_times if e > t - solver.chatter_window)
         if recent > solver.chatter_events:
-            raise ChatteringError(
-                f"{recent} switches within {solver.chatter_window} s: the contact chatters (Zeno behaviour)", t, self.label
-            )
+            raise ChatteringError(f"{recent} switches within {solver.chatter_window} s: the contact chatters (Zeno behaviour)", t, self.label)
 
     def _fails_at_once(self, t: float, which: int) -> bool:
         """Whether the contact point ``which`` (just switched) has its guard below zero at once, by more

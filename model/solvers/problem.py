@@ -166,7 +166,9 @@ class HybridProblem(Protocol):
 
     def switching_contact(self, t: float, x: np.ndarray, P: np.ndarray) -> int: ...
 
-    def reset(self, which: int, before: tuple[ContactState, ...], after: list[ContactState], t: float, x: np.ndarray, base: np.ndarray) -> np.ndarray: ...
+    def reset(
+        self, which: int, before: tuple[ContactState, ...], after: list[ContactState], t: float, x: np.ndarray, base: np.ndarray
+    ) -> np.ndarray: ...
 
     def at_stop(self, t: float, x: np.ndarray, states: tuple[ContactState, ...], base: np.ndarray) -> np.ndarray: ...
 
@@ -293,7 +295,9 @@ class DrivenProblem:
     def check_parameters(self, params: Parameters) -> None:
         """The rules this problem adds to the parameters' own (before any work on them)."""
         if self.model.static_correction and not params.vehicle.c2 > 0.0:
-            raise ParameterError("c2", params.vehicle.c2, "must be > 0 with truncation = 'static' (the residual flexibility is in series with the tyre damper)")
+            raise ParameterError(
+                "c2", params.vehicle.c2, "must be > 0 with truncation = 'static' (the residual flexibility is in series with the tyre damper)"
+            )
 
     def base_vector(self, params: Parameters, scenario: Scenario) -> np.ndarray:
         """Numeric ``base = [p, theta, V]`` of a run."""
@@ -358,4 +362,3 @@ class DrivenProblem:
         rC, rCd = self.road_at(self.t)
         exprs = ca.substitute(exprs, [m.x, m.rC, m.rCd, m.u, m.p], [self.x, rC, rCd, self.u, self.p])
         return dict(zip(names, exprs))
-

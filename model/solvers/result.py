@@ -264,7 +264,9 @@ class SimulationResult:
             cols[f"dd{name}"] = self.qdd[:, i]
         if self.x.shape[1] > 2 * self.n:  # the static correction's residual deflection
             cols["w_r"] = self.x[:, 2 * self.n]
-        cols.update(body_acc=self.body_acc, Q=self.Q, Q_if_contact=self.Q_if_contact, dz=self.dz, dC=self.dC, wC=self.wC, rC=self.rC, rCd=self.rCd, u=self.u)
+        cols.update(
+            body_acc=self.body_acc, Q=self.Q, Q_if_contact=self.Q_if_contact, dz=self.dz, dC=self.dC, wC=self.wC, rC=self.rC, rCd=self.rCd, u=self.u
+        )
         cols["energy"] = self.energy
         for i, name in enumerate(INTEGRANDS):
             cols[f"int_{name}"] = self.cumulative[:, i]

@@ -766,8 +766,7 @@ class Transcription:
         if not bool(stats.get("success")) or solution.max_violation > violation_tol:
             worst = max(checked, key=checked.get) if checked else "none"
             raise InfeasibleError(
-                f"{self.solver}: {status} after {solution.iterations} iterations; largest violation "
-                f"{solution.max_violation:.3g} ({worst})"
+                f"{self.solver}: {status} after {solution.iterations} iterations; largest violation {solution.max_violation:.3g} ({worst})"
             )
         return solution
 

@@ -90,7 +90,9 @@ def test_simulate_json_save_and_plot(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert data["lift_offs"] == sum(e["kind"] == "lift-off" for e in data["events"])
     saved = np.load(tmp_path / "r.npz")  # the run itself: its output grid and its events
     assert saved["t"][-1] == pytest.approx(data["scenario"]["tmax"]) and saved["body_acc"].shape == saved["t"].shape
-    assert list(saved["event_name"][saved["event_kind"] == "switch"]) == [e["kind"] for e in data["events"] if e["kind"] in ("lift-off", "touch-down")]
+    assert list(saved["event_name"][saved["event_kind"] == "switch"]) == [
+        e["kind"] for e in data["events"] if e["kind"] in ("lift-off", "touch-down")
+    ]
     assert_drawn_png(tmp_path / "r.png")
 
 

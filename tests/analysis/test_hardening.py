@@ -133,9 +133,7 @@ def test_an_unknown_command_is_one_line(capsys: pytest.CaptureFixture[str]) -> N
 
 
 @pytest.mark.parametrize("args,message", BAD_INPUT, ids=[" ".join(a) for a, _ in BAD_INPUT])
-def test_bad_input_is_one_line_exit_2_and_writes_nothing(
-    workdir: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str
-) -> None:
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(workdir: Path, capsys: pytest.CaptureFixture[str], args: list[str], message: str) -> None:
     before = sorted(p.name for p in workdir.iterdir())
     code = main(args)
     err = capsys.readouterr().err
@@ -274,7 +272,10 @@ REQUIRED: dict[str, list[str]] = {
 }  # fmt: skip
 
 #: The budget entries every command of a case kind measures (its own options measure more).
-MEASURED = {"CONFIG": {"modes", "speed", "output points", "result values"}, "BRIDGE": {"modes", "output points", "result values", "road samples", "speed"}}
+MEASURED = {
+    "CONFIG": {"modes", "speed", "output points", "result values"},
+    "BRIDGE": {"modes", "output points", "result values", "road samples", "speed"},
+}
 
 #: An oversized value of each budget entry its case kind measures, given by --set.
 OVERSIZED = {"CONFIG": ["N=1000", "tmax=1e5"], "BRIDGE": ["N=300", "duration=1e5", "L=1e6"]}

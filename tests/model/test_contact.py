@@ -61,9 +61,7 @@ def test_closed_form_Ik_matches_quadrature(law: str, d: float, k: int) -> None:
     assert closed == pytest.approx(reference, rel=1e-10, abs=1e-12)
 
 
-@pytest.mark.parametrize(
-    "law,factor", [("uniform", 1.0), ("parabola", 2.0 / 3.0), ("cosine", 2.0 / math.pi), ("cosine2", 0.5)]
-)
+@pytest.mark.parametrize("law,factor", [("uniform", 1.0), ("parabola", 2.0 / 3.0), ("cosine", 2.0 / math.pi), ("cosine2", 0.5)])
 @pytest.mark.parametrize("d", [0.01, 0.2931, 0.8])
 def test_I0_matches_eq6(law: str, factor: float, d: float) -> None:
     assert float(pressure_law(law).I0(d)) == pytest.approx(factor * d, rel=1e-14)

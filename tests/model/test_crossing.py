@@ -12,7 +12,13 @@ import casadi as ca
 import numpy as np
 import pytest
 from reference_moving_loads import (
-    free_vibration_amplitude, fryba_amplification, fryba_deflection, fryba_static_sum, fryba_v0, static_midspan, yly_frequencies,
+    free_vibration_amplitude,
+    fryba_amplification,
+    fryba_deflection,
+    fryba_static_sum,
+    fryba_v0,
+    static_midspan,
+    yly_frequencies,
     yly_vehicle_response,
 )  # fmt: skip
 from scipy.integrate import solve_ivp
@@ -360,7 +366,9 @@ def test_energy_balance_with_the_convective_work(kinds: tuple[str, ...]) -> None
     """E(t) - E(0) = -D + W_road + W_patch + W_convective on a sine road with damping (no switch);
     the convective work is a large term, so leaving it out would fail."""
     vehicles = {"quarter-car": Vehicle(), "sprung-mass": SprungMass(c=5000.0), "force": MovingForce(5e4), "mass": MovingMass(3000.0)}
-    traffic = Traffic(passages=tuple(Passage(vehicles[k], V=100 / 3.6, entry=0.1 * i) for i, k in enumerate(kinds)), road=Sine(0.005, 3.0), approach=10.0)
+    traffic = Traffic(
+        passages=tuple(Passage(vehicles[k], V=100 / 3.6, entry=0.1 * i) for i, k in enumerate(kinds)), road=Sine(0.005, 3.0), approach=10.0
+    )
     r = simulate_crossing(Span(zeta=0.02), traffic, structure=CrossingStructure(N=12, kinds=kinds), solver=IDAS())
     assert not r.switches()
     E, c = r.signals["energy"], r.cumulative

@@ -19,7 +19,7 @@ def mu_by_quadrature(params: Parameters, dz: float, s: float, N: int, width: flo
     d = 2 * math.sqrt(r0**2 - (r0 - dz) ** 2)
     out = []
     for k in range(1, N + 1):
-        Ik, _ = quad(lambda x: math.sin((2 * k - 1) * math.pi * x / L), (L - d) / 2, (L + d) / 2, epsabs=1e-15)
+        Ik, _ = quad(lambda x, k=k: math.sin((2 * k - 1) * math.pi * x / L), (L - d) / 2, (L + d) / 2, epsabs=1e-15)
         out.append(2 * s * Ik / (d * width * L))
     return np.array(out)
 
@@ -55,9 +55,7 @@ def hand_matrices(params: Parameters, q: np.ndarray, s: float, rC: float, rCd: f
     )
     e = k2 * rC + c2 * rCd
     rgh = r.rho * g * r.h
-    F = np.array(
-        [m1 * g, m2 * g + s * e, 4 * rgh / math.pi - mu1 * e, 4 * rgh / (3 * math.pi) - mu2 * e, 4 * rgh / (5 * math.pi) - mu3 * e]
-    )
+    F = np.array([m1 * g, m2 * g + s * e, 4 * rgh / math.pi - mu1 * e, 4 * rgh / (3 * math.pi) - mu2 * e, 4 * rgh / (5 * math.pi) - mu3 * e])
     return M, C, K, F
 
 

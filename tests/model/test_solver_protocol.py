@@ -90,7 +90,9 @@ def test_solvers_defined_here_run_through_simulate(paper: Parameters, monkeypatc
         errors.append(abs(run.Q_rms - reference.Q_rms))
     assert 1.7 < math.log2(errors[0] / errors[1]) < 2.3, errors
     # What a user's solver lacks is refused by the one check, which lists the solvers that can.
-    with pytest.raises(ParameterError, match="^truncation = 'static': is not supported by Midpoint: use Auto, IDAS or CVODES, or truncation = 'dropped'$"):
+    with pytest.raises(
+        ParameterError, match="^truncation = 'static': is not supported by Midpoint: use Auto, IDAS or CVODES, or truncation = 'dropped'$"
+    ):
         simulate(paper, scenario, structure=Structure(N=1, truncation="static"), solver=Midpoint())
 
 
@@ -141,7 +143,12 @@ def test_a_run_holds_the_blas_to_one_thread_and_gives_it_back(paper: Parameters)
     with threadpool_limits(limits=2, user_api="blas"):
         before = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
         seen: list[int] = []
-        simulate(paper, Scenario(tmax=0.05), structure=Structure(N=14), progress=lambda t: seen.extend(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"))
+        simulate(
+            paper,
+            Scenario(tmax=0.05),
+            structure=Structure(N=14),
+            progress=lambda t: seen.extend(i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"),
+        )
         after = [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
     assert seen and set(seen) == {1}
     assert after == before

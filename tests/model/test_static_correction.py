@@ -12,7 +12,19 @@ import dataclasses
 import numpy as np
 import pytest
 
-from wheelhop.model import IDAS, CompiledRK4, GeneralisedAlpha, ISO8608Profile, PaperRK4, ParameterError, Parameters, Scenario, Structure, from_kmh, simulate
+from wheelhop.model import (
+    IDAS,
+    CompiledRK4,
+    GeneralisedAlpha,
+    ISO8608Profile,
+    PaperRK4,
+    ParameterError,
+    Parameters,
+    Scenario,
+    Structure,
+    from_kmh,
+    simulate,
+)
 from wheelhop.model.linearise import linearise
 from wheelhop.model.physics.statics import static_state
 

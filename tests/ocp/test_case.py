@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wheelhop.analysis.cli import main
-from wheelhop.analysis.studies.preview import DEFAULT_CONTROLLERS, format_table, preview_study
+from wheelhop.analysis.studies.preview import format_table, preview_study
 from wheelhop.model import Parameters, Scenario, Structure
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
@@ -71,9 +71,9 @@ def test_one_preview_study_resolves_the_limits_once(paper: Parameters, counted: 
     resolved once and the road sampled once for travel_max, when the case is built."""
     case = ControlCase.build(paper, Scenario(tmax=1.0), RIGID, settings=ControllerSettings(ocp_lead=0.2, ocp_horizon=0.5))
     assert counted == {"resolved": 1, "road_travel": 1}
-    rows, runs = preview_study(case, DEFAULT_CONTROLLERS, cache=Cache(), show_progress=False)
+    rows, runs = preview_study(case, cache=Cache(), show_progress=False)
     assert counted == {"resolved": 1, "road_travel": 1}
-    assert [r["controller"] for r in rows] == list(DEFAULT_CONTROLLERS) and set(runs) == set(DEFAULT_CONTROLLERS)
+    assert [r["controller"] for r in rows] == list(CONTROLLERS.names()) and set(runs) == set(CONTROLLERS.names())
     for name, run in runs.items():
         assert np.abs(run.u).max() <= case.limits.u_max * (1 + 1e-12), name
 
@@ -119,4 +119,6 @@ def test_an_infeasible_ocp_is_a_row_with_its_least_violation(paper: Parameters) 
     result, row = OCPReplay(case, hybrid="never").run()
     assert result is None and row["status"] == "infeasible" and "keeping the wheel on the road needs" in row["reason"]
     assert row["least_violation"][0]["travel_needed_m"] > 0.10
-    assert "ocp          infeasible: the limits admit no solution: keeping the wheel" in format_table([{"controller": "ocp", **row}], case.scenario.V, case.limits)
+    assert "ocp          infeasible: the limits admit no solution: keeping the wheel" in format_table(
+        [{"controller": "ocp", **row}], case.scenario.V, case.limits
+    )

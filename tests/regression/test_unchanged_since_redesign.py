@@ -40,7 +40,10 @@ def test_roads_laws_and_solvers(paper: Parameters) -> None:
         "paper_rk4_5e-4": (Scenario(dt=5e-4), None, "paper", PaperRK4()),
         "rigid_N0_25kmh": (Scenario(V=from_kmh(25)), Structure(N=0), "unilateral", None),
         "N12_unilateral": (Scenario(), Structure(N=12), "unilateral", None),
-        **{f"law_{law}_N3_consistent": (Scenario(V=from_kmh(20)), Structure(3, law, "consistent"), "paper", None) for law in ("parabola", "cosine", "cosine2")},
+        **{
+            f"law_{law}_N3_consistent": (Scenario(V=from_kmh(20)), Structure(3, law, "consistent"), "paper", None)
+            for law in ("parabola", "cosine", "cosine2")
+        },
     }
     for name, (scenario, structure, contact, solver) in runs.items():
         # IDAS, the solver the figures were recorded with (the default is now Auto, see model.solvers.choose)

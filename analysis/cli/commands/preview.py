@@ -9,7 +9,7 @@ from wheelhop.analysis.cli.flags import field_flag
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
-HELP = "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, OCP"
+HELP = "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller)"
 KIND = CONFIG
 
 
@@ -18,7 +18,7 @@ def setup(p: argparse.ArgumentParser) -> None:
 
     add_speed(p)
     add_modes(p, "number of beam modes")
-    p.add_argument("--controller", action="append", choices=CONTROLLERS, help="a controller (repeatable; default all)")
+    p.add_argument("--controller", action="append", choices=CONTROLLERS.names(), help="a registered controller (repeatable; default: every one)")
     field_flag(p, "--u-max", "u_max", type=float, metavar="N", help="actuator force limit [N] (the u_max field)")
     field_flag(p, "--travel-max", "travel_max", type=float, metavar="M", help="suspension travel limit [m] (the travel_max field)")
     field_flag(p, "--q-min", "Q_min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (the Q_min field)")
@@ -26,15 +26,17 @@ def setup(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
-    from wheelhop.analysis.studies.preview import DEFAULT_CONTROLLERS, format_table, preview_study
+    from wheelhop.analysis.studies.preview import format_table, preview_study
 
     config = case_from(args).case
     check_plot(args)
     from wheelhop.model.cache import default_cache
     from wheelhop.ocp.case import ControlCase
 
-    case = ControlCase.build(config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache)
-    rows, runs = preview_study(case, args.controller or DEFAULT_CONTROLLERS, default_cache)
+    case = ControlCase.build(
+        config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache
+    )
+    rows, runs = preview_study(case, args.controller, default_cache)
     if args.plot:
         from wheelhop.analysis.studies.plots import preview_figure, save_figure
 
