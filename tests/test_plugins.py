@@ -6,6 +6,7 @@ so the registries of the test process stay as the package made them."""
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import subprocess
@@ -90,19 +91,34 @@ def test_the_library_takes_them_as_built_ins(site: Path, tmp_path: Path) -> None
     assert out["sweep"] == ["ok", "ok"]
 
 
-def test_the_cli_finds_them_through_the_entry_point(site: Path, tmp_path: Path) -> None:
-    """Installed (the entry point), the plugin's names are choices of the commands, and the runs
-    report what ran."""
-    run = _cli(site, tmp_path, "simulate", "--road", "triangle", "--height", "0.05", "--length", "1", "--method", "loose-idas",
-               "--modes", "1", "--tmax", "1")  # fmt: skip
+def test_the_cli_simulates_on_the_plugins_road_with_its_solver(site: Path, tmp_path: Path) -> None:
+    """Installed (the entry point), the plugin's road and solver are choices of ``simulate``, and
+    the run reports them."""
+    run = _cli(
+        site, tmp_path, "simulate", "--road", "triangle", "--height", "0.05", "--length", "1", "--method", "loose-idas", "--modes", "1", "--tmax", "1"
+    )
     assert run["solver"]["name"] == "loose-idas" and run["road"]["road"] == "triangle"
+
+
+def test_the_cli_runs_the_plugins_vehicle_over_a_bridge(site: Path, tmp_path: Path) -> None:
     bridge = _cli(site, tmp_path, "bridge", "--vehicle", "heavy-force", "--modes", "3")
     assert bridge["vehicles"][0]["kind"] == "heavy-force"
+
+
+def test_the_cli_compares_the_plugins_controller(site: Path, tmp_path: Path) -> None:
     preview = _cli(site, tmp_path, "preview", "--controller", "constant-force", "--modes", "0", "--set", "tmax=1")
     assert [row["controller"] for row in preview["controllers"]] == ["constant-force"]
     assert preview["controllers"][0]["u_max"] == pytest.approx(250.0)
-    proc = subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", "sweep", "--road", "triangle", "--height", "0.05", "--length", "1",
-                           "--method", "loose-idas", "--vary", "V=4:5:1", "--set", "tmax=0.6", "--modes", "0", "--out", "s.csv", "--workers", "2"],
-                          cwd=tmp_path, env=_env(site), capture_output=True, text=True, timeout=300)  # fmt: skip
+
+
+def test_a_cli_sweep_takes_the_plugins_road_and_solver(site: Path, tmp_path: Path) -> None:
+    """The sweep's workers are fresh processes: the road and the solver reach them too."""
+    args = ["sweep", "--road", "triangle", "--height", "0.05", "--length", "1", "--method", "loose-idas", "--vary", "V=4:5:1", "--set", "tmax=0.6",
+            "--modes", "0", "--out", "s.csv", "--workers", "2"]  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-m", "wheelhop.analysis.cli", *args], cwd=tmp_path, env=_env(site), capture_output=True, text=True, timeout=300
+    )
     assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "s.csv").read_text().count("\n") == 3
+    with open(tmp_path / "s.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [row["status"] for row in rows] == ["ok", "ok"]

@@ -18,16 +18,18 @@ def setup(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
-    from wheelhop.analysis.studies.iri import format_result, iri_of_file
+    from wheelhop.analysis.studies.iri import format_result, iri
+    from wheelhop.model.physics.roads import read_profile_csv
 
     config = case_from(args).case
     _only_the_golden_car(args)
     check_plot(args)
-    result = iri_of_file(args.profile, segment=args.segment, car=config.golden_car)
+    profile = read_profile_csv(args.profile)
+    result = iri(*profile, segment=args.segment, car=config.golden_car)
     if args.plot:
         from wheelhop.analysis.studies.plots import iri_figure, save_figure
 
-        save_figure(iri_figure(result), args.plot)
+        save_figure(iri_figure(result, profile=profile), args.plot)
     out.emit(args.json, lambda: result.as_dict(), lambda: format_result(result))
     return 0
 
