@@ -49,6 +49,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import InfeasibleError, ParameterError
 from wheelhop.model.native import native_stderr_silenced
 from wheelhop.model.solvers.compiler import compile_functions
@@ -497,6 +498,26 @@ class OptimalControl:
         return out
 
 
+@checked()
+def initial_point(
+    ocp: OptimalControl, disc: Discretisation, K: int, nz: int, n_soft: int, X_guess: np.ndarray | None = None, U_guess: np.ndarray | None = None
+) -> np.ndarray:
+    """The scaled decision vector (stages x_k, v_k, z_k, slacks, then x_K) from guesses (nx, K+1)
+    and (nu, K) in physical units (default: the initial state held, no force), the controls
+    clipped to their bounds and the slacks at zero; shared by the transcription and the
+    structured problem."""
+    nu = ocp.nu
+    Xg = np.repeat(ocp.x0[:, None], K + 1, axis=1) if X_guess is None else np.asarray(X_guess, dtype=float)
+    Ug = np.zeros((nu, K)) if U_guess is None else np.asarray(U_guess, dtype=float).reshape(nu, K)
+    Vg = Ug / ocp.u_scale[:, None]
+    if ocp.u_bounds is not None:
+        lo, hi = (np.asarray(b, dtype=float).reshape(nu, 1) / ocp.u_scale[:, None] for b in ocp.u_bounds)
+        Vg = np.clip(Vg, lo, hi)
+    Zg = np.column_stack([disc.guess(Xg[:, k], Xg[:, k + 1]) for k in range(K)]) if nz else np.zeros((0, K))
+    Xs = Xg / ocp.x_scale[:, None]
+    return np.concatenate([np.vstack([Xs[:, :-1], Vg, Zg, np.zeros((n_soft, K))]).ravel(order="F"), Xs[:, -1]])
+
+
 def _stage_function(
     ocp: OptimalControl, disc: Discretisation, f: ca.Function | None = None, constraints: Sequence[PathConstraint] | None = None,
     residual: ca.Function | None = None,
@@ -695,16 +716,7 @@ class Transcription:
 
     def initial(self, X_guess: np.ndarray | None = None, U_guess: np.ndarray | None = None) -> np.ndarray:
         """An initial point from guesses (nx, K+1) and (nu, K) in physical units."""
-        ocp, K, nu = self.ocp, self.K, self.ocp.nu
-        Xg = np.repeat(ocp.x0[:, None], K + 1, axis=1) if X_guess is None else np.asarray(X_guess, dtype=float)
-        Ug = np.zeros((nu, K)) if U_guess is None else np.asarray(U_guess, dtype=float).reshape(nu, K)
-        Vg = Ug / ocp.u_scale[:, None]
-        if ocp.u_bounds is not None:
-            lo, hi = (np.asarray(b, dtype=float).reshape(nu, 1) / ocp.u_scale[:, None] for b in ocp.u_bounds)
-            Vg = np.clip(Vg, lo, hi)
-        Zg = np.column_stack([self.disc.guess(Xg[:, k], Xg[:, k + 1]) for k in range(K)]) if self.nz else np.zeros((0, K))
-        Xs = Xg / ocp.x_scale[:, None]
-        w0 = np.concatenate([np.vstack([Xs[:, :-1], Vg, Zg, np.zeros((self.n_soft, K))]).ravel(order="F"), Xs[:, -1]])
+        w0 = initial_point(self.ocp, self.disc, self.K, self.nz, self.n_soft, X_guess, U_guess)
         return np.append(w0, 0.0) if self.relax else w0
 
     def run(self, w0: np.ndarray, x0: np.ndarray | None = None, p: np.ndarray | None = None, t_offset: float = 0.0,

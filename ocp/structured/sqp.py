@@ -25,7 +25,7 @@ from wheelhop.model.arguments import checked
 from wheelhop.model.errors import CompilerError, InfeasibleError, WheelhopWarning
 from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
-from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl
+from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl, initial_point
 from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
 from wheelhop.ocp.structured.stages import StageLayout, stage_functions
 
@@ -134,16 +134,7 @@ class StructuredProblem:
 
     def initial(self, X_guess: np.ndarray | None = None, U_guess: np.ndarray | None = None) -> np.ndarray:
         """An initial point from guesses (nx, K+1) and (nu, K) in physical units."""
-        ocp, K, nu = self.ocp, self.K, self.ocp.nu
-        Xg = np.repeat(ocp.x0[:, None], K + 1, axis=1) if X_guess is None else np.asarray(X_guess, dtype=float)
-        Ug = np.zeros((nu, K)) if U_guess is None else np.asarray(U_guess, dtype=float).reshape(nu, K)
-        Vg = Ug / ocp.u_scale[:, None]
-        if ocp.u_bounds is not None:
-            lo, hi = (np.asarray(b, dtype=float).reshape(nu, 1) / ocp.u_scale[:, None] for b in ocp.u_bounds)
-            Vg = np.clip(Vg, lo, hi)
-        Zg = np.column_stack([self.disc.guess(Xg[:, k], Xg[:, k + 1]) for k in range(K)]) if self.nz else np.zeros((0, K))
-        Xs = Xg / ocp.x_scale[:, None]
-        return np.concatenate([np.vstack([Xs[:, :-1], Vg, Zg, np.zeros((self.n_soft, K))]).ravel(order="F"), Xs[:, -1]])
+        return initial_point(self.ocp, self.disc, self.K, self.nz, self.n_soft, X_guess, U_guess)
 
     def solve(self, w0: np.ndarray, x0: np.ndarray | None = None, p: np.ndarray | None = None, t_offset: float = 0.0,
               tol: float = 1e-8, max_iter: int = 50) -> dict[str, Any]:  # fmt: skip
