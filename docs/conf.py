@@ -35,7 +35,7 @@ extensions = [
 ]
 
 templates_path = ["_templates"]
-exclude_patterns = ["_build", "_generated", "README.front.md", "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip"]
+exclude_patterns = ["_build", "_generated", "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip"]
 source_suffix = {".rst": "restructuredtext"}
 root_doc = "index"
 
@@ -85,7 +85,6 @@ doctest_default_flags = __import__("doctest").ELLIPSIS | __import__("doctest").N
 
 html_theme = "pydata_sphinx_theme"
 html_title = f"wheelhop {release}"
-html_static_path = ["_static"]
 html_theme_options = {
     "navbar_align": "left",
     "show_toc_level": 2,
@@ -102,11 +101,13 @@ mathjax_path = "https://cdn.jsdelivr.net/npm/mathjax@3/es5/tex-mml-chtml.js"  # 
 # reStructuredText that is a substitution. Escape the bars outside inline literals before numpydoc
 # and autodoc read them, so the docstrings stay as their authors wrote them.
 _LITERAL = __import__("re").compile(r"(``.*?``|`[^`]*`)")
+#: A table's border or row, or a line block ("| " or a lone "|"), left as written; "|x| ..." at a line's start is an absolute value.
+_BLOCK = __import__("re").compile(r"\s*(\+|\|(\s|$))")
 
 
 def _escape_bars(app, what, name, obj, options, lines):  # noqa: ARG001 - Sphinx's event signature
     for i, line in enumerate(lines):
-        if "|" in line and not line.lstrip().startswith(("+", "|")):
+        if "|" in line and not _BLOCK.match(line):
             parts = _LITERAL.split(line)
             lines[i] = "".join(p if j % 2 else p.replace("\\|", "|").replace("|", "\\|") for j, p in enumerate(parts))
 

@@ -2,7 +2,7 @@
 
 The functions are collected from the packages (every module of wheelhop.model, wheelhop.ocp and
 wheelhop.analysis.studies: their module-level public functions, and the public methods of the
-classes wheelhop.model exports and the README imports), not listed by hand. Each is called with one argument at a time set
+classes wheelhop.model exports and the README's and the docs' examples import), not listed by hand. Each is called with one argument at a time set
 to values its rule refuses (a wrong type, and values out of range where the rule is a range); the
 call must raise ParameterError naming that argument, before any work (the other arguments are not
 even given). Then the issue's own examples, as regressions.
@@ -16,10 +16,10 @@ import inspect
 import pkgutil
 import re
 from collections.abc import Callable, Iterator
-from pathlib import Path
 
 import numpy as np
 import pytest
+from doc_sources import doc_texts
 
 import wheelhop.analysis.studies
 import wheelhop.model
@@ -88,15 +88,16 @@ def _own(fn: Callable[..., object]) -> bool:
 
 
 def _readme_names() -> Iterator[object]:
-    """The names the README's examples import (``from wheelhop.X import a, b``)."""
-    text = (Path(__file__).parents[1] / "README.md").read_text()
-    for module, names in re.findall(r"^(?:>>> )?from (wheelhop[\w.]*) import ([\w, ]+)$", text, re.M):
-        for name in names.split(","):
-            yield getattr(importlib.import_module(module), name.strip())
+    """The names the examples of the README and of the docs' pages import (``from wheelhop.X import a, b``,
+    also as an indented doctest line)."""
+    for text in doc_texts().values():
+        for module, names in re.findall(r"^[ \t]*(?:>>> )?from (wheelhop[\w.]*) import ([\w, ]+)$", text, re.M):
+            for name in names.split(","):
+                yield getattr(importlib.import_module(module), name.strip())
 
 
 def _exported_classes() -> list[type]:
-    """The classes wheelhop.model exports and the README's examples import (errors aside)."""
+    """The classes wheelhop.model exports and the README's and the docs' examples import (errors aside)."""
     found = [getattr(wheelhop.model, name) for name in wheelhop.model.__all__] + list(_readme_names())
     return list(dict.fromkeys(c for c in found if inspect.isclass(c) and not issubclass(c, BaseException)))
 

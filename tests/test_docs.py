@@ -2,7 +2,9 @@
 
 Docstring examples (``>>>``) run as doctests, module by module. The README's ``python`` blocks run
 in a fresh folder: a block written as a doctest (``>>>``) is checked against its printed output,
-any other block is executed top to bottom, each README section's blocks in one namespace.
+any other block is executed top to bottom, each README section's blocks in one namespace. The user
+guide's examples (``docs/guide/*.rst``) are doctests run by the docs build
+(``sphinx-build -W -b doctest docs docs/_build/doctest``).
 """
 
 from __future__ import annotations
@@ -62,7 +64,7 @@ def _sections() -> dict[str, list[tuple[int, str]]]:
     return grouped
 
 
-@pytest.mark.slow  # the README's examples compile C and solve OCPs: minutes on a clean cache
+@pytest.mark.slow  # the README's examples run end to end (a simulation), with the other end-to-end checks
 @pytest.mark.parametrize("section", list(_sections()))
 def test_readme_examples(section: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)
@@ -84,3 +86,18 @@ def test_readme_blocks_are_found() -> None:
     text = README.read_text(encoding="utf-8")
     assert len(readme_blocks()) == len(re.findall(r"^```python$", text, flags=re.M)) > 0
     assert os.path.exists(README)
+
+
+#: The two set-up commands the README opens with, exactly as a user copies them.
+SETUP = (
+    "python3 -m venv .venv && . .venv/bin/activate && pip install -e . && wheelhop table1 --plot table1.png",
+    "python3 -m venv .venv && . .venv/bin/activate && pip install -e '.[test]' && pytest",
+)
+
+
+def test_readme_is_a_front_page() -> None:
+    """The README is a front page of at most 200 lines whose first block is the two set-up commands."""
+    lines = README.read_text(encoding="utf-8").splitlines()
+    assert len(lines) <= 200
+    start = next(i for i, line in enumerate(lines) if line.startswith("```"))
+    assert lines[start] == "```sh" and tuple(lines[start + 1 : start + 3]) == SETUP and lines[start + 3] == "```"

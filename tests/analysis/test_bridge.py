@@ -178,15 +178,18 @@ def test_parked_reading_does_not_depend_on_the_truck_speed() -> None:
     assert readings[0] == readings[1]
 
 
-def test_the_readmes_method_list_is_the_registrys() -> None:
-    """The README's synopsis lists every registered solver, in the registry's order."""
+def test_the_docs_method_list_is_the_registrys() -> None:
+    """Every ``[--method a|b|...]`` synopsis of the README and the docs' pages lists every registered
+    solver, in the registry's order (the user guide's ``simulate`` synopsis is one)."""
     import re
+
+    from doc_sources import DOCS, doc_texts
 
     from wheelhop.model.solvers.base import SOLVERS
 
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    lists = re.findall(r"\[--method ([a-z0-9|-]+)\]", readme)
-    assert lists and all(names.split("|") == list(SOLVERS.names()) for names in lists)
+    lists = {path: re.findall(r"\[--method ([a-z0-9|-]+)\]", text) for path, text in doc_texts().items()}
+    assert lists[DOCS / "guide" / "simulation.rst"], "the guide's simulate synopsis lost its --method list"
+    assert all(names.split("|") == list(SOLVERS.names()) for found in lists.values() for names in found)
 
 
 def test_bridge_speeds_in_alpha(capsys: pytest.CaptureFixture[str]) -> None:

@@ -47,9 +47,9 @@ def test_table1_unchanged_since_the_redesign() -> None:
 
 
 def test_the_yes_gap_in_the_text_is_the_computed_one(rows) -> None:
-    """The text's "up to X % ... Y x" figures are computed from the rows, and the README quotes the
-    same figures."""
-    from pathlib import Path
+    """The text's "up to X % ... Y x" figures are computed from the rows, and the user guide's
+    Table 1 section quotes the same figures."""
+    from doc_sources import DOCS
 
     from wheelhop.analysis.studies.table1 import yes_gap
 
@@ -58,5 +58,5 @@ def test_the_yes_gap_in_the_text_is_the_computed_one(rows) -> None:
     assert acc == pytest.approx(worst, rel=1e-12) and tlc > 1.0
     text = format_table(rows)
     assert f"up to {100 * acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC" in text
-    readme = " ".join((Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8").split())
-    assert f"up to {100 * acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC" in readme
+    guide = " ".join((DOCS / "guide" / "simulation.rst").read_text(encoding="utf-8").split())
+    assert f"up to {100 * acc:.0f} % apart in acceleration RMS and up to {tlc:.1f}x in T_LC" in guide
