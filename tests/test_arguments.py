@@ -72,6 +72,18 @@ EXCLUDED = {
     "wheelhop.model.physics.profile.TabularProfile.symbolic": "CasADi symbols only",
 }
 
+# Public methods found unchecked when the walk began reading the docs' imports as well as the README's
+# (the user guide's sweep example imports Config and RunSetup): a known gap, expected to fail until the
+# library checks them (strict: the test then passes and says to remove the entry).
+UNCHECKED = {
+    "wheelhop.analysis.studies.config.Config.from_toml": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.load": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.save": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.with_assignments": "not @checked yet",
+    "wheelhop.analysis.studies.parallel.RunSetup.scenario": "not @checked yet",
+    "wheelhop.analysis.studies.parallel.RunSetup.simulate": "not @checked yet",
+}
+
 PACKAGES = (wheelhop.model, wheelhop.ocp, wheelhop.analysis.studies)
 
 
@@ -134,9 +146,13 @@ def test_the_walk_finds_the_library() -> None:
         assert name in CHECKED
     assert len(CHECKED) > 200
     assert set(EXCLUDED) <= set(FUNCTIONS), "an exclusion names no function: remove it"
+    assert set(UNCHECKED) <= set(CHECKED), "a known gap names no collected function: remove it"
 
 
-@pytest.mark.parametrize("qualname", sorted(CHECKED))
+@pytest.mark.parametrize(
+    "qualname",
+    [pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=UNCHECKED[name])) if name in UNCHECKED else name for name in sorted(CHECKED)],
+)
 def test_every_argument_is_checked(qualname: str) -> None:
     fn, method = CHECKED[qualname]
     rules = getattr(fn, "__rules__", None)
