@@ -2,7 +2,7 @@
 
 The functions are collected from the packages (every module of wheelhop.model, wheelhop.ocp and
 wheelhop.analysis.studies: their module-level public functions, and the public methods of the
-classes wheelhop.model exports and the README imports), not listed by hand. Each is called with one argument at a time set
+classes wheelhop.model exports and the README's and the docs' examples import), not listed by hand. Each is called with one argument at a time set
 to values its rule refuses (a wrong type, and values out of range where the rule is a range); the
 call must raise ParameterError naming that argument, before any work (the other arguments are not
 even given). Then the issue's own examples, as regressions.
@@ -16,10 +16,10 @@ import inspect
 import pkgutil
 import re
 from collections.abc import Callable, Iterator
-from pathlib import Path
 
 import numpy as np
 import pytest
+from doc_sources import doc_texts
 
 import wheelhop.analysis.studies
 import wheelhop.model
@@ -72,6 +72,18 @@ EXCLUDED = {
     "wheelhop.model.physics.profile.TabularProfile.symbolic": "CasADi symbols only",
 }
 
+# Public methods found unchecked when the walk began reading the docs' imports as well as the README's
+# (the user guide's sweep example imports Config and RunSetup): a known gap, expected to fail until the
+# library checks them (strict: the test then passes and says to remove the entry).
+UNCHECKED = {
+    "wheelhop.analysis.studies.config.Config.from_toml": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.load": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.save": "not @checked yet",
+    "wheelhop.analysis.studies.config.Config.with_assignments": "not @checked yet",
+    "wheelhop.analysis.studies.parallel.RunSetup.scenario": "not @checked yet",
+    "wheelhop.analysis.studies.parallel.RunSetup.simulate": "not @checked yet",
+}
+
 PACKAGES = (wheelhop.model, wheelhop.ocp, wheelhop.analysis.studies)
 
 
@@ -88,15 +100,16 @@ def _own(fn: Callable[..., object]) -> bool:
 
 
 def _readme_names() -> Iterator[object]:
-    """The names the README's examples import (``from wheelhop.X import a, b``)."""
-    text = (Path(__file__).parents[1] / "README.md").read_text()
-    for module, names in re.findall(r"^(?:>>> )?from (wheelhop[\w.]*) import ([\w, ]+)$", text, re.M):
-        for name in names.split(","):
-            yield getattr(importlib.import_module(module), name.strip())
+    """The names the examples of the README and of the docs' pages import (``from wheelhop.X import a, b``,
+    also as an indented doctest line)."""
+    for text in doc_texts().values():
+        for module, names in re.findall(r"^[ \t]*(?:>>> )?from (wheelhop[\w.]*) import ([\w, ]+)$", text, re.M):
+            for name in names.split(","):
+                yield getattr(importlib.import_module(module), name.strip())
 
 
 def _exported_classes() -> list[type]:
-    """The classes wheelhop.model exports and the README's examples import (errors aside)."""
+    """The classes wheelhop.model exports and the README's and the docs' examples import (errors aside)."""
     found = [getattr(wheelhop.model, name) for name in wheelhop.model.__all__] + list(_readme_names())
     return list(dict.fromkeys(c for c in found if inspect.isclass(c) and not issubclass(c, BaseException)))
 
@@ -133,9 +146,13 @@ def test_the_walk_finds_the_library() -> None:
         assert name in CHECKED
     assert len(CHECKED) > 200
     assert set(EXCLUDED) <= set(FUNCTIONS), "an exclusion names no function: remove it"
+    assert set(UNCHECKED) <= set(CHECKED), "a known gap names no collected function: remove it"
 
 
-@pytest.mark.parametrize("qualname", sorted(CHECKED))
+@pytest.mark.parametrize(
+    "qualname",
+    [pytest.param(name, marks=pytest.mark.xfail(strict=True, reason=UNCHECKED[name])) if name in UNCHECKED else name for name in sorted(CHECKED)],
+)
 def test_every_argument_is_checked(qualname: str) -> None:
     fn, method = CHECKED[qualname]
     rules = getattr(fn, "__rules__", None)
