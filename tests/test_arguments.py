@@ -75,14 +75,7 @@ EXCLUDED = {
 # Public methods found unchecked when the walk began reading the docs' imports as well as the README's
 # (the user guide's sweep example imports Config and RunSetup): a known gap, expected to fail until the
 # library checks them (strict: the test then passes and says to remove the entry).
-UNCHECKED = {
-    "wheelhop.analysis.studies.config.Config.from_toml": "not @checked yet",
-    "wheelhop.analysis.studies.config.Config.load": "not @checked yet",
-    "wheelhop.analysis.studies.config.Config.save": "not @checked yet",
-    "wheelhop.analysis.studies.config.Config.with_assignments": "not @checked yet",
-    "wheelhop.analysis.studies.parallel.RunSetup.scenario": "not @checked yet",
-    "wheelhop.analysis.studies.parallel.RunSetup.simulate": "not @checked yet",
-}
+UNCHECKED: dict[str, str] = {}  # public functions known not to check their arguments (none)
 
 PACKAGES = (wheelhop.model, wheelhop.ocp, wheelhop.analysis.studies)
 

@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from wheelhop.analysis.studies.iri import GoldenCar
+from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Composite, parse_assignments, parse_toml
 from wheelhop.model.files import write_text_atomic
@@ -71,6 +72,7 @@ class Config(Composite):
     def with_values(self, **values: Any) -> Config:
         return super().with_values(**{LEGACY_NAMES.get(k, k): v for k, v in values.items()})
 
+    @checked()
     def with_assignments(self, assignments: Iterable[str]) -> Config:
         values = parse_assignments(type(self), assignments)
         renamed = [k for k in values if k in LEGACY_NAMES and LEGACY_NAMES[k] in values]
@@ -79,6 +81,7 @@ class Config(Composite):
         return self.with_values(**values)
 
     @classmethod
+    @checked()
     def from_toml(cls, text: str, source: str = "parameter file") -> Config:
         """Parse TOML text (see the module docstring); missing fields keep their defaults."""
         data = parse_toml(text, source)
@@ -98,10 +101,12 @@ class Config(Composite):
         return cls.from_mapping(data, source=source)
 
     @classmethod
+    @checked()
     def load(cls, path: str | os.PathLike[str]) -> Config:
         """Read a TOML file."""
         return cls.from_toml(read_text(path), source=str(path))
 
+    @checked()
     def save(self, path: str | os.PathLike[str]) -> None:
         """Write the whole configuration to a TOML file atomically."""
         write_text_atomic(Path(path), self.to_toml())

@@ -80,6 +80,7 @@ class RunSetup:
                 raise ParameterError(name, type(value).__name__, f"must be a {cls.__name__}")
         contact_law(self.contact)
 
+    @checked()
     def scenario(self, config: Config) -> Scenario:
         """The scenario of a run with configuration ``config``."""
         return self.road.scenario(config.scenario, config.iso8608)
@@ -88,6 +89,7 @@ class RunSetup:
         """Build the base run's road and check that it covers the run, before any run starts."""
         self.scenario(self.config).check_road()
 
+    @checked()
     def simulate(self, values: dict[str, float]) -> SimulationResult:
         """The run with ``values`` set."""
         config = apply_values(self.config, values)
