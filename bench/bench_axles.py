@@ -4,15 +4,16 @@ articulated tractor-semitrailer is not built yet), on the default path; and the 
 the quarter car over the paper's bump on a rigid road (kept on the approach, 5 s), in the same run.
 CPU and wall time, median of repeats.
 
-Run: ``python bench/bench_axles.py``
+Run: ``python bench/bench_axles.py [--no-curve]``; the figures go to ``bench/results/bench_axles.json``.
 """
 
 from __future__ import annotations
 
 import statistics
+import sys
 import time
 
-from common import machine
+from common import Results, machine
 
 from wheelhop.model.physics.axles import Axle, axle_vehicle
 from wheelhop.model.physics.crossing import CrossingStructure
@@ -57,7 +58,7 @@ def rigid_road(vehicle):  # type: ignore[no-untyped-def]
     return lambda: simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(vehicle).kind,)))
 
 
-def main() -> None:
+def main(results: Results) -> None:
     print(machine())
     print(f"{'case':<58} {'CPU [s]':>8} {'wall [s]':>9} {'ratio':>6}  scheme")
     for title, make in (("25 m span, N = 20, 100 km/h:", crossing), ("rigid road, paper's bump, 5 s:", rigid_road)):
@@ -74,11 +75,13 @@ def main() -> None:
         for name, vehicle in vehicles:
             cpu, wall, r = timed(make(vehicle))
             base = base or cpu
-            target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if name.startswith(("five", "tractor")) else ""
+            limited = name.startswith(("five", "tractor"))
+            target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if limited else ""
+            results.time(f"{title.rstrip(':')} {name}", cpu, wall, "<= 1 s" if limited else None, switches=len(r.switches()))
             print(f"  {name:<56} {cpu:8.3f} {wall:9.3f} {cpu / base:6.2f}  {r.stats['scheme'].split(',')[0]}, {len(r.switches())} switches{target}")
 
 
-def amplification_curve() -> None:
+def amplification_curve(results: Results) -> None:
     """The tractor-semitrailer's amplification over 60 speeds on 2 workers (start-up included)."""
     import dataclasses
 
@@ -91,11 +94,16 @@ def amplification_curve() -> None:
     speeds = [10.0 + 5.0 * i for i in range(60)]
     c, w = time.process_time(), time.perf_counter()
     rows = speed_sweep(case, speeds, workers=2, show_progress=False)
+    wall, cpu = time.perf_counter() - w, time.process_time() - c
     failed = sum(1 for r in rows if r["status"] != "ok")
-    print(f"  tractor-semitrailer, 60 speeds, 2 workers ({failed} failed): wall {time.perf_counter() - w:.1f} s (parent CPU {time.process_time() - c:.1f} s)"
-          f"  target <= 60 s: {'OK' if time.perf_counter() - w <= 60.0 else 'MISSED'}")  # fmt: skip
+    print(f"  tractor-semitrailer, 60 speeds, 2 workers ({failed} failed): wall {wall:.1f} s (parent CPU {cpu:.1f} s)"
+          f"  target <= 60 s: {'OK' if wall <= 60.0 else 'MISSED'}")  # fmt: skip
+    results.time("tractor-semitrailer amplification curve, 60 speeds, 2 workers (parent CPU)", cpu, wall, "<= 60 s", failed=failed)
 
 
 if __name__ == "__main__":
-    main()
-    amplification_curve()
+    results = Results("bench_axles")
+    main(results)
+    if "--no-curve" not in sys.argv:
+        amplification_curve(results)
+    results.write()

@@ -41,8 +41,7 @@ def main() -> None:
     runs["one crossing, N = 20, moving mass (default)"] = (mass.run, 3, None)
     for label, (fn, repeat, target) in runs.items():
         stats = timeit(fn, repeat=repeat)
-        report(label, stats, target=target)
-        results.add(label, stats)
+        report(label, stats, target=target, results=results)
     speeds = [10.0 + 5.0 * i for i in range(60)]  # 10:305:5 km/h
     started, cpu = time.perf_counter(), cpu_time()
     rows = speed_sweep(case, speeds, workers=2, show_progress=False)
@@ -50,7 +49,7 @@ def main() -> None:
     failed = sum(1 for r in rows if r["status"] != "ok")
     stats = {"median": elapsed, "min": elapsed, "max": elapsed, "cpu": cpu}
     report(f"amplification curve, 60 speeds, 2 workers ({failed} failed)", stats, target=60.0)
-    results.add("amplification curve, 60 speeds, 2 workers", {**stats, "failed": failed})
+    results.add("amplification curve, 60 speeds, 2 workers", {**stats, "failed": failed}, target="<= 60 s")
     results.write()
 
 

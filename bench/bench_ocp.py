@@ -7,7 +7,8 @@ its 5 s closed loop <= 15 s, its cost within 10 % and its acc RMS within 15 % of
 ``wheelhop preview --speed 15`` <= 20 s; at each of Table 1's six speeds a contact-keeping OCP, a
 hybrid OCP whose replay passes (1 ms, 1 mm) or the least-violation report.
 
-Run: ``python bench/bench_ocp.py`` (about 10 minutes; the first run also compiles, once).
+Run: ``python bench/bench_ocp.py`` (about 10 minutes; the first run also compiles, once); the figures go to
+``bench/results/bench_ocp.json``.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import subprocess
 import sys
 import time
 
-from common import machine
+from common import Results, cpu_time, machine
 
 from wheelhop.analysis.studies.preview import control_cost, run_controller
 from wheelhop.model import Parameters, Scenario, Structure, from_kmh, simulate
@@ -34,7 +35,7 @@ PAPER = Parameters()
 WEIGHTS, SETTINGS = ControlWeights(), ControllerSettings()
 
 
-def ocp_solvers(structure: Structure) -> None:
+def ocp_solvers(results: Results, structure: Structure) -> None:
     """The same NLP (grid, functions, objective, passive initial guess) with each solver."""
     scenario = Scenario()
     limits = ControlCase.build(PAPER, scenario, structure).limits
@@ -73,9 +74,12 @@ def ocp_solvers(structure: Structure) -> None:
         tm = best.timing
         print(f"{label:<38} {best.iterations:4d} {tm['total']:8.3f} {tm['functions']:9.3f} {tm['qp']:7.3f} {tm['solver']:6.3f}"
               f"  {(best.cost - reference) / reference:+.1e}  (build {build:.1f} s)")  # fmt: skip
+        target = "<= 0.5 s" if structure.N == 5 and label != "IPOPT, exact Hessian (before)" else None
+        results.add(f"full-preview OCP, N = {structure.N}: {label} (solver's own timing, best of 3)", {"value": tm["total"], "unit": "s",
+                    "iterations": best.iterations, "objective_rel": (best.cost - reference) / reference, "build_s": build}, target)  # fmt: skip
 
 
-def nmpc_runs(structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
+def nmpc_runs(results: Results, structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
     scenario = Scenario()
     limits = ControlLimits()
     default = SETTINGS.nmpc_horizon
@@ -85,37 +89,42 @@ def nmpc_runs(structure: Structure, ocp_cost: float, ocp_acc: float) -> None:
     for label, kwargs, horizon in candidates:
         settings = dataclasses.replace(SETTINGS, nmpc_horizon=horizon)
         controller = NMPC(ControlCase.build(PAPER, scenario, structure, limits, WEIGHTS, settings), **kwargs)
-        t = time.perf_counter()
+        t, c = time.perf_counter(), cpu_time()
         result = simulate(PAPER, scenario, structure=structure, actuator=controller)
-        wall = time.perf_counter() - t
+        wall, cpu = time.perf_counter() - t, cpu_time() - c
         s = controller.horizon.stats.summary()
         cost = control_cost(result, WEIGHTS)
         print(f"  NMPC {label:<15} {horizon:.1f} s: step median {1e3 * s['step_median_s']:6.1f} ms, p95 {1e3 * s['step_p95_s']:6.1f}, "
               f"worst {1e3 * s['step_max_s']:6.1f}; 5 s run {wall:5.1f} s; cost {cost:.3f} ({100 * (cost / ocp_cost - 1):+.1f} % vs OCP), "
               f"acc RMS {result.acc_rms:.3f} ({100 * (result.acc_rms / ocp_acc - 1):+.1f} %), T_LC {1e3 * result.t_lc:.1f} ms, "
               f"travel {100 * result.travel_max:.1f} cm, soft violations {s['soft_violation_samples']} (max {s['soft_violation_max']:.1e})")  # fmt: skip
+        results.time(f"NMPC {label}, horizon {horizon:.1f} s, N = {structure.N}: 5 s closed loop", cpu, wall, "<= 15 s",
+                     step_median_s=s["step_median_s"], step_p95_s=s["step_p95_s"], step_max_s=s["step_max_s"],
+                     cost_rel=cost / ocp_cost - 1, acc_rel=result.acc_rms / ocp_acc - 1)  # fmt: skip
 
 
-def controllers_at_15(structure: Structure) -> None:
+def controllers_at_15(results: Results, structure: Structure) -> None:
     case = ControlCase.build(PAPER, Scenario(), structure, ControlLimits(), WEIGHTS, SETTINGS)
     print(f"\n15 km/h, N = {structure.N}, derived limits {case.describe_limits()}")
     rows = {}
     for name in ("passive", "skyhook", "lqr", "preview-lqr", "mpc", "ocp"):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), cpu_time()
         _, rows[name] = run_controller(name, case)
         r = rows[name]
+        results.time(f"15 km/h, N = {structure.N}: {name}", cpu_time() - c, time.perf_counter() - t, acc_rms=r["acc_rms"], cost=r["cost"])
         print(f"  {name:<12} acc RMS {r['acc_rms']:.3f}, cost {r['cost']:.3f}, T_LC {1e3 * r['t_lc']:.1f} ms, "
               f"travel {100 * r['travel_max']:.1f} cm, |u| {r['u_max']:.0f} N ({time.perf_counter() - t:.1f} s)"
               + (f", step median {1e3 * r['mpc_step_median_s']:.1f} ms" if name == "mpc" else ""))  # fmt: skip
-    nmpc_runs(structure, rows["ocp"]["cost"], rows["ocp"]["acc_rms"])
+    nmpc_runs(results, structure, rows["ocp"]["cost"], rows["ocp"]["acc_rms"])
 
 
-def speeds(structure: Structure, limits: ControlLimits, label: str, kmh_list: tuple[int, ...]) -> None:
+def speeds(results: Results, structure: Structure, limits: ControlLimits, label: str, kmh_list: tuple[int, ...]) -> None:
     print(f"\n{label}, N = {structure.N}:")
     for kmh in kmh_list:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), cpu_time()
         _, r = run_controller("ocp", ControlCase.build(PAPER, Scenario(V=from_kmh(kmh)), structure, limits, WEIGHTS, SETTINGS))
         wall = time.perf_counter() - t
+        results.time(f"{label}, N = {structure.N}, {kmh} km/h: OCP", cpu_time() - c, wall, status=r["status"])
         if r["status"] == "infeasible":
             print(f"  {kmh:3d} km/h: least violation: {r['reason'][:150]} ({wall:.0f} s)")
             continue
@@ -127,22 +136,26 @@ def speeds(structure: Structure, limits: ControlLimits, label: str, kmh_list: tu
               f"passed {c['passed']} ({wall:.0f} s)")  # fmt: skip
 
 
-def preview_command() -> None:
-    t = time.perf_counter()
+def preview_command(results: Results) -> None:
+    t, c = time.perf_counter(), cpu_time()
     subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", "preview", "--speed", "15"], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ})  # fmt: skip
-    print(f"\nwheelhop preview --speed 15 (defaults): {time.perf_counter() - t:.1f} s  (target <= 20 s)")
+    wall = time.perf_counter() - t
+    print(f"\nwheelhop preview --speed 15 (defaults): {wall:.1f} s  (target <= 20 s)")
+    results.time("wheelhop preview --speed 15 (defaults; CPU of the child)", cpu_time() - c, wall, "<= 20 s")
 
 
 def main() -> None:
     print(machine())
+    results = Results("bench_ocp")
     for N in (0, 5):
-        ocp_solvers(Structure(N=N))
-    preview_command()
+        ocp_solvers(results, Structure(N=N))
+    preview_command(results)
     for N in (0, 5):
-        controllers_at_15(Structure(N=N))
-    speeds(Structure(), ControlLimits(), "Table 1's six speeds, derived limits", (5, 10, 15, 20, 25, 30))
-    speeds(Structure(), TIGHT_LIMITS, "tight limits (5 kN, 0.10 m)", (10, 20))
+        controllers_at_15(results, Structure(N=N))
+    speeds(results, Structure(), ControlLimits(), "Table 1's six speeds, derived limits", (5, 10, 15, 20, 25, 30))
+    speeds(results, Structure(), TIGHT_LIMITS, "tight limits (5 kN, 0.10 m)", (10, 20))
+    results.write()
 
 
 if __name__ == "__main__":

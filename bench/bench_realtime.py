@@ -24,7 +24,7 @@ Targets: NMPC step median <= 5 ms, max <= 15 ms, feedback <= 4 ms; OCP <= 0.25 s
 plain, >= 50x rockit + IPOPT; first build of the compiled Functions <= 30 s.
 
 Run: ``python bench/bench_realtime.py [--no-rockit]`` (a few minutes; rockit's transcription alone
-takes about a minute).
+takes about a minute); the figures go to ``bench/results/bench_realtime.json``.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
-from common import machine
+from common import Results, machine
 
 from wheelhop.analysis.studies.preview import control_cost, run_controller
 from wheelhop.model import Parameters, Scenario, Structure, simulate
@@ -78,12 +78,18 @@ def the_problem(scenario: Scenario | None = None) -> tuple[Any, Plant, np.ndarra
     return ocp, plant, grid, X0
 
 
-def row(label: str, build: float | None, clock: Clock, iterations: int | str, cost: float, reference: float, violation: float) -> None:
+TARGETS = {"GN-SQP + HPIPM, structured, plain": "<= 1 s", "GN-SQP + HPIPM, structured, compiled": "<= 0.25 s"}
+
+
+def row(results: Results, case: str, label: str, build: float | None, clock: Clock, iterations: int | str, cost: float, reference: float,
+        violation: float) -> None:  # fmt: skip
     b = f"{build:6.1f}" if build is not None else "     -"
+    results.time(f"full-preview OCP, {case}: {label}", clock.cpu, clock.wall, TARGETS.get(label) if case == "paper's bump" else None,
+                 build_s=build, iterations=iterations, objective_rel=(cost - reference) / reference, violation=violation)  # fmt: skip
     print(f"  {label:<40} {b} {clock.cpu:8.3f} {clock.wall:8.3f} {iterations!s:>5}  {(cost - reference) / reference:+.1e}  {violation:.1e}")
 
 
-def first_builds(ocp: Any, disc: MultipleShooting) -> None:
+def first_builds(results: Results, ocp: Any, disc: MultipleShooting) -> None:
     """The first build of the compiled OCP's and the NMPC's stage Functions, into an empty cache."""
     with tempfile.TemporaryDirectory() as empty:
         previous = os.environ.get("WHEELHOP_CACHE")
@@ -100,6 +106,8 @@ def first_builds(ocp: Any, disc: MultipleShooting) -> None:
             os.environ.pop("WHEELHOP_CACHE") if previous is None else os.environ.update(WHEELHOP_CACHE=previous)
     print(f"  first build of the compiled Functions into an empty cache: OCP {first_ocp.wall:.1f} s wall ({first_ocp.cpu + gcc1 - gcc0:.1f} s CPU, "
           f"gcc's included), NMPC {first_nmpc.wall:.1f} s wall ({first_nmpc.cpu + gcc2 - gcc1:.1f} s CPU)")  # fmt: skip
+    results.time("first build of the compiled OCP Functions (gcc's CPU included)", first_ocp.cpu + gcc1 - gcc0, first_ocp.wall, "<= 30 s")
+    results.time("first build of the compiled NMPC Functions (gcc's CPU included)", first_nmpc.cpu + gcc2 - gcc1, first_nmpc.wall, "<= 30 s")
 
 
 def _children_cpu() -> float:
@@ -108,7 +116,9 @@ def _children_cpu() -> float:
     return t.children_user + t.children_system
 
 
-def full_preview(ocp: Any, X0: np.ndarray, first_build: bool = True) -> tuple[float, dict[str, float], StructuredProblem]:
+def full_preview(
+    results: Results, case: str, ocp: Any, X0: np.ndarray, first_build: bool = True
+) -> tuple[float, dict[str, float], StructuredProblem]:
     disc = MultipleShooting()
     print(f"\nFull-preview OCP, N = {STRUCTURE.N}: {ocp.grid.size - 1} intervals, {disc.substeps} RK4 steps each, passive guess")
     print(f"  {'solver':<40} {'build':>6} {'CPU s':>8} {'wall s':>8} {'iter':>5}  {'obj - IPOPT':>8}  violation")
@@ -116,15 +126,15 @@ def full_preview(ocp: Any, X0: np.ndarray, first_build: bool = True) -> tuple[fl
         nlp = ocp.transcribe(disc, solver="ipopt")
         raw = nlp.run(nlp.initial(X0))
     ref = nlp.solution(raw)
-    row("IPOPT, exact Hessian (reference)", None, c, ref.iterations, ref.cost, ref.cost, ref.max_violation)
+    row(results, case, "IPOPT, exact Hessian (reference)", None, c, ref.iterations, ref.cost, ref.cost, ref.max_violation)
     times: dict[str, float] = {"ipopt": c.cpu}
     with Clock() as b:
         nlp = ocp.transcribe(disc, solver="sqp")
     with Clock() as c:
         sol = nlp.solution(nlp.run(nlp.initial(X0)))
-    row("SQP + PIQP on the whole NLP (before)", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+    row(results, case, "SQP + PIQP on the whole NLP (before)", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
     if first_build:
-        first_builds(ocp, disc)
+        first_builds(results, ocp, disc)
     compiled = None
     for label, flag in (("GN-SQP + HPIPM, structured, plain", False), ("GN-SQP + HPIPM, structured, compiled", True)):
         with Clock() as b:
@@ -134,7 +144,7 @@ def full_preview(ocp: Any, X0: np.ndarray, first_build: bool = True) -> tuple[fl
             with Clock() as c:
                 sol = problem.solution(problem.solve(problem.initial(X0)))
             best = c if best is None or c.cpu < best.cpu else best
-        row(label, b.wall, best, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+        row(results, case, label, b.wall, best, sol.iterations, sol.cost, ref.cost, sol.max_violation)
         times[label] = best.cpu
         compiled = problem if flag else compiled
     print("  (best of 3 solves; builds from the disk cache)")
@@ -152,7 +162,9 @@ def grid_of(FunctionGrid: type, normalized: np.ndarray) -> Any:
     return Nodes(lambda N: normalized.tolist())
 
 
-def rockit_runs(ocp: Any, X0: np.ndarray, ref_cost: float, problem: StructuredProblem, ipopt_cpu: float, compiled_cpu: float) -> None:
+def rockit_runs(
+    results: Results, ocp: Any, X0: np.ndarray, ref_cost: float, problem: StructuredProblem, ipopt_cpu: float, compiled_cpu: float
+) -> None:
     try:
         import rockit
         from rockit.sampling_method import FunctionGrid
@@ -197,9 +209,14 @@ def rockit_runs(ocp: Any, X0: np.ndarray, ref_cost: float, problem: StructuredPr
               f"objective {(cost - ref_cost) / ref_cost:+.1e} rel. to IPOPT; "
               f"{(build.cpu + run.cpu) / compiled_cpu:5.0f}x the structured compiled OCP's CPU time; its violations measured by wheelhop: "
               + ", ".join(f"{k} {v:.1e}" for k, v in measured.items()))  # fmt: skip
+        results.time(f"rockit + {solver}, cosine bump: transcription and solve", build.cpu + run.cpu, build.wall + run.wall,
+                     objective_rel=(cost - ref_cost) / ref_cost, violations=measured)  # fmt: skip
+        results.value(
+            f"rockit + {solver} / structured compiled OCP, CPU", (build.cpu + run.cpu) / compiled_cpu, "x", ">= 50x" if solver == "ipopt" else None
+        )
 
 
-def nmpc_run(ocp_cost: float, ocp_acc: float) -> None:
+def nmpc_run(results: Results, ocp_cost: float, ocp_acc: float) -> None:
     scenario = Scenario()
     with Clock() as build:
         controller = NMPC(ControlCase.build(PAPER, scenario, STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS))
@@ -215,22 +232,33 @@ def nmpc_run(ocp_cost: float, ocp_acc: float) -> None:
     print(f"  cost {cost:.3f} ({100 * (cost / ocp_cost - 1):+.1f} % vs the OCP), acc RMS {result.acc_rms:.3f} "
           f"({100 * (result.acc_rms / ocp_acc - 1):+.1f} %), travel {100 * result.travel_max:.1f} cm, T_LC {1e3 * result.t_lc:.1f} ms, "
           f"soft violations {s['soft_violation_samples']} (max {s['soft_violation_max']:.1e}), QP failures {s['qp_failures']}")  # fmt: skip
+    results.time(f"NMPC, N = {STRUCTURE.N}, 5 s closed loop", run.cpu, run.wall, build_s=build.wall, method=s["method"], samples=s["steps"])
+    goals = {"step": "median <= 5 ms, max <= 15 ms", "feedback": "median <= 4 ms"}
+    for phase, wall in s["wall"].items():
+        cpu = s["timings"][phase]
+        results.add(f"NMPC {phase} per sample", {**wall, "cpu": cpu["median"], "cpu_p95": cpu["p95"], "cpu_max": cpu["max"]}, goals.get(phase))
+    results.value("NMPC closed-loop cost against the OCP", cost / ocp_cost - 1, "relative", "within 10 %")
+    results.value("NMPC acc RMS against the OCP", result.acc_rms / ocp_acc - 1, "relative", "within 15 %")
+    results.value("NMPC travel max", result.travel_max, "m")
 
 
 def main() -> None:
     print(machine())
+    results = Results("bench_realtime")
     ocp, _, _, X0 = the_problem()
-    ref_cost, times, compiled = full_preview(ocp, X0)
+    full_preview(results, "paper's bump", ocp, X0)
     if "--no-rockit" not in sys.argv:
         smooth = Scenario(road=CosineBump(0.8, 0.15, start=Scenario().profile.start))
         print("\nThe same on a cosine bump (0.8 m, 0.15 m), and rockit on it:")
         ocp_s, _, _, X0_s = the_problem(smooth)
-        ref_s, times_s, compiled_s = full_preview(ocp_s, X0_s, first_build=False)
-        rockit_runs(ocp_s, X0_s, ref_s, compiled_s, times_s["ipopt"], times_s["GN-SQP + HPIPM, structured, compiled"])
+        ref_s, times_s, compiled_s = full_preview(results, "cosine bump", ocp_s, X0_s, first_build=False)
+        rockit_runs(results, ocp_s, X0_s, ref_s, compiled_s, times_s["ipopt"], times_s["GN-SQP + HPIPM, structured, compiled"])
     with Clock() as c:
         _, r = run_controller("ocp", ControlCase.build(PAPER, Scenario(), STRUCTURE, ControlLimits(), WEIGHTS, SETTINGS))
     print(f"\nsolve_full_preview (paper's case, N = 5, default method, replay included): {c.cpu:.2f} s CPU ({c.wall:.2f} wall)")
-    nmpc_run(r["cost"], r["acc_rms"])
+    results.time("solve_full_preview, paper's case, N = 5, default method, replay included", c.cpu, c.wall)
+    nmpc_run(results, r["cost"], r["acc_rms"])
+    results.write()
 
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ busy-loop process started for the measurement), in one run. CPU time (every thre
 process) and wall time of one 5-s run of the paper's case, after a first run that builds the
 model and the solver.
 
-Run: ``python bench/bench_threads.py [--repeat 3] [--idas]``
+Run: ``python bench/bench_threads.py [--repeat 3] [--idas]``; the figures go to ``bench/results/bench_threads.json``.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import subprocess
 import sys
 import time
 
-from common import machine
+from common import Results, machine
 from threadpoolctl import threadpool_info
 
 from wheelhop.model import IDAS, Structure, simulate
@@ -47,6 +47,7 @@ def main() -> None:
     args = parser.parse_args()
     blas = ", ".join(f"{i['internal_api']} {i['version']} ({i['num_threads']} threads)" for i in threadpool_info() if i["user_api"] == "blas")
     print(f"{machine()}; BLAS: {blas or 'none loaded yet'}")
+    results = Results("bench_threads")
     cases = [(20, None), (50, None)] + ([(20, IDAS())] if args.idas else [])
     rows = []
     for busy in (False, True):
@@ -58,6 +59,7 @@ def main() -> None:
                     cpu, wall, method = measure(N, kernel_threads, args.repeat, solver)
                     rows.append((busy, N, method, kernel_threads, cpu, wall))
                     label = "default" if kernel_threads is None else str(kernel_threads)
+                    results.time(f"{'busy' if busy else 'quiet'} core, N = {N}, {method}, BLAS threads {label}", cpu, wall, repeat=args.repeat)
                     print(
                         f"{'busy' if busy else 'quiet'} core  N = {N:<3} {method:<12} BLAS threads {label:<8} CPU {cpu:7.3f} s  wall {wall:7.3f} s",
                         flush=True,
@@ -72,6 +74,8 @@ def main() -> None:
         pair = {k: (c, w) for b, n, m, k, c, w in rows if (b, n, m) == (busy, N, method)}
         cpu, wall = pair[None][0] / pair[1][0], pair[None][1] / pair[1][1]
         print(f"  {'busy' if busy else 'quiet'} core N = {N:<3} {method:<12} CPU {cpu:.2f}  wall {wall:.2f}")
+        results.value(f"ratio default / 1 BLAS thread, {'busy' if busy else 'quiet'} core, N = {N}, {method}", {"cpu": cpu, "wall": wall}, "x")
+    results.write()
 
 
 if __name__ == "__main__":

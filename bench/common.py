@@ -54,21 +54,38 @@ def timeit(fn: Callable[[], object], repeat: int = 5, warmup: int = 1) -> dict[s
 
 class Results:
     """One benchmark run's figures, written to ``bench/results/<name>.json`` with the machine
-    (``lscpu``'s model name, cores), the date and each figure, so that the README quotes one
-    recorded run."""
+    (``lscpu``'s model name, cores, the load average at the start and at the end of the run, the
+    script's arguments), the date and each figure, so that the README and the docs' Benchmarks page
+    quote one recorded run.
+
+    A timed figure is ``{"median", "min", "max": wall [s], "cpu": CPU [s]}``; any other figure is
+    ``{"value": ..., "unit": ...}``; either carries ``"target"`` (text, e.g. ``"<= 0.5 s"``) where
+    the script knows one. Writing replaces the file: one run, one file."""
 
     def __init__(self, name: str) -> None:
         self.name = name
         self.figures: dict[str, object] = {}
+        self.load_start = os.getloadavg()
 
-    def add(self, label: str, value: object) -> None:
+    def add(self, label: str, value: object, target: str | None = None) -> None:
+        if target is not None:
+            value = {**value, "target": target} if isinstance(value, dict) else {"value": value, "target": target}
         self.figures[label] = value
+
+    def time(self, label: str, cpu: float, wall: float, target: str | None = None, **extra: object) -> None:
+        """One timed run (CPU and wall [s]), as a figure of one repeat."""
+        self.add(label, {"median": wall, "min": wall, "max": wall, "cpu": cpu, **extra}, target)
+
+    def value(self, label: str, value: object, unit: str = "", target: str | None = None) -> None:
+        """A figure that is not a time (a ratio, a memory peak, an error)."""
+        self.add(label, {"value": value, "unit": unit}, target)
 
     def write(self) -> Path:
         out = Path(__file__).resolve().parent / "results" / f"{self.name}.json"
         out.parent.mkdir(exist_ok=True)
-        data = {"benchmark": self.name, "machine": machine(), "model_name": _lscpu_model(), "cores": os.cpu_count(),
-                "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"), "figures": self.figures}  # fmt: skip
+        load = {"start": list(self.load_start), "end": list(os.getloadavg())}
+        data = {"benchmark": self.name, "machine": machine(), "model_name": _lscpu_model(), "cores": os.cpu_count(), "load_average": load,
+                "arguments": sys.argv[1:], "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds"), "figures": self.figures}  # fmt: skip
         out.write_text(json.dumps(data, indent=2, default=float) + "\n", encoding="utf-8")
         print(f"written: {out}")
         return out
@@ -84,9 +101,12 @@ def _lscpu_model() -> str:
     return next((line.split(":", 1)[1].strip() for line in text.splitlines() if line.startswith("Model name")), "unknown")
 
 
-def report(name: str, stats: dict[str, float], target: float | None = None) -> None:
-    """Print one benchmark line: median (min-max) against a target, all in seconds."""
+def report(name: str, stats: dict[str, float], target: float | None = None, results: Results | None = None) -> None:
+    """Print one benchmark line: median (min-max) against a target, all in seconds; and record it in
+    ``results`` when given."""
     verdict = "" if target is None else ("  OK" if stats["median"] <= target else "  MISSED")
     goal = "" if target is None else f"  target <= {target:g} s"
     cpu = f", CPU {stats['cpu']:.4f} s" if "cpu" in stats else ""
     print(f"{name:<55} {stats['median']:9.4f} s  ({stats['min']:.4f}-{stats['max']:.4f}{cpu}){goal}{verdict}")
+    if results is not None:
+        results.add(name, stats, None if target is None else f"<= {target:g} s")
