@@ -65,12 +65,13 @@ def _row(label: str, figure: object) -> list[str]:
         return [label, "", "", "", _number(figure)]
     target = str(figure.get("target", ""))
     if "median" in figure:
-        wall = _seconds(figure["median"])
+        scale, unit = (1e3, "ms") if figure["median"] < 0.1 else (1.0, "s")
+        wall = f"{scale * figure['median']:.3g} {unit}"
         if "p95" in figure:
-            wall += f" (p95 {_seconds(figure['p95'])}, max {_seconds(figure['max'])})"
+            wall += f" (p95 {scale * figure['p95']:.3g}, max {scale * figure['max']:.3g})"
         elif figure.get("min") != figure.get("max"):
-            wall += f" ({figure['min']:.3g}-{figure['max']:.3g})"
-        cpu = _seconds(figure["cpu"]) if "cpu" in figure else ""
+            wall += f" ({scale * figure['min']:.3g}-{scale * figure['max']:.3g})"
+        cpu = f"{scale * figure['cpu']:.3g} {unit}" if "cpu" in figure else ""
         details = {k: v for k, v in figure.items() if k not in _TIMED}
         return [label, target, cpu, wall, _details(details)]
     value = f"{_number(figure['value'])} {figure.get('unit', '')}".strip() if "value" in figure else ""
@@ -92,10 +93,6 @@ def _number(value: object) -> str:
     if isinstance(value, list | tuple):
         return ", ".join(_number(v) for v in value)
     return str(value)
-
-
-def _seconds(value: float) -> str:
-    return f"{value:.3g} s"
 
 
 def _machine(run: dict) -> str:

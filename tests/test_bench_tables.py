@@ -20,6 +20,7 @@ RUN = {
     "date": "2026-12-16T17:28:18+00:00",
     "figures": {
         "a timed figure": {"median": 0.125, "min": 0.1, "max": 0.25, "cpu": 0.0625, "target": "<= 0.5 s", "failed": 0},
+        "a fast figure": {"median": 0.005, "min": 0.004, "max": 0.0065, "cpu": 0.003},
         "a ratio": {"value": 5.875, "unit": "x", "target": ">= 20x"},
     },
 }
@@ -37,6 +38,7 @@ def test_one_table_per_file_with_the_recorded_figures(tmp_path: Path) -> None:
     assert "``python bench/bench_x.py --runs 10``" in text and "2026-12-16 17:28 UTC" in text
     assert "1.50, 1.25, 1.00 at the start, 2.50, 2.00, 1.75 at the end" in text
     assert cells(text, "a timed figure") == ["<= 0.5 s", "0.0625 s", "0.125 s (0.1-0.25)", "``failed`` 0"]
+    assert cells(text, "a fast figure") == ["", "3 ms", "5 ms (4-6.5)", ""]
     assert cells(text, "a ratio") == [">= 20x", "", "", "5.88 x"]
 
 
