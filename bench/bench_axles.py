@@ -13,7 +13,7 @@ import statistics
 import sys
 import time
 
-from common import Results, machine
+from common import Results, cpu_time, machine
 
 from wheelhop.model.physics.axles import Axle, axle_vehicle
 from wheelhop.model.physics.crossing import CrossingStructure
@@ -77,7 +77,7 @@ def main(results: Results) -> None:
             base = base or cpu
             limited = name.startswith(("five", "tractor"))
             target = "  target <= 1 s: " + ("OK" if wall <= 1.0 else "MISSED") if limited else ""
-            results.time(f"{title.rstrip(':')} {name}", cpu, wall, "<= 1 s" if limited else None, switches=len(r.switches()))
+            results.time(f"{title.rstrip(':')}: {name}", cpu, wall, "<= 1 s" if limited else None, switches=len(r.switches()))
             print(f"  {name:<56} {cpu:8.3f} {wall:9.3f} {cpu / base:6.2f}  {r.stats['scheme'].split(',')[0]}, {len(r.switches())} switches{target}")
 
 
@@ -92,13 +92,13 @@ def amplification_curve(results: Results) -> None:
     case = dataclasses.replace(base, passages=(dataclasses.replace(base.passages[0], vehicle=built_in("tractor-semitrailer")),),
                                structure=dataclasses.replace(base.structure, kinds=("articulated-3-2",)))  # fmt: skip
     speeds = [10.0 + 5.0 * i for i in range(60)]
-    c, w = time.process_time(), time.perf_counter()
+    c, w = cpu_time(), time.perf_counter()
     rows = speed_sweep(case, speeds, workers=2, show_progress=False)
-    wall, cpu = time.perf_counter() - w, time.process_time() - c
+    wall, cpu = time.perf_counter() - w, cpu_time() - c
     failed = sum(1 for r in rows if r["status"] != "ok")
-    print(f"  tractor-semitrailer, 60 speeds, 2 workers ({failed} failed): wall {wall:.1f} s (parent CPU {cpu:.1f} s)"
+    print(f"  tractor-semitrailer, 60 speeds, 2 workers ({failed} failed): wall {wall:.1f} s (CPU {cpu:.1f} s, the workers' included)"
           f"  target <= 60 s: {'OK' if wall <= 60.0 else 'MISSED'}")  # fmt: skip
-    results.time("tractor-semitrailer amplification curve, 60 speeds, 2 workers (parent CPU)", cpu, wall, "<= 60 s", failed=failed)
+    results.time("tractor-semitrailer amplification curve, 60 speeds, 2 workers", cpu, wall, "<= 60 s", failed=failed)
 
 
 if __name__ == "__main__":
