@@ -9,7 +9,7 @@ Each compiled path is built in a fresh cache folder, in a child process with a t
 compile time is measured and a compile that would run away is reported as such.
 
 Run: ``python bench/bench_modes.py [--modes 5 10 20 50]``; the figures go to ``bench/results/bench_modes.json``
-(IDAS alone takes 30-50 s at N = 50).
+(IDAS alone takes 20-50 s at N = 50).
 """
 
 from __future__ import annotations
