@@ -114,13 +114,16 @@ def _escape_bars(app, what, name, obj, options, lines):  # noqa: ARG001 - Sphinx
 
 def _generate(app):
     """The pages' measured and derived parts, written before the sources are read: the validation
-    checks' results (:mod:`validation_checks`) and the package's module map (:mod:`architecture`)."""
+    checks' results (:mod:`validation_checks`), the package's module map (:mod:`architecture`) and the
+    benchmark tables from ``bench/results`` (:mod:`bench_tables`)."""
     import architecture
+    import bench_tables
     import validation_checks
 
     out = HERE / "_generated"
     architecture.write(out / "architecture.rst")
     architecture.write_commands(out / "commands.rst")
+    bench_tables.write(out / "benchmarks_tables.rst")
     if os.environ.get("WHEELHOP_DOCS_VALIDATION", "1") != "0":
         validation_checks.write(out / "validation_results.rst")
     elif not (out / "validation_results.rst").exists():
