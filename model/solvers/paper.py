@@ -25,7 +25,6 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError, SolverError
 from wheelhop.model.physics.contact import ContactState
-from wheelhop.model.physics.statics import static_state
 from wheelhop.model.solvers.base import Capability, Run, Solver
 from wheelhop.model.solvers.events import Event, EventKind
 from wheelhop.model.solvers.problem import DrivenProblem
@@ -102,7 +101,7 @@ class PaperRK4(Solver):
         n_full = int(math.floor(scenario.tmax / dt * (1.0 + 1e-12)))
         times = dt * np.arange(n_full + 1)
         nq = step.size1_in(0) - nx - 1
-        z0 = np.concatenate([static_state(params, problem.model).x0, np.zeros(nq), [float(ContactState.CONTACT)]])
+        z0 = np.concatenate([problem.initial_state(params, scenario, base), np.zeros(nq), [float(ContactState.CONTACT)]])
         Z = np.array(step.mapaccum("paper_rk4", n_full)(z0, times[None, :-1], base, 0.0, dt))
         Z = np.column_stack([z0, Z])
         if times[-1] < scenario.tmax * (1.0 - 1e-12):

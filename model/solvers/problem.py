@@ -30,7 +30,7 @@ from wheelhop.model.physics.energy import energy_terms
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, Structure, build_model
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.roads import RoadProfile, symbolic_road_input
-from wheelhop.model.physics.statics import static_state
+from wheelhop.model.physics.statics import StaticState, static_state
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.base import Capability, Need, SchemeFacts
 from wheelhop.model.solvers.outputs import INTEGRANDS, LINEAR_OUTPUTS, SIGNALS
@@ -61,7 +61,8 @@ class Problem:
     ARGS = ("x", "s", "rC", "rCd", "u", "p")
 
     def __init__(self, structure: Structure, law: ContactLaw, cache: Cache | None = None) -> None:
-        m = build_model(structure, cache)
+        self.cache = resolve_cache(cache)
+        m = build_model(structure, self.cache)
         self.model = m
         self.structure = structure
         self.contact_law = law
@@ -94,9 +95,15 @@ class Problem:
         blocks = [ca.jacobian(e, v) for e in (self.xdot, y) for v in (m.x, m.rC, m.rCd, m.u)]
         return ca.Function("jacobians", list(self.symbols), blocks, list(self.ARGS), ["A", "B_rC", "B_rCd", "B_u", "C", "D_rC", "D_rCd", "D_u"])
 
+    def static(self, params: Parameters) -> StaticState:
+        """The static state of section 3.4 for ``params``, solved once per parameter set (kept in
+        the problem's cache, keyed by the structure and the parameters): a run's solver choice, its
+        initial state and its linear part share it."""
+        return self.cache.get(("static", self.structure, params), lambda: static_state(params, self.model))
+
     def eigenvalues(self, params: Parameters) -> np.ndarray:
         """Eigenvalues [1/s] of the state Jacobian at the static state, in contact."""
-        x0 = static_state(params, self.model).x0
+        x0 = self.static(params).x0
         A = np.array(self.jacobians(x0, 1.0, 0.0, 0.0, 0.0, self.model.parameter_vector(params))[0])
         return np.linalg.eigvals(A)
 
@@ -245,7 +252,7 @@ class DrivenProblem:
 
     def initial_state(self, params: Parameters, scenario: Scenario, base: np.ndarray) -> np.ndarray:
         """The static state of section 3.4."""
-        return static_state(params, self.model).x0
+        return self.problem.static(params).x0
 
     def load_scale(self, params: Parameters, scenario: Scenario) -> float:
         """The static tyre load [N], the scale of the guard."""
@@ -278,7 +285,7 @@ class DrivenProblem:
         """The Jacobian of the right-hand side at the static state, in P's contact state."""
         p = P[: len(MODEL_PARAMETERS)]
         params = Parameters().with_values(**dict(zip(MODEL_PARAMETERS, (float(v) for v in p))))
-        return np.array(self.problem.jacobians(static_state(params, self.model).x0, float(P[P.size - 3]), 0.0, 0.0, 0.0, p)[0])
+        return np.array(self.problem.jacobians(self.problem.static(params).x0, float(P[P.size - 3]), 0.0, 0.0, 0.0, p)[0])
 
     def assemble(self, signals: Any, **parts: Any) -> SimulationResult:
         """The :class:`~wheelhop.model.solvers.result.SimulationResult` of a run's output points."""
