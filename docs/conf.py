@@ -32,6 +32,7 @@ extensions = [
     "sphinx_gallery.gen_gallery",
     "sphinxarg.ext",
     "sphinxcontrib.bibtex",
+    "bench_quote",  # docs/bench_quote.py: the :bench: role quoting bench/results
 ]
 
 templates_path = ["_templates"]
