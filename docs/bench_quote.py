@@ -13,10 +13,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from bench_tables import RESULTS, _number
 from docutils import nodes
 from sphinx.addnodes import pending_xref
-
-from bench_tables import RESULTS, _number
 
 #: The keys of a figure that are times in seconds, besides those ending in ``_s``.
 _SECONDS = ("median", "min", "max", "p95", "cpu", "cpu_p95", "cpu_max")

@@ -59,7 +59,9 @@ def test_an_unknown_quote_is_refused(results: Path, target: str) -> None:
 
 
 def test_every_quote_in_the_guide_names_a_recorded_figure() -> None:
-    quotes = [m.group(1) for page in sorted((DOCS / "guide").glob("*.rst")) for m in re.finditer(r":bench:`([^`]+)`", page.read_text(encoding="utf-8"))]
+    quotes = [
+        m.group(1) for page in sorted((DOCS / "guide").glob("*.rst")) for m in re.finditer(r":bench:`([^`]+)`", page.read_text(encoding="utf-8"))
+    ]
     assert quotes, "the guide quotes no recorded figure"
     for target in quotes:
         bench_quote.quote(target)  # raises QuoteError on a stale quote
