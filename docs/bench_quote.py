@@ -14,8 +14,6 @@ import json
 from pathlib import Path
 
 from bench_tables import RESULTS, _number
-from docutils import nodes
-from sphinx.addnodes import pending_xref
 
 #: The keys of a figure that are times in seconds, besides those ending in ``_s``.
 _SECONDS = ("median", "min", "max", "p95", "cpu", "cpu_p95", "cpu_max")
@@ -75,6 +73,9 @@ def _text(figure: object) -> str:
 
 def bench_role(name, rawtext, text, lineno, inliner, options=None, content=()):  # noqa: ARG001 - docutils' role signature
     """``:bench:`script/figure[#key]```: the recorded figure, linked to its table."""
+    from docutils import nodes  # here, so that quote() and its tests need no docutils
+    from sphinx.addnodes import pending_xref
+
     try:
         shown, script, path = quote(nodes.unescape(text))
     except QuoteError as err:
