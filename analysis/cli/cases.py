@@ -83,10 +83,7 @@ class BridgeKind:
                 raise ParameterError("--vehicles", vehicles, "must hold [[vehicles]] tables and nothing else")
             case = dataclasses.replace(case, passages=tuple(passage_from(v, f"{vehicles}: vehicles[{i}]") for i, v in enumerate(data["vehicles"])))
         if vehicle and vehicle.endswith(".toml"):  # one vehicle's [[vehicles]] table
-            data = parse_toml(settings_text(vehicle, "--vehicle"), vehicle)
-            if set(data) != {"vehicles"} or len(data["vehicles"]) != 1:
-                raise ParameterError("--vehicle", vehicle, "must hold one [[vehicles]] table and nothing else")
-            case = dataclasses.replace(case, passages=(passage_from(data["vehicles"][0], f"{vehicle}: vehicles[0]"),))
+            case = dataclasses.replace(case, passages=(passage_from(vehicle_table(vehicle), f"{vehicle}: vehicles[0]"),))
         elif vehicle:
             if vehicle not in AXLE_LIBRARY and vehicle not in VEHICLES:
                 raise ParameterError("--vehicle", vehicle, f"must be a FILE.toml or one of {', '.join((*VEHICLES.names(), *AXLE_LIBRARY.names()))}")
@@ -200,6 +197,18 @@ def settings_text(path: str, flag: str = "--params") -> str:
     return text
 
 
+def vehicle_table(path: str) -> dict[str, Any]:
+    """The one ``[[vehicles]]`` table of a ``--vehicle FILE.toml`` (refused if the file holds
+    anything else)."""
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.fields import parse_toml
+
+    data = parse_toml(settings_text(path, "--vehicle"), path)
+    if set(data) != {"vehicles"} or not isinstance(data["vehicles"], list) or len(data["vehicles"]) != 1:
+        raise ParameterError("--vehicle", path, "must hold one [[vehicles]] table and nothing else")
+    return data["vehicles"][0]
+
+
 CONFIG = ConfigKind()
 BRIDGE = BridgeKind()
 
@@ -220,4 +229,4 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
     return [*args.case_kind.sizes(args, resolved), *(own(args, resolved) if own is not None else ())]
 
 
-__all__ = ["BRIDGE", "CONFIG", "BridgeKind", "ConfigKind", "budget", "case_from", "deck_scenario"]
+__all__ = ["BRIDGE", "CONFIG", "BridgeKind", "ConfigKind", "budget", "case_from", "deck_scenario", "vehicle_table"]

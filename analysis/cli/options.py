@@ -238,3 +238,30 @@ def check_plot(args: argparse.Namespace) -> None:
         from wheelhop.analysis.studies.plots import check_figure_path
 
         check_figure_path(args.plot)
+
+
+def vehicle_names(kinds: bool = False) -> tuple[str, ...]:
+    """The names ``--vehicle`` takes: the quarter car and the built-in vehicles with axles
+    (:data:`~wheelhop.model.physics.vehicle_library.AXLE_LIBRARY`); with ``kinds`` (a bridge) every
+    vehicle kind that has default values in their place of the quarter car (the kinds of vehicles
+    with axles have none: their vehicles are the built-in ones or a file's)."""
+    from wheelhop.model.physics.axles import BodiesOnAxles
+    from wheelhop.model.physics.vehicle_library import AXLE_LIBRARY
+    from wheelhop.model.physics.vehicles import VEHICLES
+
+    own = tuple(name for name, cls in VEHICLES.items() if not issubclass(cls, BodiesOnAxles)) if kinds else ("quarter-car",)
+    return (*own, *AXLE_LIBRARY.names())
+
+
+def add_vehicle(parser: argparse.ArgumentParser, what: str, kinds: bool = False) -> None:
+    """``--vehicle NAME|FILE.toml``: one of :func:`vehicle_names` (``kinds``: a bridge's), or a
+    file holding one ``[[vehicles]]`` table (:func:`vehicle_table`)."""
+    choices = vehicle_names(kinds)
+    names = ", ".join(choices)
+
+    def vehicle(text: str) -> str:
+        if text.endswith(".toml") or text in choices:
+            return text
+        raise argparse.ArgumentTypeError(f"invalid choice: {text!r} (choose from {names}, or give a FILE.toml)")
+
+    parser.add_argument("--vehicle", type=vehicle, metavar="NAME|FILE.toml", help=f"{what} ({names}, or a FILE.toml of one [[vehicles]] table)")

@@ -1,0 +1,73 @@
+"""The figure of a vehicle with axles' run on the quarter car's road (``simulate --vehicle``)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from matplotlib.figure import Figure
+
+from wheelhop.analysis.studies.axle_run import pitch_acceleration
+from wheelhop.analysis.studies.figure_style import ACC, FORCE_KN, figure_legend, label, new_figure, robust_ylim, suptitle, title
+from wheelhop.analysis.studies.plots import LEAD, SETTLE
+from wheelhop.model.arguments import checked
+from wheelhop.model.solvers.crossing_result import CrossingResult
+
+
+def _window(result: CrossingResult) -> tuple[float, float]:
+    """From just before the first axle meets the road's first kink (or the first switch) to the
+    settling after the last axle's last (or the last switch), where the road is flat beyond its
+    features; the whole run otherwise (as the quarter car's figure)."""
+    t_end = float(result.t[-1])
+    passage = result.traffic.passages[0]
+    profile, V = result.traffic.profile, passage.V
+    delays = np.array(passage.vehicle.offsets()) / V
+    kinks = [k / V + d for k in profile.kinks for d in delays if 0.0 <= k / V + d <= t_end]
+    marks = kinks + [e.t for e in result.switches()]
+    if not kinks or not marks:
+        return 0.0, t_end
+    xi = V * np.linspace(max(kinks) - delays[-1], t_end, 400)[1:]
+    if np.max(np.abs(profile.slope_at(xi)), initial=0.0) > 1e-12:
+        return 0.0, t_end
+    return max(0.0, min(marks) - LEAD), min(t_end, max(marks) + SETTLE)
+
+
+@checked()
+def axle_run_figure(result: CrossingResult, summary: dict[str, Any]) -> Figure:
+    """Body acceleration at the centre of gravity, pitch acceleration, and each axle's tyre force
+    with its flight shaded and its lift-offs marked."""
+    fig = new_figure(16, 4.8)
+    ax_a, ax_p, ax_Q = fig.subplots(1, 3)
+    t = result.t
+    window = _window(result)
+    keep = (t >= window[0]) & (t <= window[1])
+    acc, pitch = result.signals["body_acc"][:, 0], pitch_acceleration(result)
+    ax_a.plot(t, acc, lw=1.0, color="C0", label="body at the centre of gravity")
+    ax_p.plot(t, pitch, lw=1.0, color="C1", label="pitch (nose down +)")
+    R = result.signals["R"][:, result.contact_columns(0)]
+    names = [a["name"] for a in summary["axles"]]
+    for i, name in enumerate(names):
+        color = f"C{i + 2}"
+        ax_Q.plot(t, 1e-3 * R[:, i], lw=1.0, color=color, label=f"tyre force, {name}")
+        lifts = [e["t"] for e in summary["events"] if e["axle"] == i + 1 and e["kind"] == "lift-off"]
+        lands = [e["t"] for e in summary["events"] if e["axle"] == i + 1 and e["kind"] == "touch-down"]
+        for start in lifts:
+            end = next((x for x in lands if x > start), t[-1])
+            ax_Q.axvspan(start, end, color=color, alpha=0.15, lw=0)
+        ax_Q.plot(lifts, np.zeros(len(lifts)), "v", color=color, ms=7, label=f"lift-off, {name}" if lifts else None)
+    ax_a.set_ylabel(label("body acceleration (down +)", ACC))
+    title(ax_a, "body acceleration at the centre of gravity")
+    ax_p.set_ylabel(label("pitch acceleration (nose down +)", "rad/s²"))
+    title(ax_p, "pitch acceleration")
+    ax_Q.set_ylabel(label("tyre force", FORCE_KN))
+    title(ax_Q, "tyre force per axle (flight shaded)")
+    for ax, y in ((ax_a, [acc[keep]]), (ax_p, [pitch[keep]]), (ax_Q, [1e-3 * R[keep]])):
+        ax.set_xlabel(label("time t", "s"))
+        ax.set_xlim(*window)
+        robust_ylim(ax, y, unit=ax.get_ylabel().rpartition("[")[2].rstrip("]"))
+    s = summary
+    where = "rigid road" if s["structure"]["N"] == 0 else f"the paper's road, N = {s['structure']['N']}"
+    suptitle(fig, f"{s['vehicle']['name']} ({len(names)} axles) on {s['road'].get('road', 'the road')} at {3.6 * s['scenario']['V']:g} km/h, {where}, "
+                  f"{s['contact']} contact")  # fmt: skip
+    figure_legend(fig, [ax_a, ax_p, ax_Q])
+    return fig
