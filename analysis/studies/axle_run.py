@@ -131,7 +131,8 @@ def axle_summary(result: CrossingResult, contact: str = "unilateral", road: dict
     t, R = result.t, result.signals["R"][:, result.contact_columns(0)]
     axles = vehicle.crossing_summary(result, 0)["axles"]
     names = [p.name for p in vehicle.contact_points]
-    events = [{**e.as_dict(), "axle": names.index(e.contact) + 1} for e in result.switches(0) if e.contact in names]
+    # A vehicle of one contact point has its switches unnamed (contact None): its one axle's.
+    events = [{**e.as_dict(), "axle": names.index(e.contact) + 1 if e.contact in names else 1} for e in result.switches(0)]
     lifts = [a["first_lift_off"] for a in axles if a["first_lift_off"] is not None]
     acc = result.signals["body_acc"][:, 0]
     return {
