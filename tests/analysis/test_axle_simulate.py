@@ -141,7 +141,9 @@ def test_the_paper_road_run_and_its_figure(capsys: pytest.CaptureFixture[str], t
     r = run_axles(half_car(), Parameters(), 2, Scenario())
     summary = axle_summary(r, "unilateral", Scenario().profile.describe(), "half-car")
     assert got["axles"] == summary["axles"] and got["acc_rms"] == summary["acc_rms"]
-    np.testing.assert_allclose(r.signals["position"][0], Parameters().road.L / 2 + np.array([a.position for a in half_car().axles]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        r.signals["position"][0], Parameters().road.L / 2 + np.array([a.position for a in half_car().axles]), rtol=0, atol=1e-12
+    )
     check_figure(axle_run_figure(r, summary), "simulate_vehicle")
 
 
