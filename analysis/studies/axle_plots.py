@@ -71,3 +71,37 @@ def axle_run_figure(result: CrossingResult, summary: dict[str, Any]) -> Figure:
                   f"{s['contact']} contact")  # fmt: skip
     figure_legend(fig, [ax_a, ax_p, ax_Q])
     return fig
+
+
+def _where(x: float) -> str:
+    return f"{abs(x):g} m {'ahead of' if x > 0 else 'behind'} it" if x else "at the centre of gravity too"
+
+
+@checked()
+def axle_bode_figure(study: dict[str, Any], name: str) -> Figure:
+    """Magnitude and phase from road height to the body's acceleration (at the centre of gravity,
+    and at the study's point), the pitch acceleration and each axle's dynamic tyre force."""
+    f = np.asarray(study["f_hz"])
+    H = study["responses"]["rigid road"]
+    forces = [k for k in H if k.startswith("Q_dyn_")]
+    body = [("body_acc", "at the centre of gravity")] + ([("point_acc", _where(study["point_m"]))] if "point_acc" in H else [])
+    panels = [
+        ("body acceleration", "(m/s²)/m", [(k, words) for k, words in body]),
+        ("pitch acceleration", "(rad/s²)/m", [("pitch_acc", "pitch")]),
+        ("dynamic tyre force", "N/m", [(k, f"axle {k.rpartition('_')[2]}") for k in forces]),
+    ]
+    fig = new_figure(13.5, 7.4)
+    axes = fig.subplots(2, 3, sharex=True)
+    colour = 0
+    for j, (quantity, u, lines) in enumerate(panels):
+        for key, words in lines:
+            axes[0, j].loglog(f, np.abs(H[key]), color=f"C{colour}", lw=1.2, label=f"{quantity}, {words}")
+            axes[1, j].semilogx(f, np.degrees(np.unwrap(np.angle(H[key]))), color=f"C{colour}", lw=1.2)
+            colour += 1
+        title(axes[0, j], f"road height to {quantity}")
+        axes[0, j].set_ylabel(label("gain |H|", u))
+        axes[1, j].set_ylabel(label("phase", "deg"))
+        axes[1, j].set_xlabel(label("frequency f", "Hz"))
+    suptitle(fig, f"{name} on the rigid road at {study['speed_kmh']:g} km/h: frequency responses with the exact wheelbase delay")
+    figure_legend(fig, list(axes[0]))
+    return fig

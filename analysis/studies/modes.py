@@ -114,8 +114,17 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
     """
     A = mechanical_part(sys)
     n = A.shape[0] // 2
-    names = list(sys.state_labels[:n])
     masses = modal_masses(params, n - 2)
+    return modes_of(A, list(sys.state_labels[:n]), lambda q: masses * np.abs(q) ** 2, [_label(i) for i in range(n)], slice(2, None))
+
+
+@checked()
+def modes_of(A: np.ndarray, names: list[str], energy: Any, labels: list[str], beam: slice) -> list[Mode]:
+    """The modes of a mechanical system x' = A x, x = (coordinates, their rates), by frequency
+    (as :func:`modes`): ``names`` and ``labels`` of the coordinates, ``energy(q)`` the kinetic
+    energy of each coordinate in the motion q (up to a common factor), ``beam`` the coordinates
+    whose shares sum to ``beam_share``."""
+    n = A.shape[0] // 2
     values, vectors = np.linalg.eig(A)
     scale = float(np.max(np.abs(values)))
     values = np.where(np.abs(values) <= _ZERO * scale, 0.0, values)
@@ -124,11 +133,11 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
         if lam.imag < -_REAL * abs(lam):
             continue
         q = vec[:n]
-        energy = masses * np.abs(q) ** 2
+        share = energy(q)
         k = int(np.argmax(np.abs(q)))
         shape = (q * np.exp(-1j * np.angle(q[k])) / abs(q[k])).real
         is_real = abs(lam.imag) <= _REAL * abs(lam)
-        poles.append((complex(lam.real, 0.0) if is_real else complex(lam), energy / energy.sum(), shape, is_real))
+        poles.append((complex(lam.real, 0.0) if is_real else complex(lam), share / share.sum(), shape, is_real))
     # Real poles whose motion lives in the same coordinate form one overdamped mode.
     units: list[list[int]] = []
     for i, (_, shares, _, is_real) in enumerate(poles):
@@ -140,10 +149,10 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
             mate.append(i)
     share_matrix = np.array([np.mean([poles[i][1] for i in u], axis=0) for u in units])
     rows, cols = linear_sum_assignment(-share_matrix)
-    labels = {int(r): _label(int(c)) for r, c in zip(rows, cols)}
+    assigned = {int(r): labels[int(c)] for r, c in zip(rows, cols)}
     out: list[Mode] = []
     for u_index, unit in enumerate(units):
-        label = labels.get(u_index, _label(int(np.argmax(share_matrix[u_index]))))
+        label = assigned.get(u_index, labels[int(np.argmax(share_matrix[u_index]))])
         pair_zeta = None
         if len(unit) == 2:
             l1, l2 = (poles[i][0].real for i in unit)
@@ -154,7 +163,7 @@ def modes(sys: control.StateSpace, params: Parameters) -> list[Mode]:
             common = {
                 "label": label,
                 "shares": {name: float(v) for name, v in zip(names, shares)},
-                "beam_share": float(shares[2:].sum()),
+                "beam_share": float(shares[beam].sum()),
                 "shape": {name: float(v) for name, v in zip(names, shape)},
             }
             if is_real and abs(lam) <= _ZERO * scale:

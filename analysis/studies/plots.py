@@ -418,7 +418,8 @@ def modes_figure(found: list, state: object) -> Figure:
     ax_shapes.set_ylabel("mode")
     title(ax_shapes, "mode shapes (largest entry 1, signs kept)")
     fig.colorbar(image, ax=ax_shapes, label=label("mode shape entry", "-"))
-    suptitle(fig, f"modes of the linear model ({getattr(state, 'label', state)}), {plural(max(len(coordinates) - 2, 0), 'beam mode')}")
+    beams = sum(1 for c in coordinates if c[:1] == "T" and c[1:].isdigit())
+    suptitle(fig, f"modes of the linear model ({getattr(state, 'label', state)}), {plural(beams, 'beam mode')}")
     return fig
 
 
