@@ -7,7 +7,8 @@ a road profile. A vehicle with axles runs on it through the crossing model
 
 - N = 0, the rigid road: the vehicle drives the profile, the front axle reading it at V t and
   axle i at V t - d_i (d_i its distance behind the front axle), so each axle meets a bump at its
-  own time. The crossing model has no rigid road of its own (it needs a span): the vehicle is kept
+  own time (a road sampled from xi = 0, as ISO 8608's, is read from the last axle's start: the
+  front axle at d_n + V t, :func:`road_lead`). The crossing model has no rigid road of its own (it needs a span): the vehicle is kept
   on the rigid approach of a span it never reaches, whose one mode stays at rest.
 - N > 0, the paper's deformable road: the beam of length L (the paper's section, foundation and
   load width) under the vehicle, its centre of gravity fixed above mid-span, axle i's patch loading
@@ -28,11 +29,14 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import BodiesOnAxles
 from wheelhop.model.physics.crossing import CrossingStructure
+from wheelhop.model.physics.iso8608 import ISO8608
 from wheelhop.model.physics.parameters import Parameters, Vehicle
+from wheelhop.model.physics.profile import RoadProfile
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_library import axles_from_table
 from wheelhop.model.physics.vehicles import Passage
@@ -59,15 +63,39 @@ def axle_setup(vehicle: BodiesOnAxles, params: Parameters, N: int, scenario: Sce
     _check_vehicle(vehicle)
     V = scenario.V
     kind = Passage(vehicle).kind
+    lead = road_lead(vehicle, scenario.profile)
     if N == 0:
         entry = scenario.tmax + NEVER
-        traffic = Traffic(passages=(Passage(vehicle, V=V, entry=entry),), road=scenario.profile, approach=V * entry, duration=scenario.tmax,
+        traffic = Traffic(passages=(Passage(vehicle, V=V, entry=entry),), road=scenario.profile, approach=V * entry + lead, duration=scenario.tmax,
                           dt=scenario.dt)  # fmt: skip
         return Span(), traffic, CrossingStructure(N=1, kinds=(kind,), pressure_law=pressure_law, contact=contact)
+    if lead > 0.0:
+        raise ParameterError("road", scenario.profile.name, "is sampled from xi = 0: on the paper's beam the axles behind the front one would read it "
+                             "before it starts; run it on the rigid road (N = 0)")  # fmt: skip
     width = vehicle.all_axles()[0].bL if load_width == "paper" else None
     span = Span.from_road(params.road, load_width=width)
     traffic = Traffic(passages=(Passage(vehicle, V=V, path="fixed"),), road=scenario.profile, duration=scenario.tmax, dt=scenario.dt)
     return span, traffic, CrossingStructure(N=2 * N, kinds=(kind,), pressure_law=pressure_law, contact=contact)
+
+
+@checked()
+def road_lead(vehicle: BodiesOnAxles, profile: RoadProfile) -> float:
+    """How far ahead of V t the front axle reads the road [m]: 0 on a road defined everywhere (a
+    formula: the front axle at V t, axle i at V t - d_i); on a road sampled from xi = 0 (ISO 8608,
+    measured) the last axle's distance behind the front one, so that the last axle starts at xi = 0."""
+    return max(vehicle.offsets()) if math.isfinite(profile.extent) else 0.0
+
+
+@checked()
+def axle_scenario(road: RoadSpec, scenario: Scenario, iso: ISO8608 | None, vehicle: BodiesOnAxles) -> Scenario:
+    """``scenario`` driving ``road`` (:meth:`RoadSpec.scenario`), a sampled road built long enough
+    for the front axle's lead (:func:`road_lead`)."""
+    driven = road.scenario(scenario, iso)
+    lead = road_lead(vehicle, driven.profile)
+    if lead == 0.0:
+        return driven
+    longer = dataclasses.replace(scenario, tmax=scenario.tmax + lead / scenario.V)
+    return dataclasses.replace(scenario, road=road.profile_for(longer, iso))
 
 
 @checked()

@@ -8,7 +8,7 @@ import math
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size, points
-from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot, road_classes
+from wheelhop.analysis.cli.options import add_modes, add_speed, add_vehicle, check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
 HELP = "ISO 8608 random road: Lyapunov RMS, loss of contact, Monte Carlo"
@@ -22,6 +22,7 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--runs", type=int, default=4, help="Monte Carlo runs (default 4)")
     p.add_argument("--duration", type=float, default=30.0, help="analysed seconds per run (default 30)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first profile (default 0)")
+    add_vehicle(p, "a vehicle with axles on the rigid random road: the RMS with the axles' correlated inputs (exact delays) beside Monte Carlo")
 
 
 def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
@@ -42,13 +43,16 @@ def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.random_road import RoadSpectrum, format_study, random_road_study
     from wheelhop.model.errors import ParameterError
 
-    config = case_from(args).case
+    resolved = case_from(args)
+    config = resolved.case
     if args.runs < 1:
         raise ParameterError("--runs", args.runs, "must be >= 1")
     if not (math.isfinite(args.duration) and args.duration > 0):
         raise ParameterError("--duration", args.duration, "must be > 0 s")
     if args.seed < 0:
         raise ParameterError("--seed", args.seed, "must be an integer >= 0")
+    if args.vehicle is not None:
+        return _run_vehicle(args, resolved, out)
     check_plot(args)
     road = RoadSpectrum(args.road_class, config.scenario.V, config.iso8608)
     study = random_road_study(config.params, road, config.structure, args.runs, args.duration, args.seed, dt=config.scenario.dt)
@@ -57,4 +61,22 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
         save_figure(random_road_figure(config.params, config.structure, road, study), args.plot)
     out.emit(args.json, lambda: study, lambda: format_study(study))
+    return 0
+
+
+def _run_vehicle(args: argparse.Namespace, resolved: Resolved, out: Output) -> int:
+    """A vehicle with axles on the rigid random road (:mod:`wheelhop.analysis.studies.axle_random_road`)."""
+    from wheelhop.analysis.cli.vehicles import vehicle_config
+    from wheelhop.analysis.studies.axle_random_road import axle_random_road_study, format_axle_study
+    from wheelhop.analysis.studies.random_road import RoadSpectrum
+    from wheelhop.model.errors import ParameterError
+
+    if resolved.case.structure.N and "N" in resolved.given:
+        raise ParameterError(resolved.given["N"], resolved.case.structure.N, "a vehicle rides the random road rigid: give 0 or leave it out")
+    if args.plot:
+        raise ParameterError("--plot", args.plot, "has no figure for a vehicle with axles yet (use --json)")
+    vehicle, config = vehicle_config(args, resolved)
+    road = RoadSpectrum(args.road_class, config.scenario.V, config.iso8608)
+    study = axle_random_road_study(vehicle, config.params, road, args.runs, args.duration, args.seed, dt=config.scenario.dt)
+    out.emit(args.json, lambda: {**study, "vehicle": args.vehicle}, lambda: format_axle_study(study))
     return 0

@@ -77,7 +77,7 @@ def _run_vehicle(args: argparse.Namespace, resolved: Any, out: Output) -> int:
     """A vehicle with axles on the road the options describe (see
     :mod:`wheelhop.analysis.studies.axle_run`)."""
     from wheelhop.analysis.cli.vehicles import vehicle_config
-    from wheelhop.analysis.studies.axle_run import axle_summary, format_axle_run, run_axles
+    from wheelhop.analysis.studies.axle_run import axle_scenario, axle_summary, format_axle_run, run_axles
     from wheelhop.analysis.studies.progress import time_progress
     from wheelhop.model.errors import ParameterError
 
@@ -87,7 +87,7 @@ def _run_vehicle(args: argparse.Namespace, resolved: Any, out: Output) -> int:
     if config.structure.static_correction:
         raise ParameterError("--set truncation", "static", "applies to the quarter car, not to a vehicle with axles")
     solver = crossing_solver(args)
-    scenario = road_from(args).scenario(config.scenario, config.iso8608)
+    scenario = axle_scenario(road_from(args), config.scenario, config.iso8608, vehicle)
     check_plot(args)
     s = config.structure
     with time_progress(scenario.tmax, f"simulate {args.vehicle} ({args.contact})") as progress:
