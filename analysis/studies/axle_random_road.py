@@ -23,6 +23,7 @@ from wheelhop.analysis.studies.axle_run import axle_setup, pitch_acceleration, r
 from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.random_road import RoadSpectrum, loss_of_contact_probability
 from wheelhop.model.arguments import checked, integer_in
+from wheelhop.model.errors import SolverError
 from wheelhop.model.physics.axles import BodiesOnAxles
 from wheelhop.model.physics.iso8608 import ISO8608Profile
 from wheelhop.model.physics.parameters import Parameters, to_kmh
@@ -49,11 +50,13 @@ def axle_monte_carlo(vehicle: BodiesOnAxles, params: Parameters, road: RoadSpect
                      seed: int = 0, dt: float = 1e-3, flight: bool = True, show_progress: bool = True) -> dict[str, Any]:  # fmt: skip
     """The vehicle on ``runs`` seeded profiles (see the module docstring): the mean over runs of
     each run's RMS (bonded) and its standard error, and each axle's fraction of time in flight
-    (unilateral)."""
+    (unilateral; None, with ``flight_failed`` saying why, if a run with loss of contact fails, as
+    when the contact chatters)."""
     tmax = settle + duration
     loads = [W for W, _ in vehicle.static_loads(params.g)]
     values: dict[str, list[float]] = {}
     fractions: list[list[float]] = []
+    failed: str | None = None
     for k in progress(range(runs), f"Monte Carlo class {road.road_class}", show_progress):
         profile = ISO8608Profile(road.road_class, road.speed * tmax + max(vehicle.offsets()) + 1.0, seed=seed + k, spec=road.spec)
         scenario = Scenario(V=road.speed, tmax=tmax, dt=dt, road=profile)
@@ -66,8 +69,13 @@ def axle_monte_carlo(vehicle: BodiesOnAxles, params: Parameters, road: RoadSpect
         found.update({f"Q_dyn_{i + 1}": _window_rms(t, R[:, i] - W, settle) for i, W in enumerate(loads)})
         for name, value in found.items():
             values.setdefault(name, []).append(value)
-        if flight:
-            free = run_axles(vehicle, params, 0, scenario, contact="unilateral")
+        if flight and failed is None:
+            try:
+                free = run_axles(vehicle, params, 0, scenario, contact="unilateral")
+            except SolverError as exc:  # the contact chatters: no fraction, said why
+                failed = f"run {k + 1} (seed {seed + k}) with loss of contact failed: {exc}"
+                fractions = []
+                continue
             keep = free.t >= settle
             s = free.s[keep][:, free.contact_columns(0)]
             fractions.append([float(np.trapezoid(1.0 - s[:, i], free.t[keep]) / duration) for i in range(len(loads))])
@@ -81,6 +89,7 @@ def axle_monte_carlo(vehicle: BodiesOnAxles, params: Parameters, road: RoadSpect
         "rms_bonded_sem": {k: sem(v) for k, v in values.items()},
         "flight_fraction": None if flights is None else [float(x) for x in flights.mean(axis=0)],
         "flight_fraction_sem": None if flights is None else [sem(list(flights[:, i])) for i in range(flights.shape[1])],
+        "flight_failed": failed,
     }
 
 
@@ -118,6 +127,8 @@ def format_axle_study(study: dict[str, Any]) -> str:
              f"{'output':<16} {'band integral':>14} {'Monte Carlo (bonded)':>26}"]  # fmt: skip
     for key, value in study["rms_band_integral"].items():
         lines.append(f"{key:<16} {value:14.5g} {mc['rms_bonded'][key]:14.5g}{pm(mc['rms_bonded_sem'][key])}")
+    if mc["flight_failed"]:
+        lines.append(f"no simulated time in flight: {mc['flight_failed']}")
     for i, p in enumerate(study["p_loss_of_contact"]):
         simulated = "" if mc["flight_fraction"] is None else f", simulated {mc['flight_fraction'][i]:.4f}{pm(mc['flight_fraction_sem'][i])}"
         lines.append(f"axle {i + 1}: fraction of time in flight, Gaussian estimate P(Q < 0) = {p:.4f}{simulated}")
