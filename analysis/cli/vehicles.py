@@ -52,3 +52,18 @@ def vehicle_config(args: argparse.Namespace, resolved: Any) -> tuple[Any, Any]:
     if speed is not None and "V" not in resolved.given:
         config = config.with_values(V=from_kmh(speed))
     return vehicle, config
+
+
+def run_setup(args: argparse.Namespace, resolved: Any, road: Any) -> Any:
+    """The :class:`~wheelhop.analysis.studies.parallel.RunSetup` of a study's runs (a sweep, a
+    lift-off map): the quarter car's, or with ``--vehicle`` the vehicle's
+    (:class:`~wheelhop.analysis.studies.axle_sweep.AxleRunSetup`)."""
+    from wheelhop.analysis.cli.options import solver_from
+    from wheelhop.analysis.studies.parallel import RunSetup
+
+    if getattr(args, "vehicle", None) is None:
+        return RunSetup(resolved.case, road, args.contact, solver_from(args))
+    from wheelhop.analysis.studies.axle_sweep import AxleRunSetup
+
+    vehicle, config = vehicle_config(args, resolved)
+    return AxleRunSetup(config, road, args.contact, solver_from(args), vehicle=vehicle)

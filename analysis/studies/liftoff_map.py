@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from wheelhop.analysis.studies.parallel import RunSetup, RunTask, run_many, run_task
+from wheelhop.analysis.studies.parallel import RunSetup, run_many, run_task
 from wheelhop.analysis.studies.progress import progress
 from wheelhop.analysis.studies.sweep import Axis, check_axis, field_metadata
 from wheelhop.model.arguments import checked
@@ -33,7 +33,7 @@ def onset(setup: RunSetup, speed_kmh: float, name: str, low: float, high: float,
     """
 
     def lifts(value: float) -> bool:
-        row = run_task(RunTask("onset", setup, (("speed", speed_kmh), (name, value))))
+        row = run_task(setup.task("onset", (("speed", speed_kmh), (name, value))))
         if row["status"] != "ok":
             raise ParameterError(name, value, f"the run at {speed_kmh} km/h failed: {row['error']}")
         return row["lift_offs"] > 0
@@ -86,7 +86,9 @@ def liftoff_map(
     """T_LC and lift-off counts over (speed, ``name``), and the onset curve.
 
     Returns ``{"speeds_kmh", "name", "values", "t_lc" (nv, ns), "lift_offs" (nv, ns), "onset",
-    "failures"}``.
+    "failures"}``, and for a vehicle with axles (a setup whose rows carry it,
+    :class:`~wheelhop.analysis.studies.axle_sweep.AxleRunSetup`) ``"first_lift_off_axle"`` (nv, ns):
+    the axle that leaves the road first (1 = the front; None where none does).
     """
     if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol > 0:
         raise ParameterError("tol", tol, "must be > 0")
@@ -100,10 +102,12 @@ def liftoff_map(
     setup.validate()
     integer = field_metadata(name)["kind"] == "int"
     tol = 1 if integer else tol
-    tasks: list[Any] = [RunTask(f"{i}:{j}", setup, (("speed", s), (name, v))) for i, v in enumerate(vals) for j, s in enumerate(speeds)]
+    tasks: list[Any] = [setup.task(f"{i}:{j}", (("speed", s), (name, v))) for i, v in enumerate(vals) for j, s in enumerate(speeds)]
     tasks += [OnsetTask(f"onset:{j}", setup, s, name, min(vals), max(vals), tol, integer) for j, s in enumerate(speeds)]
     t_lc = np.full((len(vals), len(speeds)), math.nan)
     lifts = np.full((len(vals), len(speeds)), -1)
+    first_axle = np.zeros((len(vals), len(speeds)), dtype=int)  # a vehicle with axles' rows say which axle lifts off first
+    axles = "first_lift_off_axle" in setup.columns()
     failures: list[dict[str, Any]] = []
     onsets: dict[int, dict[str, Any]] = {}
     for row in progress(run_many(tasks, workers, client), "lift-off map", show_progress, total=len(tasks)):
@@ -118,6 +122,7 @@ def liftoff_map(
         i, j = (int(k) for k in row["id"].split(":"))
         if row["status"] == "ok":
             t_lc[i, j], lifts[i, j] = row["t_lc"], row["lift_offs"]
+            first_axle[i, j] = row.get("first_lift_off_axle") or 0
         else:
             failures.append({"speed_kmh": speeds[j], name: vals[i], "error": row["error"]})
     return {
@@ -130,6 +135,7 @@ def liftoff_map(
         "tolerance": tol,
         "unit": field_metadata(name).get("unit", "-"),
         "failures": failures,
+        **({"first_lift_off_axle": [[int(x) if x > 0 else None for x in row] for row in first_axle]} if axles else {}),
     }
 
 

@@ -99,6 +99,14 @@ class RunSetup:
         """A JSON-ready description (for a sweep's resume check)."""
         return {"config": self.config.to_toml(), "road": self.road.describe(), "contact": self.contact, "solver": self.solver.describe()}
 
+    def columns(self) -> tuple[str, ...]:
+        """The figures each run's row carries."""
+        return RESULT_COLUMNS
+
+    def task(self, id: str, values: tuple[tuple[str, float], ...] = ()) -> RunTask:
+        """The task of one run (its id, the values it sets)."""
+        return RunTask(id, self, values)
+
 
 @dataclass(frozen=True)
 class RunTask:

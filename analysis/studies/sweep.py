@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from wheelhop.analysis.studies.config import Config
-from wheelhop.analysis.studies.parallel import ALIASES, RESULT_COLUMNS, RunSetup, RunTask, check_workers, connect, run_many
+from wheelhop.analysis.studies.parallel import ALIASES, RESULT_COLUMNS, RunSetup, check_workers, connect, run_many
 from wheelhop.analysis.studies.progress import progress
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
@@ -250,7 +250,7 @@ def plan_sweep(
         "seed": seed,
         "setup": setup.describe(),
     }
-    return SweepPlan(setup, axes, samples, seed, SweepFile(out, spec, [a.name for a in axes]), workers, scheduler)
+    return SweepPlan(setup, axes, samples, seed, SweepFile(out, spec, [a.name for a in axes], setup.columns()), workers, scheduler)
 
 
 @checked()
@@ -263,7 +263,7 @@ def sweep(plan: SweepPlan, retry_failed: bool = False, show_progress: bool = Tru
             plan.file.drop_failed()
         done = plan.file.done()
         tasks = (
-            RunTask(f"{i:06d}", plan.setup, tuple(values.items()))
+            plan.setup.task(f"{i:06d}", tuple(values.items()))
             for i, values in enumerate(design(plan.axes, plan.samples, plan.seed))
             if f"{i:06d}" not in done
         )

@@ -8,8 +8,9 @@ from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.exits import EXIT_FAILED
 from wheelhop.analysis.cli.flags import Resolved, refuse_given
 from wheelhop.analysis.cli.limits import Size
-from wheelhop.analysis.cli.options import add_contact, add_modes, add_workers, check_plot, solver_from, workers_from
+from wheelhop.analysis.cli.options import add_contact, add_modes, add_vehicle, add_workers, check_plot, workers_from
 from wheelhop.analysis.cli.output import Output
+from wheelhop.analysis.cli.vehicles import run_setup
 
 HELP = "where the wheel leaves the road over speed and bump height (or another field)"
 KIND = CONFIG
@@ -25,6 +26,7 @@ def setup(p: argparse.ArgumentParser) -> None:
     add_workers(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster")
     p.add_argument("--compiled", action="store_true", help="use the compiled fast path")
+    add_vehicle(p, "a vehicle with axles instead of the quarter car (the map adds which axle leaves the road first)")
 
 
 def _axes(args: argparse.Namespace) -> tuple[tuple[float, ...], tuple]:
@@ -49,13 +51,13 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.liftoff_map import format_map, liftoff_map
-    from wheelhop.analysis.studies.parallel import ALIASES, RunSetup, check_workers, connect
+    from wheelhop.analysis.studies.parallel import ALIASES, check_workers, connect
     from wheelhop.analysis.studies.roads import RoadSpec
 
     resolved = case_from(args)
     speeds, values = _axes(args)
     refuse_given(resolved, {"V": "--speeds", ALIASES.get(args.param, args.param): f"--param {args.param}"})
-    setup = RunSetup(resolved.case, RoadSpec(), args.contact, solver_from(args))
+    setup = run_setup(args, resolved, RoadSpec())
     check_plot(args)
     client = connect(args.scheduler) if args.scheduler else None
     if client is None:

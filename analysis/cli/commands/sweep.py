@@ -8,8 +8,9 @@ from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.exits import EXIT_FAILED
 from wheelhop.analysis.cli.flags import Resolved, named, refuse_given
 from wheelhop.analysis.cli.limits import Size
-from wheelhop.analysis.cli.options import add_contact, add_road, add_run, add_workers, check_plot, road_from, solver_from, workers_from
+from wheelhop.analysis.cli.options import add_contact, add_road, add_run, add_vehicle, add_workers, check_plot, road_from, workers_from
 from wheelhop.analysis.cli.output import Output
+from wheelhop.analysis.cli.vehicles import run_setup
 
 HELP = "many runs over a grid or a random design, in parallel, resumable"
 KIND = CONFIG
@@ -26,6 +27,7 @@ def setup(p: argparse.ArgumentParser) -> None:
     add_workers(p)
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask cluster (needs wheelhop[dask])")
     p.add_argument("--retry-failed", action="store_true", help="run the failed runs of the file again")
+    add_vehicle(p, "a vehicle with axles instead of the quarter car (its rows add the pitch and each axle's figures)")
     add_road(p)
 
 
@@ -51,14 +53,14 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
-    from wheelhop.analysis.studies.parallel import ALIASES, RunSetup
+    from wheelhop.analysis.studies.parallel import ALIASES
     from wheelhop.analysis.studies.sweep import format_summary, plan_sweep, sweep
     from wheelhop.model.errors import ParameterError
 
     resolved = case_from(args)
     axes = _axes(args)
     refuse_given(resolved, {ALIASES.get(a.name, a.name): f"--vary {a.name}" for a in axes})
-    setup = RunSetup(resolved.case, road_from(args), args.contact, solver_from(args))
+    setup = run_setup(args, resolved, road_from(args))
     check_plot(args)
     if args.design_seed is not None and args.samples is None:
         raise ParameterError("--design-seed", args.design_seed, "applies to a random design: give --samples, or leave it out for the grid")
