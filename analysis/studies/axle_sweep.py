@@ -73,6 +73,7 @@ class AxleRunSetup(RunSetup):
         axles = tuple(f"{c}_{i + 1}" for i in range(self.vehicle.n_axles) for c in AXLE_COLUMNS)
         return (*own, "pitch_acc_rms", "first_lift_off_axle", *axles, *STATUS)
 
+    @checked()
     def task(self, id: str, values: tuple[tuple[str, float], ...] = ()) -> RunTask:
         return AxleRunTask(id, self, values)
 

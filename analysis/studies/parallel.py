@@ -103,6 +103,7 @@ class RunSetup:
         """The figures each run's row carries."""
         return RESULT_COLUMNS
 
+    @checked()
     def task(self, id: str, values: tuple[tuple[str, float], ...] = ()) -> RunTask:
         """The task of one run (its id, the values it sets)."""
         return RunTask(id, self, values)
