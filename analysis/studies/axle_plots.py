@@ -105,3 +105,32 @@ def axle_bode_figure(study: dict[str, Any], name: str) -> Figure:
     suptitle(fig, f"{name} on the rigid road at {study['speed_kmh']:g} km/h: frequency responses with the exact wheelbase delay")
     figure_legend(fig, list(axes[0]))
     return fig
+
+
+@checked()
+def axle_random_road_figure(vehicle: Any, road: Any, study: dict[str, Any], name: str) -> Figure:
+    """The response PSDs |H|^2 G_z over the ISO 8608 band, with the axles' correlated inputs: the
+    body's acceleration, the pitch acceleration and each axle's dynamic tyre force, each labelled
+    with its RMS (band integral, and Monte Carlo)."""
+    from wheelhop.analysis.studies.axle_bode import axle_responses
+
+    f = np.geomspace(*road.band_hz, 800)
+    G = road.height_psd(f)
+    H = axle_responses(vehicle, f, road.speed)
+    band, mc = study["rms_band_integral"], study["monte_carlo"]["rms_bonded"]
+    fig = new_figure(13.5, 4.8)
+    axes = fig.subplots(1, 3)
+    panels = [("body acceleration", "(m/s²)²/Hz", ACC, ["body_acc"]), ("pitch acceleration", "(rad/s²)²/Hz", "rad/s²", ["pitch_acc"]),
+              ("dynamic tyre force", "N²/Hz", "N", [k for k in H if k.startswith("Q_dyn_")])]  # fmt: skip
+    colour = 0
+    for ax, (quantity, psd_unit, u, keys) in zip(axes, panels):
+        for key in keys:
+            who = f"axle {key.rpartition('_')[2]}" if key.startswith("Q_dyn_") else quantity
+            ax.loglog(f, np.abs(H[key]) ** 2 * G, color=f"C{colour}", lw=1.0, label=f"{who}: RMS {band[key]:.3g} {u} (Monte Carlo {mc[key]:.3g})")
+            colour += 1
+        ax.set_xlabel(label("frequency f", "Hz"))
+        ax.set_ylabel(label(f"PSD of the {quantity}", psd_unit))
+        title(ax, f"{quantity}, correlated axle inputs")
+    suptitle(fig, f"{name} on an ISO 8608 class {study['class']} road at {study['speed_kmh']:g} km/h (rigid)")
+    figure_legend(fig, list(axes))
+    return fig

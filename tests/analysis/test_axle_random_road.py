@@ -75,3 +75,18 @@ def test_the_command_refuses_the_beam(capsys: pytest.CaptureFixture[str]) -> Non
     code = main(["random-road", "--vehicle", "half-car", "--modes", "3"])
     err = capsys.readouterr().err
     assert code == 2 and "rigid" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_figure() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from figure_checks import check_figure
+
+    from wheelhop.analysis.studies.axle_plots import axle_random_road_figure
+    from wheelhop.analysis.studies.axle_random_road import axle_random_road_study
+    from wheelhop.model.physics.vehicle_library import built_in
+
+    road = RoadSpectrum("C", V)
+    study = axle_random_road_study(built_in("truck-3"), Parameters(), road, runs=1, duration=3.0, show_progress=False)
+    check_figure(axle_random_road_figure(built_in("truck-3"), road, study, "truck-3"), "random_road_vehicle")

@@ -73,10 +73,14 @@ def _run_vehicle(args: argparse.Namespace, resolved: Resolved, out: Output) -> i
 
     if resolved.case.structure.N and "N" in resolved.given:
         raise ParameterError(resolved.given["N"], resolved.case.structure.N, "a vehicle rides the random road rigid: give 0 or leave it out")
-    if args.plot:
-        raise ParameterError("--plot", args.plot, "has no figure for a vehicle with axles yet (use --json)")
     vehicle, config = vehicle_config(args, resolved)
+    check_plot(args)
     road = RoadSpectrum(args.road_class, config.scenario.V, config.iso8608)
     study = axle_random_road_study(vehicle, config.params, road, args.runs, args.duration, args.seed, dt=config.scenario.dt)
+    if args.plot:
+        from wheelhop.analysis.studies.axle_plots import axle_random_road_figure
+        from wheelhop.analysis.studies.plots import save_figure
+
+        save_figure(axle_random_road_figure(vehicle, road, study, args.vehicle), args.plot)
     out.emit(args.json, lambda: {**study, "vehicle": args.vehicle}, lambda: format_axle_study(study))
     return 0
