@@ -475,15 +475,21 @@ def liftoff_map_figure(found: dict) -> Figure:
     values = np.array(found["values"])
     name = found["name"]
     u = found.get("unit", "-") or "-"
-    fig = new_figure(13, 5.2)
-    axes = fig.subplots(1, 2)
+    keys = ("t_lc", "lift_offs", *(("first_lift_off_axle",) if "first_lift_off_axle" in found else ()))  # a vehicle with axles: which leaves first
+    fig = new_figure(6.5 * len(keys), 5.2)
+    axes = fig.subplots(1, len(keys))
     onset = [(o["speed_kmh"], o["onset"]) for o in found["onset"] if o["onset"] is not None]
     whole = [o["speed_kmh"] for o in found["onset"] if o["onset"] is None and o["note"].startswith("lift-off across")]
     integer = found["tolerance"] == 1 and np.issubdtype(values.dtype, np.integer)
     how = "the first integer" if integer else f"bisection to {found['tolerance']:g} {u}"
-    for ax, key in ((axes[0], "t_lc"), (axes[1], "lift_offs")):
+    for ax, key in zip(axes, keys):
         data = np.array([[np.nan if x is None else x for x in row] for row in found[key]], dtype=float)
-        if key == "lift_offs":
+        if key == "first_lift_off_axle":
+            top = int(np.nanmax(data)) if np.isfinite(data).any() else 1
+            cmap = _colormap("viridis", top)
+            image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap=cmap, norm=BoundaryNorm(np.arange(0.5, top + 1.5), cmap.N))
+            fig.colorbar(image, ax=ax, label=label("first axle to lift off (1: the front)", "-"), ticks=range(1, top + 1))
+        elif key == "lift_offs":
             top = int(np.nanmax(data)) if np.isfinite(data).any() else 0
             cmap = _colormap("magma", top + 1)
             image = ax.pcolormesh(speeds, values, data, shading="nearest", cmap=cmap, norm=BoundaryNorm(np.arange(-0.5, top + 1.5), cmap.N))
@@ -499,7 +505,7 @@ def liftoff_map_figure(found: dict) -> Figure:
         ax.set_ylabel(axis_label(name))
         if integer:
             integer_ticks(ax.yaxis)
-        title(ax, f"{words(key)} over speed and {words(name)}")
+        title(ax, f"{'first axle to lift off' if key == 'first_lift_off_axle' else words(key)} over speed and {words(name)}")
         if len(speeds) <= 12:
             ax.set_xticks(speeds)
     figure_legend(fig, list(axes))

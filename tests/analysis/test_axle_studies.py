@@ -70,6 +70,16 @@ def test_the_decoupled_half_cars_lift_off_map_is_the_quarter_cars(capsys: pytest
     for qrow, vrow, axles in zip(q["lift_offs"], v["lift_offs"], v["first_lift_off_axle"]):
         assert vrow == [2 * n for n in qrow]
         assert axles == [1 if n else None for n in qrow]
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from figure_checks import check_figure
+
+    from wheelhop.analysis.studies.plots import liftoff_map_figure
+
+    fig = liftoff_map_figure(v)
+    assert len(fig.axes) == 6  # three maps and their colour bars
+    check_figure(fig, "liftoff_map_vehicle")
 
 
 def test_the_studies_refuse_a_bad_vehicle(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
