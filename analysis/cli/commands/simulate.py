@@ -67,9 +67,8 @@ def crossing_solver(args: argparse.Namespace) -> Any:
         return None
     solver = solver_from(args)
     if Capability.CROSSINGS not in type(solver).capabilities:
-        raise ParameterError(
-            "--method" if not args.compiled else "--compiled", args.method, "does not run a vehicle with axles (choose idas, cvodes or exponential)"
-        )
+        flag, value = ("--compiled", True) if args.compiled else ("--method", args.method)
+        raise ParameterError(flag, value, "does not run a vehicle with axles (choose idas, cvodes or exponential)")
     return solver
 
 
