@@ -67,3 +67,18 @@ def run_setup(args: argparse.Namespace, resolved: Any, road: Any) -> Any:
 
     vehicle, config = vehicle_config(args, resolved)
     return AxleRunSetup(config, road, args.contact, solver_from(args), vehicle=vehicle)
+
+
+def check_study_axes(setup: Any, names: list[str], option: str) -> None:
+    """Refuse a varied name that is a vehicle's value (``k_tyre_1``) where the study has no vehicle
+    with axles, or that this vehicle does not have (``k_tyre_3`` of a two-axle truck)."""
+    from wheelhop.analysis.studies.axle_sweep import AxleRunSetup, vehicle_field_metadata, vehicle_fields
+    from wheelhop.analysis.studies.config import Config
+    from wheelhop.model.errors import ParameterError
+
+    own = vehicle_fields(setup.vehicle) if isinstance(setup, AxleRunSetup) else ()
+    for name in names:
+        if name in own or name == "speed" or name in Config.names() or vehicle_field_metadata(name) is None:
+            continue
+        rule = f"is not a value of this vehicle ({', '.join(own)})" if own else "is a value of a vehicle with axles: give --vehicle"
+        raise ParameterError(option, name, rule)

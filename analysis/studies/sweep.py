@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from wheelhop.analysis.studies.axle_sweep import vehicle_field_metadata
 from wheelhop.analysis.studies.config import Config
 from wheelhop.analysis.studies.parallel import ALIASES, RESULT_COLUMNS, RunSetup, check_workers, connect, run_many
 from wheelhop.analysis.studies.progress import progress
@@ -44,8 +45,15 @@ class Axis:
 
 @checked()
 def field_metadata(name: str) -> dict[str, Any]:
-    """The metadata (kind, unit, doc, rule) of a field that can be varied (``speed`` included)."""
-    meta = Config.metadata(ALIASES.get(name, name))
+    """The metadata (kind, unit, doc, rule) of a field that can be varied (``speed`` included; a
+    vehicle with axles' values too, :func:`~wheelhop.analysis.studies.axle_sweep.vehicle_field_metadata`)."""
+    try:
+        meta = Config.metadata(ALIASES.get(name, name))
+    except ParameterError:
+        vehicle = vehicle_field_metadata(name)
+        if vehicle is None:
+            raise
+        return vehicle
     return {**meta, "unit": "km/h"} if name == "speed" else meta
 
 

@@ -82,11 +82,33 @@ def test_the_decoupled_half_cars_lift_off_map_is_the_quarter_cars(capsys: pytest
     check_figure(fig, "liftoff_map_vehicle")
 
 
+def test_a_sweep_over_the_vehicles_own_values(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """truck-2's body mass and rear tyre stiffness varied: each row is the run of the vehicle file
+    written with those values (another path to the same vehicle: its table)."""
+    out = tmp_path / "sweep.csv"
+    got = json_of(capsys, "sweep", "--vehicle", "truck-2", "--modes", "0", "--vary", "mass=12000,20000", "--vary", "k_tyre_2=3e6,4e6",
+                  "--out", str(out), "--workers", "1")  # fmt: skip
+    assert got["failed"] == 0 and len(got["rows"]) == 4
+    for row in got["rows"][::3]:
+        text = EXAMPLE.read_text().replace("mass = 16200.0", f"mass = {row['mass']!r}").replace("k_tyre = 3500e3", f"k_tyre = {row['k_tyre_2']!r}")
+        text = text.replace("speed = 90.0", "speed = 15.0")
+        path = tmp_path / "truck.toml"
+        path.write_text(text)
+        run = json_of(capsys, "simulate", "--vehicle", str(path), "--modes", "0")
+        assert run["vehicle"]["mass"] == row["mass"] and run["vehicle"]["axles"][1]["k_tyre"] == row["k_tyre_2"]
+        assert [row[k] for k in ("acc_rms", "Q_rms", "t_lc", "lift_offs")] == [run[k] for k in ("acc_rms", "Q_rms", "t_lc", "lift_offs")]
+    assert len({row["acc_rms"] for row in got["rows"]}) == 4
+
+
 def test_the_studies_refuse_a_bad_vehicle(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    for args in (["sweep", "--vary", "speed=10,20", "--out", str(tmp_path / "s.csv"), "--vehicle", "truck-9"],
-                 ["liftoff-map", "--vehicle", "half-car", "--compiled"]):  # fmt: skip
+    for args, words in (
+        (["sweep", "--vary", "speed=10,20", "--out", str(tmp_path / "s.csv"), "--vehicle", "truck-9"], "invalid choice"),
+        (["liftoff-map", "--vehicle", "half-car", "--compiled"], "does not run a vehicle with axles"),
+        (["sweep", "--vary", "k_tyre_1=1e6,2e6", "--out", str(tmp_path / "s.csv")], "give --vehicle"),
+        (["sweep", "--vehicle", "half-car", "--vary", "k_tyre_3=1e6,2e6", "--out", str(tmp_path / "s.csv")], "is not a value of this vehicle"),
+        (["liftoff-map", "--vehicle", "truck-2", "--param", "tractor_mass", "--range", "1000:2000:500"], "is not a value of this vehicle"),
+    ):
         code = main(args)
         err = capsys.readouterr().err
-        assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err
-        assert ("invalid choice" if "truck-9" in args else "does not run a vehicle with axles") in err
+        assert code == 2 and len(err.strip().splitlines()) == 1 and "Traceback" not in err and words in err
     assert not list(tmp_path.iterdir())

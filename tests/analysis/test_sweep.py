@@ -43,7 +43,7 @@ def test_axes_and_designs() -> None:
     assert len({(p["hE"], p["speed"]) for p in a}) == 7  # seven distinct points, not one repeated
     assert all(0.01 <= p["hE"] <= 0.2 and 5 <= p["speed"] <= 30 for p in a)
     for text, message in (
-        ("mass=1:2:1", "unknown parameter"),
+        ("spring=1:2:1", "unknown parameter"),
         ("hE=0.2:0.1:0.05", "STOP >= START"),
         ("hE=0.1", "START:STOP:STEP"),
         ("hE", "must have the form"),

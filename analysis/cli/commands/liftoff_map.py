@@ -10,7 +10,7 @@ from wheelhop.analysis.cli.flags import Resolved, refuse_given
 from wheelhop.analysis.cli.limits import Size
 from wheelhop.analysis.cli.options import add_contact, add_modes, add_vehicle, add_workers, check_plot, workers_from
 from wheelhop.analysis.cli.output import Output
-from wheelhop.analysis.cli.vehicles import run_setup
+from wheelhop.analysis.cli.vehicles import check_study_axes, run_setup
 
 HELP = "where the wheel leaves the road over speed and bump height (or another field)"
 KIND = CONFIG
@@ -58,6 +58,7 @@ def run(args: argparse.Namespace, out: Output) -> int:
     speeds, values = _axes(args)
     refuse_given(resolved, {"V": "--speeds", ALIASES.get(args.param, args.param): f"--param {args.param}"})
     setup = run_setup(args, resolved, RoadSpec())
+    check_study_axes(setup, [args.param], "--param")
     check_plot(args)
     client = connect(args.scheduler) if args.scheduler else None
     if client is None:

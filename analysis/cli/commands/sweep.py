@@ -10,7 +10,7 @@ from wheelhop.analysis.cli.flags import Resolved, named, refuse_given
 from wheelhop.analysis.cli.limits import Size
 from wheelhop.analysis.cli.options import add_contact, add_road, add_run, add_vehicle, add_workers, check_plot, road_from, workers_from
 from wheelhop.analysis.cli.output import Output
-from wheelhop.analysis.cli.vehicles import run_setup
+from wheelhop.analysis.cli.vehicles import check_study_axes, run_setup
 
 HELP = "many runs over a grid or a random design, in parallel, resumable"
 KIND = CONFIG
@@ -61,6 +61,7 @@ def run(args: argparse.Namespace, out: Output) -> int:
     axes = _axes(args)
     refuse_given(resolved, {ALIASES.get(a.name, a.name): f"--vary {a.name}" for a in axes})
     setup = run_setup(args, resolved, road_from(args))
+    check_study_axes(setup, [a.name for a in axes], "--vary")
     check_plot(args)
     if args.design_seed is not None and args.samples is None:
         raise ParameterError("--design-seed", args.design_seed, "applies to a random design: give --samples, or leave it out for the grid")
