@@ -70,3 +70,16 @@ def test_an_articulated_vehicle_from_a_table() -> None:
     assert case.passages[0].vehicle == v and case.structure.kinds == ("articulated-3-2",)
     with pytest.raises(ParameterError, match="trailer_axles: must be one"):
         BridgeCase.from_toml(text.split("[[vehicles.trailer_axles]]")[0])
+
+
+@pytest.mark.parametrize("command", ["simulate", "modes", "bode", "random-road", "sweep", "liftoff-map", "bridge"])
+def test_one_vehicle_option_on_every_command(capsys: pytest.CaptureFixture[str], command: str) -> None:
+    """The one --vehicle option (options.add_vehicle): every command names the built-in vehicles
+    and refuses an unknown one alike; the bridge also takes the other kinds."""
+    from wheelhop.analysis.cli.options import vehicle_names
+    from wheelhop.model.physics.vehicle_library import AXLE_LIBRARY
+
+    code, _, err = run(capsys, command, "--vehicle", "truck-9")
+    names = vehicle_names(kinds=command == "bridge")
+    assert code == 2 and f"invalid choice: 'truck-9' (choose from {', '.join(names)}, or give a FILE.toml)" in err
+    assert set(AXLE_LIBRARY.names()) | {"quarter-car"} <= set(names)
