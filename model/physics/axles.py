@@ -8,7 +8,9 @@ tyre (k_t,i, c_t,i, radius r0_i, width bL_i) between the axle and the road, with
 
 Displacements are down positive (as the quarter car's u1, u2), the pitch theta nose down
 positive, so the body above axle i moves by z + a_i theta. With S_i = k_s,i (z + a_i theta - u_i)
-+ c_s,i (z' + a_i theta' - u_i') and the tyre force R_i (s_i (k_t,i dz_i + c_t,i dz_i')):
++ c_s,i (z' + a_i theta' - u_i') + F_i (F_i an actuator's force between the body and the axle,
+positive pushing them apart: the crossing model's input u at the axle's contact point) and the tyre
+force R_i (s_i (k_t,i dz_i + c_t,i dz_i')):
 
     M z''      = M g - sum S_i
     J theta''  = - sum a_i S_i
@@ -139,7 +141,7 @@ class BodiesOnAxles(CrossingVehicle):
             above = sum(C[i][k] * q[k] for k in range(nq))
             above_rate = sum(C[i][k] * dq[k] for k in range(nq))
             stroke, rate = above - u[i], above_rate - du[i]
-            S = ks * stroke + cs * rate
+            S = ks * stroke + cs * rate + p.actuator
             dz = u[i] - p.wC - p.rC
             dzd = du[i] - p.deck_rate - p.rCd
             R_if = kt * dz + ct * dzd
@@ -150,7 +152,7 @@ class BodiesOnAxles(CrossingVehicle):
             wheel_acc.append((m * g + S - R) / m)
             Q = [Qk - S * C[i][k] for k, Qk in enumerate(Q)]
             energy += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * p.s * kt * dz**2 - g * m * u[i]
-            dissipation += cs * rate**2 + p.s * ct * dzd**2
+            dissipation += cs * rate**2 + p.s * ct * dzd**2 + p.actuator * rate  # with the power the actuator takes
         if diagonal:
             qdd = [Qk / Mk for Qk, Mk in zip(Q, Mq)]
         else:

@@ -168,8 +168,9 @@ class CrossingModel:
 
     Attributes
     ----------
-    t, x, s, base : casadi.SX
-        Time [s], state, contact states (one per contact point, :attr:`contacts`), base values.
+    t, x, s, u, base : casadi.SX
+        Time [s], state, contact states (one per contact point, :attr:`contacts`), actuator forces
+        (one per contact point, :attr:`DeckPoint.actuator`; 0 where no actuator acts) [N], base values.
     xdot : casadi.SX
         The first-order right-hand side.
     guards : casadi.SX
@@ -210,6 +211,7 @@ class CrossingModel:
         self.t = ca.SX.sym("t")
         self.x = ca.SX.sym("x", self.nx)
         self.s = ca.SX.sym("s", self.nc)
+        self.u = ca.SX.sym("u", self.nc)  # an actuator force at each contact point (DeckPoint.actuator)
         self.base = ca.SX.sym("base", len(names))
         b = {n: self.base[i] for i, n in enumerate(names)}
         L, EI, mu, lf, g = b["L"], b["EI"], b["mu"], b["load_factor"], b["g"]
@@ -250,7 +252,7 @@ class CrossingModel:
                 h, slope = road_fn(xi0 + val["w"] * self.t, theta)
                 own.append(DeckPoint(x=xj, v=val["v"], phi=phi, dphi=dphi, ddphi=ddphi, wC=ca.dot(phi, T), wt=ca.dot(phi, Td), wx=ca.dot(dphi, T),
                                      rC=-h, rCd=-val["w"] * slope, s=self.s[c], acc=acc[c], law=switching_law,
-                                     patch=functools.partial(patch_shape, law, kappa, xj, L=L)))  # fmt: skip
+                                     patch=functools.partial(patch_shape, law, kappa, xj, L=L), actuator=self.u[c]))  # fmt: skip
                 c += 1
             y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
             block = cls.crossing_block(val, y, own, g)

@@ -74,6 +74,9 @@ class DeckPoint:
     law : the switching contact law (:class:`~wheelhop.model.physics.contact.ContactLaw`).
     patch : ``psi = patch(dC2)``: the modal shape (N,) of a tyre patch of squared length dC2
         [m^2] centred at x, by the structure's pressure law.
+    actuator : the force of an actuator at the point [N], between the vehicle's body and the
+        point's axle, positive pushing them apart (as the quarter car's u); a kind without
+        actuators ignores it.
     """
 
     x: ca.SX
@@ -90,6 +93,7 @@ class DeckPoint:
     acc: ca.SX
     law: Any
     patch: Callable[[ca.SX], ca.SX]
+    actuator: Any = 0.0
 
     @property
     def deck_rate(self) -> ca.SX:

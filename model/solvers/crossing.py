@@ -39,7 +39,7 @@ from wheelhop.model.physics.crossing import (
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_kind import StaticDeck
 from wheelhop.model.physics.vehicles import Passage
-from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
+from wheelhop.model.solvers.base import Actuator, Capability, Need, Progress, Run, SchemeFacts, Solver
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
 from wheelhop.model.solvers.events import Event, EventKind
@@ -69,7 +69,9 @@ class CrossingProblem:
         self.needs = (Need(Capability.CROSSINGS, "solver"),)
         switching = [i for i, on in enumerate(model.structure.switching) if on]
         self.guard = ca.mmin(model.guards[switching]) if switching else ca.SX(1.0)
-        self._u = ca.SX.sym("u")
+        self._u = model.u
+        #: The actuator forces a run's actuator gives, one per contact point (the loop's u).
+        self.n_inputs = model.nc
         self.P = ca.vertcat(model.base, self._u, model.s, ca.SX.sym("t0"), ca.SX.sym("t1"))
         n = self.P.numel()
         inside = ca.fmin(ca.fmax(model.t, self.P[n - 2] + ROAD_INSET), self.P[n - 1] - ROAD_INSET)
@@ -83,7 +85,7 @@ class CrossingProblem:
     # -- the symbolic problem ------------------------------------------------------------------------
 
     def interval_dynamics(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
-        """P = [base, u, s, t0, t1] and (xdot, guard, integrands), with time held strictly inside
+        """P = [base, u, s, t0, t1] (u one force per contact point) and (xdot, guard, integrands), with time held strictly inside
         [t0, t1] (:data:`~wheelhop.model.solvers.problem.ROAD_INSET`) so that no step sees the far
         side of a stop."""
         m, P = self.model, self.P
@@ -110,7 +112,7 @@ class CrossingProblem:
     def linear_key(self, P: np.ndarray) -> Any:
         """What :meth:`linear_part` depends on: base (the span's and the vehicles' values) and s."""
         nb = self.model.base.numel()
-        return np.ascontiguousarray(P[: nb + 1 + self.model.nc]).tobytes()
+        return np.ascontiguousarray(P[: nb + 2 * self.model.nc]).tobytes()
 
     def linear_part(self, P: np.ndarray) -> np.ndarray:
         """The Jacobian of the right-hand side with every vehicle off the span: the span's modes as
@@ -121,7 +123,7 @@ class CrossingProblem:
         base = np.array(P[:nb], dtype=float)
         for o in m.kinematics_offsets:
             base[o + KINEMATICS.index("x0")] = -1e9
-        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + 1 : nb + 1 + m.nc], base))
+        return np.array(self._jacobian(0.0, np.zeros(m.nx), P[nb + m.nc : nb + 2 * m.nc], base))
 
     @functools.cached_property
     def _jacobian(self) -> ca.Function:
@@ -342,7 +344,7 @@ class CrossingProblem:
         return x
 
     def _P(self, base: np.ndarray, states: Any, t: float) -> np.ndarray:
-        return np.concatenate([base, [0.0], [float(s) for s in states], [t, math.inf]])
+        return np.concatenate([base, np.zeros(self.model.nc), [float(s) for s in states], [t, math.inf]])
 
     def _speed(self, base: np.ndarray, contact: int) -> float:
         return float(base[self.model.kinematics_offsets[self.vehicle_of(contact)] + KINEMATICS.index("v")])
@@ -378,6 +380,7 @@ def simulate_crossing(
     solver: Solver | None = None,
     cache: Cache | None = None,
     progress: Progress | None = None,
+    actuator: Actuator | None = None,
 ) -> Any:
     """Simulate vehicles crossing a span, with loss of contact, from rest.
 
@@ -403,6 +406,10 @@ def simulate_crossing(
         (a solver given here keeps its own tolerances).
     cache, progress
         As for :func:`~wheelhop.model.solvers.simulate.simulate`.
+    actuator : Actuator, optional
+        Actuator forces, sampled and held: ``force(t, x, state)`` gives one force per contact point
+        [N] (the model's ``u``: at an axle, between the body and the axle, positive pushing them
+        apart; ignored by the kinds without actuators).
 
     Returns
     -------
@@ -426,7 +433,9 @@ def simulate_crossing(
     note = ""
     if default and structure.riding:
         solver, note = _force_tolerance(solver, span, structure.N, float(g))
-    result = solver.solve(Run(problem, (span, float(g)), traffic, cache, progress=progress))
+    if actuator is not None and not (hasattr(actuator, "force") and hasattr(actuator, "sample_times")):
+        raise ParameterError("actuator", type(actuator).__name__, "must have force(t, x, state) and sample_times(tmax)")
+    result = solver.solve(Run(problem, (span, float(g)), traffic, cache, actuator, progress))
     result.stats.setdefault("scheme", f"{solver.name}, as given")
     result.stats["scheme"] += note
     return result

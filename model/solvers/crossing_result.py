@@ -44,6 +44,8 @@ class CrossingResult:
         at mid-span, between output points).
     cumulative : (n, 4)
         Integrals of :data:`~wheelhop.model.physics.crossing.CROSSING_INTEGRANDS` [J].
+    u : (n, nc), optional
+        The actuator forces held at each output point, one per contact point [N] (zero without one).
     """
 
     t: np.ndarray
@@ -61,6 +63,7 @@ class CrossingResult:
     kinds: tuple[str, ...]
     solver: dict[str, Any]
     stats: dict[str, Any] = field(default_factory=dict)
+    u: np.ndarray | None = None
 
     @property
     def T(self) -> np.ndarray:
@@ -279,7 +282,7 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     span, g = params
     # A switch names its contact point's vehicle (and the point, where the vehicle has several).
     events = [problem.named(e) for e in events]
-    values = signals(t_road[None, :], X.T, s.T, u[None, :], base)
+    values = signals(t_road[None, :], X.T, s.T, np.atleast_2d(np.asarray(u).T), base)
     named = {name: np.asarray(v).T for name, v in zip(CROSSING_SIGNALS, values)}
     out = {name: (named[name] if name in VEHICLE_SIGNALS or name in ("Tdd", "Tddd") else named[name].ravel()) for name in CROSSING_SIGNALS}
     bad = ~(np.isfinite(X).all(axis=1) & np.isfinite(out["R"]).all(axis=1))
@@ -297,4 +300,5 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
     return CrossingResult(
         t=t, x=X, s=s, signals=out, static_mid=static_mid, static_peak=peak, cumulative=cumulative, events=events, span=span, g=g,
         traffic=scenario, N=problem.model.N, kinds=problem.structure.kinds, solver=solver.describe(), stats=stats,
+        u=np.asarray(u, dtype=float).reshape(t.size, -1),
     )  # fmt: skip

@@ -54,7 +54,9 @@ class HybridRun:
         self.x = problem.initial_state(params, scenario, self.base)
         #: The contact states, one per contact (one for the quarter car, one per vehicle of a crossing).
         self.states: tuple[ContactState, ...] = problem.initial_contact
-        self.u = 0.0
+        #: The actuator's force: a number, or one per input where the problem has several (``n_inputs``).
+        self.n_inputs: int | None = getattr(problem, "n_inputs", None)
+        self.u: float | np.ndarray = 0.0 if self.n_inputs is None else np.zeros(self.n_inputs)
         self.qacc = np.zeros(problem.n_integrands)
         # Output points, in blocks: times, road-evaluation times, states (n, nx), contact states,
         # actuator forces and integrals (n, nq).
@@ -73,7 +75,7 @@ class HybridRun:
         return ", ".join(s.label for s in self.states)
 
     def P(self, t0: float, t1: float) -> np.ndarray:
-        return np.concatenate([self.base, [self.u], [float(s) for s in self.states], [t0, t1]])
+        return np.concatenate([self.base, np.atleast_1d(self.u), [float(s) for s in self.states], [t0, t1]])
 
     def record(self, t: float, x: np.ndarray, q: np.ndarray, t_eval: float | None = None) -> None:
         """One output point."""
@@ -291,10 +293,18 @@ class HybridRun:
                     stops.setdefault(float(ts), "actuator sample")
         return sorted(stops.items())
 
+    def force(self, t: float) -> float | np.ndarray:
+        """The actuator's force at t: a number, or ``n_inputs`` of them (a number given there acts
+        at every input)."""
+        u = self.actuator.force(t, self.x, self.state)
+        if self.n_inputs is None:
+            return float(u)
+        return np.broadcast_to(np.asarray(u, dtype=float), (self.n_inputs,)).copy()
+
     def run(self) -> Any:
         started = time.perf_counter()
         if self.actuator is not None:
-            self.u = float(self.actuator.force(0.0, self.x, self.state))
+            self.u = self.force(0.0)
         self.record(0.0, self.x, self.qacc)
         for stop, name in [*self.stops(), (self.tmax, "end")]:
             self.advance(stop)
@@ -312,7 +322,7 @@ class HybridRun:
                 # the tyre damper): the switch is at the stop, and its right limit is in the new mode.
                 self.switch(stop, self.x, self.qacc, at_stop=True)
             if self.actuator is not None:
-                self.u = float(self.actuator.force(stop, self.x, self.state))
+                self.u = self.force(stop)
             self.record(stop, self.x, self.qacc, t_eval=stop + ROAD_INSET)
         self.stats["wall_time"] = time.perf_counter() - started
         sizes = [b[0].size for b in self.blocks]
@@ -322,7 +332,7 @@ class HybridRun:
             t_road=np.concatenate([b[1] for b in self.blocks]),
             X=np.concatenate([b[2] for b in self.blocks]),
             s=np.repeat(np.array([b[3] for b in self.blocks]), sizes, axis=0),
-            u=np.repeat([b[4] for b in self.blocks], sizes),
+            u=np.repeat(np.array([b[4] for b in self.blocks]), sizes, axis=0),
             cumulative=np.concatenate([b[5] for b in self.blocks]),
             base=self.base,
             events=self.events,

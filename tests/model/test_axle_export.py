@@ -52,7 +52,7 @@ def test_the_crossing_block_is_m_inverse_of_f_minus_c_v_minus_k_x(name: str) -> 
     structure = CrossingStructure(N=2, kinds=(kind,))
     model, problem = build_crossing_model(structure, Flat()), crossing_problem(structure, Flat())
     base = problem.base_vector((Span(), G), Traffic(passages=(Passage(v, V=20.0, entry=5.0),), approach=200.0))
-    f = ca.Function("f", [model.t, model.x, model.s, model.base], [model.xdot])
+    f = ca.Function("f", [model.t, model.x, model.s, model.u, model.base], [model.xdot])
     d = numeric_matrices(v, G)
     n = d["M"].shape[0]
     rng = np.random.default_rng(7)
@@ -60,7 +60,7 @@ def test_the_crossing_block_is_m_inverse_of_f_minus_c_v_minus_k_x(name: str) -> 
         x = np.zeros(model.nx)
         y = rng.normal(scale=0.01, size=2 * n)
         x[model.state_offsets[0] :] = y
-        acc = np.array(f(0.0, x, np.ones(model.nc), base)).ravel()[model.state_offsets[0] + n :]
+        acc = np.array(f(0.0, x, np.ones(model.nc), 0.0, base)).ravel()[model.state_offsets[0] + n :]
         ref = np.linalg.solve(d["M"], d["F"] - d["C"] @ y[n:] - d["K"] @ y[:n])
         assert np.max(np.abs(acc - ref)) < 1e3 * EPS * np.max(np.abs(np.linalg.solve(d["M"], d["K"]))) * 0.01 + 1e3 * EPS * G
 

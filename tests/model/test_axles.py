@@ -107,7 +107,7 @@ def test_the_static_state_is_at_rest() -> None:
     traffic = Traffic(passages=(Passage(CAR, V=20.0, entry=5.0),), approach=200.0, duration=1.0)
     base = problem.base_vector((Span(), G), traffic)
     x = problem.initial_state((Span(), G), traffic, base)
-    xdot = np.array(ca.Function("f", [model.t, model.x, model.s, model.base], [model.xdot])(0.0, x, np.ones(model.nc), base)).ravel()
+    xdot = np.array(ca.Function("f", [model.t, model.x, model.s, model.u, model.base], [model.xdot])(0.0, x, np.ones(model.nc), 0.0, base)).ravel()
     assert np.max(np.abs(xdot[model.state_offsets[0] :])) < 64 * EPS * G
 
 
