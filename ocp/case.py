@@ -6,20 +6,27 @@ limits with the derived ones resolved (u_max = m1 g, travel_max from the road's 
 objective's weights, the controllers' settings and the static state. It is built once, at the
 entry point (:meth:`ControlCase.build`), and everything downstream reads its values from it: the
 limits are never re-derived and the road never re-sampled for them.
+
+A case may carry a vehicle with axles (:class:`~wheelhop.model.physics.axles.BodiesOnAxles`,
+an actuator at each axle, on the rigid road: :mod:`wheelhop.ocp.optimal.axle_plant`); without
+one it is the quarter car of ``params``. Its per-axle limits are :attr:`ControlCase.axles`
+(for the quarter car, its one axle's).
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.axles import BodiesOnAxles
 from wheelhop.model.physics.equations import Structure, build_model
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import StaticState, static_state
 from wheelhop.model.scenario import Scenario
-from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
+from wheelhop.ocp.settings import AxleLimits, ControllerSettings, ControlLimits, ControlWeights, axle_limits
 
 
 @dataclass(frozen=True, eq=False)
@@ -47,6 +54,10 @@ class ControlCase:
         The static state of the model (x0, Q0 = (m1 + m2) g [N], the patch length dC0 [m], ...).
     compiled : bool
         Compile the OCP's and the NMPC's interval Functions (cached on disk).
+    vehicle : BodiesOnAxles or None
+        A vehicle with axles, an actuator at each (None: the quarter car of ``params``).
+    axles : AxleLimits
+        The limits in force at each axle, front first (the quarter car: its one axle, ``limits``).
     """
 
     params: Parameters
@@ -58,6 +69,8 @@ class ControlCase:
     settings: ControllerSettings
     static: StaticState
     compiled: bool = False
+    vehicle: BodiesOnAxles | None = None
+    axles: AxleLimits | None = None
 
     @classmethod
     @checked()
@@ -71,20 +84,32 @@ class ControlCase:
         settings: ControllerSettings | None = None,
         compiled: bool = False,
         cache: Cache | None = None,
+        vehicle: BodiesOnAxles | None = None,
     ) -> ControlCase:
         """The case of a configuration: unset parts take their defaults (the paper's bump, the
         default structure, derived limits), the limits are resolved and the static state solved,
         once (its model taken from ``cache``, default :data:`wheelhop.model.cache.default_cache`).
         A structure with the static correction is refused (the controllers' linear model and the
-        OCP's plant do not support it)."""
+        OCP's plant do not support it). With a ``vehicle`` with axles, u_max derived is each axle's
+        sprung static load (:func:`~wheelhop.ocp.settings.axle_limits`) and ``limits.u_max`` the
+        largest of them."""
         if not isinstance(params, Parameters):
             raise ParameterError("params", type(params).__name__, "must be Parameters")
         scenario = scenario or Scenario()
         structure = structure or Structure()
         structure.refuse_static_correction("the controllers and the OCP")
         configured = limits or ControlLimits()
-        return cls(params, scenario, structure, configured.resolved(params, scenario), configured, weights or ControlWeights(),
-                   settings or ControllerSettings(), static_state(params, build_model(structure, cache)), bool(compiled))  # fmt: skip
+        if vehicle is not None and not isinstance(vehicle, BodiesOnAxles):
+            raise ParameterError("vehicle", type(vehicle).__name__, "must be a vehicle with axles (or None: the quarter car)")
+        resolved = configured.resolved(params, scenario)
+        if vehicle is None:
+            axles = AxleLimits.of(resolved)
+        else:
+            sprung = [W - a.mass * params.g for (W, _), a in zip(vehicle.static_loads(params.g), vehicle.all_axles())]
+            axles = axle_limits(configured, sprung, scenario)
+            resolved = dataclasses.replace(resolved, u_max=max(axles.u_max))
+        return cls(params, scenario, structure, resolved, configured, weights or ControlWeights(), settings or ControllerSettings(),
+                   static_state(params, build_model(structure, cache)), bool(compiled), vehicle, axles)  # fmt: skip
 
     @property
     def patch(self) -> float:

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wheelhop.model.arguments import checked
+from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, integer, quantity
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.scenario import Scenario
@@ -50,6 +51,51 @@ def road_travel(scenario: Scenario) -> float:
     xi = np.linspace(0.0, scenario.distance, max(2, int(scenario.distance / 1e-3) + 1))
     peak = float(np.max(np.abs(scenario.profile.height_at(xi))))
     return max(float(np.ceil(peak * 1e4 - 1e-6) / 1e4), MIN_DERIVED_TRAVEL)
+
+
+@dataclass(frozen=True)
+class AxleLimits:
+    """The limits in force at each actuated axle, front first (a vehicle with axles; the quarter car
+    is the one-axle case, :meth:`of`): the force bound u_max [N], the travel limit travel_max [m]
+    (from the static travel) and the tyre-force floor Q_min [N] of each axle."""
+
+    u_max: tuple[float, ...]
+    travel_max: tuple[float, ...]
+    Q_min: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        n = len(self.u_max)
+        if n == 0 or len(self.travel_max) != n or len(self.Q_min) != n:
+            raise ParameterError("limits", (len(self.u_max), len(self.travel_max), len(self.Q_min)), "must give each axle's three limits")
+        for name in ("u_max", "travel_max", "Q_min"):
+            values = tuple(float(v) for v in getattr(self, name))
+            if not all(np.isfinite(v) and v >= 0.0 for v in values) or (name != "Q_min" and not all(v > 0.0 for v in values)):
+                raise ParameterError(name, values, "must be finite, > 0 (Q_min >= 0)")
+            object.__setattr__(self, name, values)
+
+    @classmethod
+    @checked()
+    def of(cls, limits: ControlLimits, n: int = 1) -> AxleLimits:
+        """The same resolved ``limits`` at each of ``n`` axles."""
+        if limits.u_max is None or limits.travel_max is None:
+            raise ParameterError("limits", limits, "must be resolved (ControlLimits.resolved)")
+        return cls((float(limits.u_max),) * n, (float(limits.travel_max),) * n, (float(limits.Q_min),) * n)
+
+    @property
+    def n(self) -> int:
+        """The number of axles."""
+        return len(self.u_max)
+
+
+@checked()
+def axle_limits(configured: ControlLimits, sprung_loads: np.ndarray, scenario: Scenario) -> AxleLimits:
+    """The limits at each axle of a vehicle with axles: u_max as configured or, unset, the body's
+    static load on that axle's suspension (``sprung_loads`` [N]: the analogue of the quarter car's
+    m1 g); travel_max as configured or :func:`road_travel`; Q_min as configured."""
+    loads = np.asarray(sprung_loads, dtype=float).ravel()
+    u_max = (float(configured.u_max),) * loads.size if configured.u_max is not None else tuple(float(v) for v in loads)
+    travel = configured.travel_max if configured.travel_max is not None else road_travel(scenario)
+    return AxleLimits(u_max, (float(travel),) * loads.size, (float(configured.Q_min),) * loads.size)
 
 
 #: The limits of the first version (5 kN, 0.10 m): the paper's bump cannot be crossed in contact.

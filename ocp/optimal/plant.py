@@ -67,6 +67,9 @@ class Plant:
         The parameter vector of this run, with eps = 1 N (see :meth:`with_eps`).
     x0 : ndarray
         Static state.
+    nx, nu : int
+        The numbers of states and of actuator forces (one: the quarter car is the one-axle case of
+        :class:`~wheelhop.ocp.optimal.axle_plant.AxlePlant`).
     """
 
     def __init__(
@@ -90,6 +93,7 @@ class Plant:
         driven = problem.driven(self.scenario.profile, cache)
         self.model = problem.model
         self.nx = 2 * self.model.n
+        self.nu = 1
         self.n_base = driven.n_base
         eps = ca.SX.sym("eps")
         q = ca.vertcat(driven.base, eps)

@@ -1,0 +1,162 @@
+"""A vehicle with axles on the rigid road as a plant for optimal control, from the one symbolic
+crossing model the simulator integrates.
+
+The vehicle (:class:`~wheelhop.model.physics.axles.BodiesOnAxles`) has an actuator at each axle:
+the crossing model's input u_i (:attr:`~wheelhop.model.physics.vehicle_kind.DeckPoint.actuator`),
+a force between the body and axle i, positive pushing them apart (the quarter car's sign). On the
+rigid road the vehicle is kept on the span's approach (:func:`rigid_traffic`): off the span the
+deck is rigid, so the span's modes stay at rest and the plant's state is the vehicle's own
+(the bodies' coordinates q, the axles' u_i and their rates). Axle i reads the road d_i / V after
+the front axle (d_i its distance behind it), the front axle at xi = V t as the quarter car's wheel.
+
+Its outputs are those of :class:`~wheelhop.ocp.optimal.plant.Plant`, one per axle: ``body_acc``
+is the body's acceleration above axle i (C_i q'', down positive: the quarter car's body
+acceleration for one axle at the centre of gravity), ``Q`` the tyre force, ``travel`` the
+suspension's stroke C_i q - u_i, ``dz`` the tyre deflection, ``s`` the contact state (or its
+smooth switch, as the quarter car's plant). The objective of
+:func:`~wheelhop.ocp.optimal.problem.build_problem` then sums over the axles; for the decoupled half
+car (pitch inertia M a b) it is the sum of the two quarter cars' objectives, exactly.
+"""
+
+from __future__ import annotations
+
+import types
+
+import casadi as ca
+import numpy as np
+
+from wheelhop.model.cache import Cache
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.axles import AXLE_VALUES, BodiesOnAxles
+from wheelhop.model.physics.contact import ContactLaw, contact_law
+from wheelhop.model.physics.crossing import CrossingStructure, build_crossing_model
+from wheelhop.model.physics.span import Span
+from wheelhop.model.physics.vehicles import Passage
+from wheelhop.model.scenario import Scenario
+from wheelhop.model.solvers.crossing import crossing_problem
+from wheelhop.model.traffic import Traffic
+from wheelhop.ocp.optimal.plant import OUTPUT_NAMES
+
+#: How long after the run's end the front axle would reach the span (it never does) [s].
+OFF_SPAN = 10.0
+
+
+def rigid_traffic(vehicle: BodiesOnAxles, scenario: Scenario) -> Traffic:
+    """The scenario's road as the crossing model's rigid road: the vehicle at the scenario's speed
+    on the span's approach for the whole window (the front axle at xi = V t; output every dt)."""
+    entry = scenario.tmax + OFF_SPAN
+    passage = Passage(vehicle, V=scenario.V, entry=entry)
+    return Traffic(passages=(passage,), road=scenario.profile, approach=scenario.V * entry, duration=scenario.tmax, dt=scenario.dt)
+
+
+def rigid_structure(vehicle: BodiesOnAxles, contact: str = "unilateral") -> CrossingStructure:
+    """The crossing structure of the vehicle on the rigid road (one span mode, which stays at rest)."""
+    return CrossingStructure(N=1, kinds=(Passage(vehicle).kind,), contact=contact)
+
+
+def _energy(cls: type[BodiesOnAxles], values: dict[str, ca.SX], x: ca.SX, g: ca.SX) -> ca.SX:
+    """The vehicle's mechanical energy with every tyre in contact and the road at rest [J]:
+    kinetic, the springs' and gravity's (the crossing block's energy at r = 0, w = 0)."""
+    Mq, diagonal, Gv, C = cls.bodies(values)
+    nq, n = len(Gv), cls.n_axles
+    q, u, dq, du = x[:nq], x[nq : nq + n], x[nq + n : 2 * nq + n], x[2 * nq + n :]
+    kinetic = sum(Mq[k] * dq[k] ** 2 for k in range(nq)) if diagonal else sum(Mq[k * nq + l] * dq[k] * dq[l] for k in range(nq) for l in range(nq))
+    E = 0.5 * kinetic - g * sum(Gk * q[k] for k, Gk in enumerate(Gv))
+    for i in range(n):
+        _, m, ks, _, kt, _, _ = (values[f"{v}_{i}"] for v in AXLE_VALUES)
+        stroke = sum(C[i][k] * q[k] for k in range(nq)) - u[i]
+        E += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * kt * u[i] ** 2 - g * m * u[i]
+    return E
+
+
+class AxlePlant:
+    """Dynamics and outputs of a vehicle with axles on the rigid road, for optimal control (see
+    the module docstring), in the interface of :class:`~wheelhop.ocp.optimal.plant.Plant`.
+
+    Parameters
+    ----------
+    vehicle : BodiesOnAxles
+        The vehicle, an actuator at each axle.
+    scenario : Scenario
+        Road, speed, window.
+    contact : str or ContactLaw
+        ``"bonded"`` (s = 1) or ``"unilateral"`` (its smooth switch per axle).
+    cache : Cache, optional
+        Where built models are kept.
+    g : float
+        Gravitational acceleration [m/s^2].
+
+    Attributes
+    ----------
+    f, outputs, static_load, static_travel, energy, road_height, q, x0, Q0, travel0, E0, nx, nu
+        As :class:`~wheelhop.ocp.optimal.plant.Plant`'s, with (n,) values per axle (``Q0`` the
+        static tyre loads, ``static_load(q)`` and ``static_travel(q)`` those of this vehicle).
+    traffic, structure : the rigid road's crossing run (:func:`rigid_traffic`) and structure.
+    """
+
+    def __init__(self, vehicle: BodiesOnAxles, scenario: Scenario, contact: str | ContactLaw = "bonded", cache: Cache | None = None,
+                 g: float = 9.81) -> None:  # fmt: skip
+        if not isinstance(vehicle, BodiesOnAxles):
+            raise ParameterError("vehicle", type(vehicle).__name__, "must be a vehicle with axles")
+        law = contact_law(contact)
+        if law.name not in ("bonded", "unilateral"):
+            raise ParameterError("contact", law.name, "the OCP plant takes 'bonded' or 'unilateral'")
+        self.vehicle, self.scenario, self.contact_law, self.g = vehicle, scenario, law, float(g)
+        self.traffic = rigid_traffic(vehicle, scenario)
+        self.structure = rigid_structure(vehicle)
+        self.span = Span()
+        model = build_crossing_model(self.structure, scenario.profile, cache)
+        problem = crossing_problem(self.structure, scenario.profile, cache)
+        self.problem = problem
+        n, N = vehicle.n_axles, model.N
+        o = model.state_offsets[0]
+        self.nx, self.nu = model.nx - o, n
+        x, u, t = ca.SX.sym("x", self.nx), ca.SX.sym("u", n), model.t
+        eps = ca.SX.sym("eps")
+        q = ca.vertcat(model.base, eps)
+        full = ca.vertcat(ca.SX.zeros(2 * N), x)
+        values = {name: model.base[model.vehicle_offsets[0] + i] for i, name in enumerate(type(vehicle).crossing_values)}
+        sig = model.signals
+
+        def at(exprs: list[ca.SX], s: ca.SX) -> list[ca.SX]:
+            return ca.substitute(exprs, [model.x, model.u, model.s], [full, u, s])
+
+        R_if, dz = at([sig["R_if_contact"], sig["dz"]], ca.SX.ones(n))
+        if law.name == "bonded":
+            s = ca.SX.ones(n)
+        else:
+            k_tyre = [values[f"k_tyre_{i}"] for i in range(n)]
+            s = ca.vertcat(*[law.smooth_state(types.SimpleNamespace(Q_if_contact=R_if[i], dz=dz[i], par={"k2": k_tyre[i]}), eps) for i in range(n)])
+        xdot, R = at([model.xdot[o:], sig["R"]], s)
+        Mq, diagonal, Gv, C = type(vehicle).bodies(values)
+        nq = len(Gv)
+        qdd = xdot[nq + n : 2 * nq + n]
+        acc = ca.vertcat(*[sum(C[i][k] * qdd[k] for k in range(nq)) for i in range(n)])
+        travel = ca.vertcat(*[sum(C[i][k] * x[k] for k in range(nq)) - x[nq + i] for i in range(n)])
+        args, names = [x, u, t, q], ["x", "u", "t", "q"]
+        self.f = ca.Function("axle_plant", args, [xdot], names, ["xdot"])
+        self.outputs = ca.Function("axle_plant_outputs", args, [acc, R, R_if, travel, dz, s], names, list(OUTPUT_NAMES))
+        self.pitch_acc = ca.Function("axle_plant_pitch", args, [qdd[1]], names, ["pitch_acc"])
+        self.road_height = ca.Function("road_height", [t, q], [-sig["rC"][0]])
+        base = problem.base_vector((self.span, self.g), self.traffic)
+        self.energy = ca.Function("axle_plant_energy", [x], [ca.substitute(_energy(type(vehicle), values, x, model.base[model.base_names.index("g")]), model.base, ca.DM(base))], ["x"], ["E"])
+        self.q = np.append(base, 1.0)
+        self.x0 = problem.initial_state((self.span, self.g), self.traffic, base)[o:]
+        self.Q0 = np.array([W for W, _ in vehicle.static_loads(self.g)])
+        Cn = np.array([[float(c) for c in row] for row in vehicle.bodies(vehicle.values())[3]])
+        self.travel0 = Cn @ self.x0[:nq] - self.x0[nq : nq + n]
+        self.static_load = ca.Function("static_load", [q], [ca.DM(self.Q0)])
+        self.static_travel = ca.Function("static_travel", [q], [ca.DM(self.travel0)])
+        self.E0 = float(self.energy(self.x0))
+        self.n_positions = nq + n
+
+    def with_eps(self, eps: float) -> np.ndarray:
+        """The parameter vector q with the smoothing width ``eps`` [N]."""
+        q = self.q.copy()
+        q[-1] = eps
+        return q
+
+    def evaluate(self, X: np.ndarray, U: np.ndarray, t: np.ndarray, eps: float = 1.0) -> dict[str, np.ndarray]:
+        """Outputs at states X (nx, k), forces U (nu, k) and times t (k,): each (nu, k)."""
+        values = self.outputs(X, np.atleast_2d(U), np.asarray(t)[None, :], self.with_eps(eps))
+        return {name: np.array(v) for name, v in zip(OUTPUT_NAMES, values)}
