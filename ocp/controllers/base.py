@@ -79,6 +79,12 @@ class Controller:
         """The case's limits in force (resolved)."""
         return self.case.limits
 
+    @classmethod
+    def applies(cls, case: ControlCase) -> bool:
+        """Whether it controls this case (default: the quarter car's, a case without a vehicle with
+        axles; :mod:`wheelhop.ocp.controllers.axle_base` for those)."""
+        return case.vehicle is None
+
     def actuator(self) -> Any:
         """What the simulator drives the car with: this controller (None: passive)."""
         return self

@@ -1,0 +1,56 @@
+"""What the controllers of a vehicle with axles share: the run on the rigid road, and the passive
+baseline.
+
+A controller of a case with a vehicle (``ControlCase.build(..., vehicle=...)``) drives the
+vehicle on the case's road, kept on the span's approach (:func:`~wheelhop.ocp.optimal.axle_plant.rigid_traffic`),
+through :func:`~wheelhop.model.solvers.crossing.simulate_crossing` with unilateral contact (each
+tyre may lift off on its own); its actuator gives one force per axle, front first, between the body
+and the axle, positive pushing them apart. It applies to such a case only (:meth:`applies`).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from wheelhop.model.cache import Cache
+from wheelhop.model.errors import ParameterError
+from wheelhop.model.physics.span import Span
+from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.solvers.crossing_result import CrossingResult
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.controllers.base import CONTROLLERS, Controller
+from wheelhop.ocp.optimal.axle_plant import rigid_structure, rigid_traffic
+
+
+class AxleController(Controller):
+    """A controller of a vehicle with axles (see the module docstring)."""
+
+    name = "axle controller"
+
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache)
+        if case.vehicle is None:
+            raise ParameterError("controller", self.name, "controls a vehicle with axles: build the case with vehicle=...")
+        self.vehicle = case.vehicle
+
+    @classmethod
+    def applies(cls, case: ControlCase) -> bool:
+        """Whether it controls this case: a case with a vehicle with axles."""
+        return case.vehicle is not None
+
+    def run(self) -> tuple[CrossingResult | None, dict[str, Any]]:  # type: ignore[override]
+        """The case's road driven on the hybrid simulator with this controller's actuator."""
+        case = self.case
+        traffic, structure = rigid_traffic(self.vehicle, case.scenario), rigid_structure(self.vehicle)
+        result = simulate_crossing(Span(), traffic, structure=structure, g=case.params.g, cache=self.cache, actuator=self.actuator())
+        return result, self.report()
+
+
+@CONTROLLERS.register("passive-axles")
+class AxlePassive(AxleController):
+    """No actuator force: the passive vehicle with axles."""
+
+    name = "passive-axles"
+
+    def actuator(self) -> None:
+        return None

@@ -1,0 +1,43 @@
+"""The full-preview OCP of a vehicle with axles as a controller: solved once over the road, its
+forces replayed open loop on the hybrid simulator (:func:`~wheelhop.ocp.optimal.axle_preview.solve_axle_preview`)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from wheelhop.model.cache import Cache
+from wheelhop.model.solvers.crossing_result import CrossingResult
+from wheelhop.ocp.case import ControlCase
+from wheelhop.ocp.controllers.axle_base import AxleController
+from wheelhop.ocp.controllers.base import CONTROLLERS
+from wheelhop.ocp.optimal.axle_preview import AxlePreviewResult, solve_axle_preview
+from wheelhop.ocp.optimal.preview import PreviewInfeasible
+
+
+@CONTROLLERS.register("ocp-axles")
+class AxleOCPReplay(AxleController):
+    """The contact-keeping full-preview OCP of the vehicle with axles, replayed;
+    :attr:`preview` holds the solution after :meth:`run`."""
+
+    name = "ocp-axles"
+
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+        super().__init__(case, cache=cache)
+        self.preview: AxlePreviewResult | None = None
+
+    def run(self) -> tuple[CrossingResult | None, dict[str, Any]]:  # type: ignore[override]
+        """The OCP's replay and its figures; None and the least violation where the limits admit
+        no solution."""
+        try:
+            preview = solve_axle_preview(self.case, cache=self.cache)
+        except PreviewInfeasible as exc:
+            return None, {"status": "infeasible", "reason": str(exc), "least_violation": [r.as_dict() for r in exc.reports]}
+        self.preview = preview
+        return preview.replay, self.report()
+
+    def report(self) -> dict[str, Any]:
+        preview = self.preview
+        if preview is None:
+            return {}
+        return {"status": "solved", "ocp_cost": preview.solution.cost, "max_violation": preview.solution.max_violation,
+                "solves": preview.solves, "replay_check": preview.check.as_dict()}  # fmt: skip
