@@ -18,6 +18,7 @@ positions within 1 mm at the nodes.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -69,11 +70,13 @@ class AxlePreviewResult:
 
 @checked()
 def axle_grid(case: ControlCase, plant: AxlePlant) -> np.ndarray:
-    """The quarter car's horizon grid (:func:`~wheelhop.ocp.optimal.preview.horizon_grid`) with each
-    rear axle's kinks, d_i / V after the front axle's, as nodes too."""
-    grid = horizon_grid(case.scenario, case.settings)
+    """The quarter car's horizon grid (:func:`~wheelhop.ocp.optimal.preview.horizon_grid`), longer by
+    the rear axle's delay d_n / V (so that the rear axle meets what the front met within it), with
+    each rear axle's kinks, d_i / V after the front axle's, as nodes too."""
     V, dt = case.scenario.V, case.settings.ocp_dt
     delays = np.array(plant.vehicle.offsets()) / V
+    settings = dataclasses.replace(case.settings, ocp_horizon=case.settings.ocp_horizon + float(delays[-1]))
+    grid = horizon_grid(case.scenario, settings)
     kinks = np.array(sorted({round(k / V + d, 12) for k in case.scenario.profile.kinks for d in delays[1:]}))
     kinks = kinks[(kinks > grid[0]) & (kinks < grid[-1])]
     if kinks.size:

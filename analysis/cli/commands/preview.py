@@ -9,7 +9,8 @@ from wheelhop.analysis.cli.flags import field_flag
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
-HELP = "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller)"
+HELP = ("active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller); "
+        "a vehicle with axles (--vehicle): passive, the wheelbase preview LQR and the OCP")
 KIND = CONFIG
 
 
@@ -23,6 +24,35 @@ def setup(p: argparse.ArgumentParser) -> None:
     field_flag(p, "--travel-max", "travel_max", type=float, metavar="M", help="suspension travel limit [m] (the travel_max field)")
     field_flag(p, "--q-min", "Q_min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (the Q_min field)")
     p.add_argument("--compiled", action="store_true", help="compile the OCP's and the NMPC's interval Functions (cached on disk)")
+    p.add_argument("--vehicle", metavar="NAME|FILE.toml", help="the vehicle: quarter-car (default), a built-in vehicle with axles "
+                   "(half-car, truck-2, truck-3, tractor-semitrailer) or a file with one [[vehicles]] table (kind = \"axles\"); "
+                   "an actuator at each axle, on the rigid road")  # fmt: skip
+
+
+def control_vehicle(spec: str | None) -> object:
+    """The vehicle ``--vehicle`` names: None for the quarter car, else a vehicle with axles (its
+    file's ``speed``, if any, is not read: ``--speed`` sets the speed)."""
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.physics.axles import BodiesOnAxles
+    from wheelhop.model.physics.vehicle_library import AXLE_LIBRARY, built_in
+
+    if spec is None or spec == "quarter-car":
+        return None
+    if spec.endswith(".toml"):
+        from wheelhop.analysis.cli.cases import settings_text
+        from wheelhop.analysis.studies.bridge_case import passage_from
+        from wheelhop.model.fields import parse_toml
+
+        data = parse_toml(settings_text(spec, "--vehicle"), spec)
+        if set(data) != {"vehicles"} or not isinstance(data["vehicles"], list) or len(data["vehicles"]) != 1:
+            raise ParameterError("--vehicle", spec, "must hold one [[vehicles]] table and nothing else")
+        vehicle = passage_from(data["vehicles"][0], f"{spec}: vehicles[0]").vehicle
+        if not isinstance(vehicle, BodiesOnAxles):
+            raise ParameterError("--vehicle", spec, 'must be a vehicle with axles (kind = "axles", "articulated" or a built-in name)')
+        return vehicle
+    if spec not in AXLE_LIBRARY:
+        raise ParameterError("--vehicle", spec, f"must be a FILE.toml or one of quarter-car, {', '.join(AXLE_LIBRARY.names())}")
+    return built_in(spec)
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
@@ -30,21 +60,39 @@ def run(args: argparse.Namespace, out: Output) -> int:
 
     config = case_from(args).case
     check_plot(args)
+    vehicle = control_vehicle(args.vehicle)
     from wheelhop.model.cache import default_cache
     from wheelhop.ocp.case import ControlCase
 
     case = ControlCase.build(
-        config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache
+        config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache,
+        vehicle,  # type: ignore[arg-type]
     )
+    if vehicle is not None:
+        from wheelhop.analysis.studies.preview import check_controllers
+
+        check_controllers(case, args.controller)
     rows, runs = preview_study(case, args.controller, default_cache)
     if args.plot:
-        from wheelhop.analysis.studies.plots import preview_figure, save_figure
+        from wheelhop.analysis.studies.plots import save_figure
 
-        save_figure(preview_figure(runs), args.plot)
+        if vehicle is None:
+            from wheelhop.analysis.studies.plots import preview_figure
+
+            save_figure(preview_figure(runs), args.plot)
+        else:
+            from wheelhop.analysis.studies.axle_preview_plot import axle_preview_figure
+
+            save_figure(axle_preview_figure(runs, case), args.plot)
     if args.json:
         from wheelhop.model.physics.parameters import to_kmh
 
-        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": case.describe_limits()})
-    else:
+        extra = {} if vehicle is None else {"vehicle": args.vehicle, "axle_limits": case.describe_axles()}
+        out.json({"controllers": rows, "speed_kmh": to_kmh(config.scenario.V), "limits": case.describe_limits(), **extra})
+    elif vehicle is None:
         out.print(format_table(rows, config.scenario.V, case.limits))
+    else:
+        from wheelhop.analysis.studies.preview import format_axle_table
+
+        out.print(format_axle_table(rows, case))
     return 0
