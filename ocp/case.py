@@ -119,7 +119,11 @@ class ControlCase:
     def describe_axles(self) -> list[dict[str, float]]:
         """The limits in force at each axle, front first."""
         ax = self.axles
-        return [] if ax is None else [{"axle": i + 1, "u_max": u, "travel_max": tr, "Q_min": q} for i, (u, tr, q) in enumerate(zip(ax.u_max, ax.travel_max, ax.Q_min))]
+        return (
+            []
+            if ax is None
+            else [{"axle": i + 1, "u_max": u, "travel_max": tr, "Q_min": q} for i, (u, tr, q) in enumerate(zip(ax.u_max, ax.travel_max, ax.Q_min))]
+        )
 
     def describe_limits(self) -> dict[str, float | str]:
         """The limits in force, and whether each was set or derived."""

@@ -50,7 +50,7 @@ def axle_preview_figure(runs: dict[str, Any], case: ControlCase) -> Figure:
                 axes[row, i].plot(r.t, values, lw=1.0, color=f"C{k}", label=name)
     inside = [(r.t >= window[0]) & (r.t <= window[1]) for r in runs.values()]
     for i in range(n):
-        title(axes[0, i], f"axle {i + 1} ({vehicle.all_axles()[i].position:+.2f} m)")
+        title(axes[0, i], "front axle" if i == 0 else f"axle {i + 1}, {vehicle.offsets()[i]:.2f} m behind the front axle")
         series = (
             [1e-3 * r.signals["R"][m, i] for r, m in zip(runs.values(), inside)],
             [1e3 * _strokes(r, case)[m, i] for r, m in zip(runs.values(), inside)],
@@ -60,9 +60,10 @@ def axle_preview_figure(runs: dict[str, Any], case: ControlCase) -> Figure:
             axes[row, i].set_xlim(*window)
             robust_ylim(axes[row, i], values, unit=unit)
         axes[2, i].set_xlabel(label("time t", "s"))
-    axes[0, 0].set_ylabel(label("tyre force Q", FORCE_KN))
-    axes[1, 0].set_ylabel(label("suspension travel", MM))
-    axes[2, 0].set_ylabel(label("actuator force u", FORCE_KN))
+    for i in range(n):
+        axes[0, i].set_ylabel(label("tyre force Q", FORCE_KN))
+        axes[1, i].set_ylabel(label("suspension travel", MM))
+        axes[2, i].set_ylabel(label("actuator force u", FORCE_KN))
     suptitle(fig, f"preview control of a vehicle with {n} axles at {to_kmh(case.scenario.V):.1f} km/h, rigid road")
     figure_legend(fig, [axes[0, 0]], where="lower", ncols=min(len(runs), 8))
     return fig

@@ -223,7 +223,9 @@ def format_axle_table(rows: list[dict[str, Any]], case: ControlCase) -> str:
         if r.get("status") == "infeasible":
             lines.append(f"{r['controller']:<14} infeasible: {r['reason']}")
             continue
-        lines.append(f"{r['controller']:<14} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['pitch_acc_rms']:10.3f} {r['u_max']:10.0f} {r['energy']:9.1f} {r['cost']:9.3f}")
+        lines.append(
+            f"{r['controller']:<14} {r['acc_rms']:8.3f} {r['acc_peak']:9.2f} {r['pitch_acc_rms']:10.3f} {r['u_max']:10.0f} {r['energy']:9.1f} {r['cost']:9.3f}"
+        )
         for a in r["axles"]:
             lines.append(f"{'':<14} {a['axle']:8d} {a['Q_rms']:9.0f} {a['Q_min'] if abs(a['Q_min']) >= 0.5 else 0.0:10.0f} {a['travel']:10.4f} "
                          f"{a['u_rms']:9.0f} {a['t_lc']:9.4f}")  # fmt: skip

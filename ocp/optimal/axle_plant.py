@@ -25,6 +25,7 @@ import types
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import AXLE_VALUES, BodiesOnAxles
@@ -41,6 +42,7 @@ from wheelhop.ocp.optimal.plant import OUTPUT_NAMES
 OFF_SPAN = 10.0
 
 
+@checked()
 def rigid_traffic(vehicle: BodiesOnAxles, scenario: Scenario) -> Traffic:
     """The scenario's road as the crossing model's rigid road: the vehicle at the scenario's speed
     on the span's approach for the whole window (the front axle at xi = V t; output every dt)."""
@@ -49,6 +51,7 @@ def rigid_traffic(vehicle: BodiesOnAxles, scenario: Scenario) -> Traffic:
     return Traffic(passages=(passage,), road=scenario.profile, approach=scenario.V * entry, duration=scenario.tmax, dt=scenario.dt)
 
 
+@checked()
 def rigid_structure(vehicle: BodiesOnAxles, contact: str = "unilateral") -> CrossingStructure:
     """The crossing structure of the vehicle on the rigid road (one span mode, which stays at rest)."""
     return CrossingStructure(N=1, kinds=(Passage(vehicle).kind,), contact=contact)
@@ -139,7 +142,13 @@ class AxlePlant:
         self.pitch_acc = ca.Function("axle_plant_pitch", args, [qdd[1]], names, ["pitch_acc"])
         self.road_height = ca.Function("road_height", [t, q], [-sig["rC"][0]])
         base = problem.base_vector((self.span, self.g), self.traffic)
-        self.energy = ca.Function("axle_plant_energy", [x], [ca.substitute(_energy(type(vehicle), values, x, model.base[model.base_names.index("g")]), model.base, ca.DM(base))], ["x"], ["E"])
+        self.energy = ca.Function(
+            "axle_plant_energy",
+            [x],
+            [ca.substitute(_energy(type(vehicle), values, x, model.base[model.base_names.index("g")]), model.base, ca.DM(base))],
+            ["x"],
+            ["E"],
+        )
         self.q = np.append(base, 1.0)
         self.x0 = problem.initial_state((self.span, self.g), self.traffic, base)[o:]
         self.Q0 = np.array([W for W, _ in vehicle.static_loads(self.g)])

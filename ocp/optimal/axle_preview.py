@@ -35,7 +35,15 @@ from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
 from wheelhop.ocp.optimal.axle_plant import AxlePlant, rigid_structure, rigid_traffic
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import OCPSolution
-from wheelhop.ocp.optimal.preview import FEASIBLE, REPLAY_DISPLACEMENT_TOL, LeastViolation, PreviewInfeasible, horizon_grid, least_violation, solve_structured
+from wheelhop.ocp.optimal.preview import (
+    FEASIBLE,
+    REPLAY_DISPLACEMENT_TOL,
+    LeastViolation,
+    PreviewInfeasible,
+    horizon_grid,
+    least_violation,
+    solve_structured,
+)
 from wheelhop.ocp.optimal.problem import build_problem
 
 #: Node times closer than this fraction of an interval to an axle's kink are dropped.

@@ -22,8 +22,8 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.arguments import checked
-from wheelhop.ocp.optimal.optimal_control import OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.axle_plant import AxlePlant
+from wheelhop.ocp.optimal.optimal_control import OptimalControl, PathConstraint
 from wheelhop.ocp.optimal.plant import Plant
 from wheelhop.ocp.settings import AxleLimits, ControlLimits, ControlWeights
 

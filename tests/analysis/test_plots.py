@@ -308,3 +308,17 @@ def test_the_checks_catch_what_they_check(defect: str) -> None:
     check_figure(_figure_with("none"), "checks_good")
     with pytest.raises(AssertionError):
         check_figure(_figure_with(defect), f"checks_{defect.replace(' ', '_')}")
+
+
+def test_axle_preview() -> None:
+    """The preview figure of a vehicle with axles: a column per axle, one legend."""
+    from wheelhop.analysis.studies.axle_preview_plot import axle_preview_figure
+    from wheelhop.analysis.studies.preview import preview_study
+    from wheelhop.model.physics.vehicle_library import built_in
+    from wheelhop.ocp.case import ControlCase
+
+    case = ControlCase.build(Parameters(), Scenario(tmax=1.5), Structure(N=0), vehicle=built_in("half-car"))
+    _, runs = preview_study(case, ["passive-axles", "wheelbase-lqr"], show_progress=False)
+    fig = axle_preview_figure(runs, case)
+    assert len(fig.legends) == 1 and len(fig.axes) == 6
+    check_figure(fig, "axle_preview")

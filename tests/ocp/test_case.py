@@ -73,7 +73,9 @@ def test_one_preview_study_resolves_the_limits_once(paper: Parameters, counted: 
     assert counted == {"resolved": 1, "road_travel": 1}
     rows, runs = preview_study(case, cache=Cache(), show_progress=False)
     assert counted == {"resolved": 1, "road_travel": 1}
-    assert [r["controller"] for r in rows] == list(CONTROLLERS.names()) and set(runs) == set(CONTROLLERS.names())
+    quarter_car = [name for name, cls in CONTROLLERS.items() if cls.applies(case)]  # the vehicles with axles have their own
+    assert "passive-axles" in CONTROLLERS and "passive-axles" not in quarter_car
+    assert [r["controller"] for r in rows] == quarter_car and set(runs) == set(quarter_car)
     for name, run in runs.items():
         assert np.abs(run.u).max() <= case.limits.u_max * (1 + 1e-12), name
 

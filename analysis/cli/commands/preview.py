@@ -9,8 +9,10 @@ from wheelhop.analysis.cli.flags import field_flag
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
-HELP = ("active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller); "
-        "a vehicle with axles (--vehicle): passive, the wheelbase preview LQR and the OCP")
+HELP = (
+    "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller); "
+    "a vehicle with axles (--vehicle): passive, the wheelbase preview LQR and the OCP"
+)
 KIND = CONFIG
 
 
@@ -65,7 +67,14 @@ def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.ocp.case import ControlCase
 
     case = ControlCase.build(
-        config.params, config.scenario, config.structure, config.limits, config.weights, config.controller, args.compiled, default_cache,
+        config.params,
+        config.scenario,
+        config.structure,
+        config.limits,
+        config.weights,
+        config.controller,
+        args.compiled,
+        default_cache,
         vehicle,  # type: ignore[arg-type]
     )
     if vehicle is not None:
