@@ -8,5 +8,5 @@ from wheelhop.ocp.controllers import baselines, mpc, nmpc, replay  # noqa: F401 
 
 # isort: off
 # The controllers of the vehicles with axles, registered after the quarter car's.
-from wheelhop.ocp.controllers import axle_base, axle_ocp, preview_lqr  # noqa: F401
+from wheelhop.ocp.controllers import axle_base, axle_ocp, preview_lqr, axle_nmpc  # noqa: F401
 # isort: on

@@ -94,6 +94,10 @@ class AxlePlant:
     f, outputs, static_load, static_travel, energy, road_height, q, x0, Q0, travel0, E0, nx, nu
         As :class:`~wheelhop.ocp.optimal.plant.Plant`'s, with (n,) values per axle (``Q0`` the
         static tyre loads, ``static_load(q)`` and ``static_travel(q)`` those of this vehicle).
+    ground : casadi.Function
+        ``g = ground(t, q)``: the ground under each axle (n,), down positive (minus the road's height) [m].
+    pitch_acc : casadi.Function
+        ``pitch_acc(x, u, t, q)``: the (first) body's pitch acceleration [rad/s^2].
     traffic, structure : the rigid road's crossing run (:func:`rigid_traffic`) and structure.
     """
 
@@ -141,6 +145,7 @@ class AxlePlant:
         self.outputs = ca.Function("axle_plant_outputs", args, [acc, R, R_if, travel, dz, s], names, list(OUTPUT_NAMES))
         self.pitch_acc = ca.Function("axle_plant_pitch", args, [qdd[1]], names, ["pitch_acc"])
         self.road_height = ca.Function("road_height", [t, q], [-sig["rC"][0]])
+        self.ground = ca.Function("ground", [t, q], [sig["rC"]])
         base = problem.base_vector((self.span, self.g), self.traffic)
         self.energy = ca.Function(
             "axle_plant_energy",

@@ -166,10 +166,10 @@ def test_the_replayed_ocp_holds_its_limits(paper: Parameters) -> None:
 
 def test_the_controllers_of_each_vehicle(paper: Parameters) -> None:
     """A case chooses its controllers: the quarter car's are unchanged; a vehicle with axles gets
-    the passive, the OCP and the wheelbase preview LQR, and a quarter-car controller is refused for it."""
+    the passive, the OCP, the NMPC and the wheelbase preview LQR, and a quarter-car controller is refused for it."""
     quarter = ControlCase.build(paper, Scenario(tmax=1.0), RIGID)
     half = ControlCase.build(paper, Scenario(tmax=1.0), RIGID, vehicle=built_in("half-car"))
-    assert set(applicable(half)) == {"passive-axles", "ocp-axles", "wheelbase-lqr"}
+    assert set(applicable(half)) == {"passive-axles", "ocp-axles", "wheelbase-lqr", "nmpc-axles"}
     assert not set(applicable(half)) & set(applicable(quarter))
     with pytest.raises(ParameterError, match="does not control this case"):
         preview_study(half, ["lqr"], show_progress=False)
@@ -205,3 +205,16 @@ def test_the_command_with_a_vehicle(capsys: pytest.CaptureFixture[str], tmp_path
     assert len(err) == 1 and "quarter-car, half-car" in err[0]
     assert main(["preview", "--modes", "0", "--vehicle", "half-car", "--controller", "lqr"]) == 2
     assert "does not control this case" in capsys.readouterr().err
+
+
+def test_the_nmpc_of_the_half_car(paper: Parameters) -> None:
+    """The NMPC of the half car over the paper's bump on the hybrid simulator: each axle's force
+    within its bound, every sample's QP solved, and the ride and the contact better than the
+    passive car's (which lifts both axles off)."""
+    case = ControlCase.build(paper, Scenario(tmax=1.6), RIGID, vehicle=built_in("half-car"))
+    rows, runs = preview_study(case, ["passive-axles", "nmpc-axles"], cache=Cache(), show_progress=False)
+    passive, nmpc = rows
+    assert np.all(np.abs(runs["nmpc-axles"].u).max(axis=0) <= np.array(case.axles.u_max) * (1 + 1e-12))  # type: ignore[union-attr, arg-type]
+    assert nmpc["nmpc"]["qp_failures"] == 0 and nmpc["timings"]["step"]["median"] > 0.0
+    assert nmpc["acc_rms"] < 0.5 * passive["acc_rms"]
+    assert sum(a["t_lc"] for a in nmpc["axles"]) < 0.5 * sum(a["t_lc"] for a in passive["axles"])

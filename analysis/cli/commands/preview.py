@@ -11,7 +11,7 @@ from wheelhop.analysis.cli.output import Output
 
 HELP = (
     "active suspension across the bump: passive, skyhook, LQR, preview LQR, MPC, NMPC, OCP (every registered controller); "
-    "a vehicle with axles (--vehicle): passive, the wheelbase preview LQR and the OCP"
+    "a vehicle with axles (--vehicle): passive, the wheelbase preview LQR, NMPC and the OCP"
 )
 KIND = CONFIG
 
