@@ -64,6 +64,7 @@ def axle_preview_figure(runs: dict[str, Any], case: ControlCase) -> Figure:
         axes[0, i].set_ylabel(label("tyre force Q", FORCE_KN))
         axes[1, i].set_ylabel(label("suspension travel", MM))
         axes[2, i].set_ylabel(label("actuator force u", FORCE_KN))
-    suptitle(fig, f"preview control of a vehicle with {n} axles at {to_kmh(case.scenario.V):.1f} km/h, rigid road")
+    road = "rigid road" if case.structure.N == 0 else f"the paper's road, {case.structure.N} beam modes"
+    suptitle(fig, f"preview control of a vehicle with {n} axles at {to_kmh(case.scenario.V):.1f} km/h, {road}")
     figure_legend(fig, [axes[0, 0]], where="lower", ncols=min(len(runs), 8))
     return fig

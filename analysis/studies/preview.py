@@ -215,7 +215,8 @@ def format_axle_table(rows: list[dict[str, Any]], case: ControlCase) -> str:
     """The figures of the controllers of a vehicle with axles as text: a line per controller, then
     one per axle."""
     ax = case.axles
-    lines = [f"preview control of a vehicle with {len(ax.u_max)} axles over the road at {to_kmh(case.scenario.V):.1f} km/h, rigid road; "  # type: ignore[union-attr]
+    road = "rigid road" if case.structure.N == 0 else f"the paper's road, {case.structure.N} beam modes"
+    lines = [f"preview control of a vehicle with {len(ax.u_max)} axles over the road at {to_kmh(case.scenario.V):.1f} km/h, {road}; "  # type: ignore[union-attr]
              f"per axle |u| <= {', '.join(f'{v:.0f}' for v in ax.u_max)} N, |travel| <= {ax.travel_max[0]:g} m, Q >= {ax.Q_min[0]:g} N",  # type: ignore[union-attr]
              f"{'controller':<14} {'acc RMS':>8} {'acc peak':>9} {'pitch RMS':>10} {'|u| max N':>10} {'energy J':>9} {'cost':>9}",
              f"{'':<14} {'axle':>8} {'Q RMS N':>9} {'Q min N':>10} {'travel m':>10} {'u RMS N':>9} {'T_LC s':>9}"]  # fmt: skip

@@ -2,8 +2,8 @@
 baseline.
 
 A controller of a case with a vehicle (``ControlCase.build(..., vehicle=...)``) drives the
-vehicle on the case's road, kept on the span's approach (:func:`~wheelhop.ocp.optimal.axle_plant.rigid_traffic`),
-through :func:`~wheelhop.model.solvers.crossing.simulate_crossing` with unilateral contact (each
+vehicle on the case's road (the rigid road, or with N > 0 modes the paper's beam:
+:func:`~wheelhop.ocp.optimal.axle_plant.axle_run`), through :func:`~wheelhop.model.solvers.crossing.simulate_crossing` with unilateral contact (each
 tyre may lift off on its own); its actuator gives one force per axle, front first, between the body
 and the axle, positive pushing them apart. It applies to such a case only (:meth:`applies`).
 """
@@ -14,12 +14,11 @@ from typing import Any
 
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.solvers.crossing_result import CrossingResult
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, Controller
-from wheelhop.ocp.optimal.axle_plant import rigid_structure, rigid_traffic
+from wheelhop.ocp.optimal.axle_plant import axle_run
 
 
 class AxleController(Controller):
@@ -41,8 +40,8 @@ class AxleController(Controller):
     def run(self) -> tuple[CrossingResult | None, dict[str, Any]]:  # type: ignore[override]
         """The case's road driven on the hybrid simulator with this controller's actuator."""
         case = self.case
-        traffic, structure = rigid_traffic(self.vehicle, case.scenario), rigid_structure(self.vehicle)
-        result = simulate_crossing(Span(), traffic, structure=structure, g=case.params.g, cache=self.cache, actuator=self.actuator())
+        span, traffic, structure = axle_run(self.vehicle, case.scenario, case.params, case.structure)
+        result = simulate_crossing(span, traffic, structure=structure, g=case.params.g, cache=self.cache, actuator=self.actuator())
         return result, self.report()
 
 

@@ -48,7 +48,7 @@ class AxleNMPC(AxleController):
         steps = int(round(settings.nmpc_horizon / self.Ts))
         if steps < 1:
             raise ParameterError("nmpc_horizon", settings.nmpc_horizon, f"must be at least one sample ({self.Ts} s)")
-        self.plant = AxlePlant(self.vehicle, case.scenario, "bonded", self.cache, case.params.g)
+        self.plant = AxlePlant(self.vehicle, case.scenario, "bonded", self.cache, case.params.g, case.params, case.structure)
         self.model = axle_linear_model(self.vehicle, weights)
         grid = self.Ts * np.arange(steps + 1)
         ocp = build_problem(self.plant, grid, case.axles, weights, keep_contact=True, soft=SOFT_PENALTY,  # type: ignore[arg-type]
@@ -68,9 +68,9 @@ class AxleNMPC(AxleController):
             Ad, Bu, m.Cz.T @ m.Cz * self.Ts, (m.Dz.T @ m.Dz + weights.w_u * np.eye(n)) * self.Ts, s=m.Cz.T @ m.Dz * self.Ts
         )
         x, t, q = ca.SX.sym("x", plant.nx), ca.SX.sym("t"), ca.SX.sym("q", plant.q.size)
-        dof = m.S.shape[0]
+        dof, v = m.S.shape[0], plant.offset
         shift = ca.vertcat(ca.mtimes(ca.DM(m.S), plant.ground(t, q)), ca.DM.zeros(dof))
-        x_rel = x - ca.DM(plant.x0) - shift
+        x_rel = x[v:] - ca.DM(plant.x0[v:]) - shift  # the vehicle's states (the rigid road's model)
         return ca.Function("cost_to_go", [x, t, q], [ca.bilin(ca.DM(P), x_rel, x_rel)])
 
     def sample_times(self, tmax: float) -> np.ndarray:

@@ -4,10 +4,14 @@ crossing model the simulator integrates.
 The vehicle (:class:`~wheelhop.model.physics.axles.BodiesOnAxles`) has an actuator at each axle:
 the crossing model's input u_i (:attr:`~wheelhop.model.physics.vehicle_kind.DeckPoint.actuator`),
 a force between the body and axle i, positive pushing them apart (the quarter car's sign). On the
-rigid road the vehicle is kept on the span's approach (:func:`rigid_traffic`): off the span the
-deck is rigid, so the span's modes stay at rest and the plant's state is the vehicle's own
-(the bodies' coordinates q, the axles' u_i and their rates). Axle i reads the road d_i / V after
-the front axle (d_i its distance behind it), the front axle at xi = V t as the quarter car's wheel.
+rigid road (a structure with N = 0) the vehicle is kept on the span's approach
+(:func:`rigid_traffic`): off the span the deck is rigid, so the span's modes stay at rest and the
+plant's state is the vehicle's own (the bodies' coordinates q, the axles' u_i and their rates). On
+the paper's road (N > 0) the vehicle is fixed with its centre of gravity above the middle of the
+paper's beam (``Span.from_road``), axle i loading it at L/2 + a_i, the road moving beneath, and the
+plant's state is the crossing model's, the beam's N modes sin(k pi x / L) first (:func:`axle_run`).
+Axle i reads the road d_i / V after the front axle (d_i its distance behind it), the front axle at
+xi = V t as the quarter car's wheel.
 
 Its outputs are those of :class:`~wheelhop.ocp.optimal.plant.Plant`, one per axle: ``body_acc``
 is the body's acceleration above axle i (C_i q'', down positive: the quarter car's body
@@ -31,6 +35,8 @@ from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import AXLE_VALUES, BodiesOnAxles
 from wheelhop.model.physics.contact import ContactLaw, contact_law
 from wheelhop.model.physics.crossing import CrossingStructure, build_crossing_model
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.scenario import Scenario
@@ -57,9 +63,27 @@ def rigid_structure(vehicle: BodiesOnAxles, contact: str = "unilateral") -> Cros
     return CrossingStructure(N=1, kinds=(Passage(vehicle).kind,), contact=contact)
 
 
-def _energy(cls: type[BodiesOnAxles], values: dict[str, ca.SX], x: ca.SX, g: ca.SX) -> ca.SX:
+@checked()
+def axle_run(vehicle: BodiesOnAxles, scenario: Scenario, params: Parameters | None = None, structure: Structure | None = None) -> tuple[Span, Traffic, CrossingStructure]:
+    """(span, traffic, structure) of the crossing run of a control case: the rigid road where the
+    structure has N = 0 (or none is given), else the paper's beam of ``params.road`` with N modes
+    (the load divided by the front tyre's width b_L under the structure's ``"paper"`` load width,
+    by b under ``"consistent"``), the vehicle fixed at mid-span, the road beneath at V (unilateral
+    contact: the simulator's law)."""
+    if structure is None or structure.N == 0:
+        return Span(), rigid_traffic(vehicle, scenario), rigid_structure(vehicle)
+    if params is None:
+        raise ParameterError("params", None, "must give the paper's road beam for a structure with N > 0")
+    width = vehicle.all_axles()[0].bL if structure.load_width == "paper" else None
+    traffic = Traffic(passages=(Passage(vehicle, V=scenario.V, path="fixed"),), road=scenario.profile, duration=scenario.tmax, dt=scenario.dt)
+    crossing = CrossingStructure(N=structure.N, kinds=(Passage(vehicle).kind,), pressure_law=structure.pressure_law, contact="unilateral")
+    return Span.from_road(params.road, width), traffic, crossing
+
+
+def _energy(cls: type[BodiesOnAxles], values: dict[str, ca.SX], x: ca.SX, g: ca.SX, deck: list[ca.SX]) -> ca.SX:
     """The vehicle's mechanical energy with every tyre in contact and the road at rest [J]:
-    kinetic, the springs' and gravity's (the crossing block's energy at r = 0, w = 0)."""
+    kinetic, the springs' and gravity's (the crossing block's energy at r = 0), the tyre i
+    compressed by u_i - deck[i] (the deck's deflection under it)."""
     Mq, diagonal, Gv, C = cls.bodies(values)
     nq, n = len(Gv), cls.n_axles
     q, u, dq, du = x[:nq], x[nq : nq + n], x[nq + n : 2 * nq + n], x[2 * nq + n :]
@@ -68,7 +92,7 @@ def _energy(cls: type[BodiesOnAxles], values: dict[str, ca.SX], x: ca.SX, g: ca.
     for i in range(n):
         _, m, ks, _, kt, _, _ = (values[f"{v}_{i}"] for v in AXLE_VALUES)
         stroke = sum(C[i][k] * q[k] for k in range(nq)) - u[i]
-        E += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * kt * u[i] ** 2 - g * m * u[i]
+        E += 0.5 * m * du[i] ** 2 + 0.5 * ks * stroke**2 + 0.5 * kt * (u[i] - deck[i]) ** 2 - g * m * u[i]
     return E
 
 
@@ -98,30 +122,34 @@ class AxlePlant:
         ``g = ground(t, q)``: the ground under each axle (n,), down positive (minus the road's height) [m].
     pitch_acc : casadi.Function
         ``pitch_acc(x, u, t, q)``: the (first) body's pitch acceleration [rad/s^2].
-    traffic, structure : the rigid road's crossing run (:func:`rigid_traffic`) and structure.
+    span, traffic, structure : the crossing run (:func:`axle_run`).
+    offset : int
+        Where the vehicle's states start in x (0 on the rigid road; 2 N on the paper's beam, after
+        the modes).
     """
 
     def __init__(self, vehicle: BodiesOnAxles, scenario: Scenario, contact: str | ContactLaw = "bonded", cache: Cache | None = None,
-                 g: float = 9.81) -> None:  # fmt: skip
+                 g: float = 9.81, params: Parameters | None = None, structure: Structure | None = None) -> None:  # fmt: skip
         if not isinstance(vehicle, BodiesOnAxles):
             raise ParameterError("vehicle", type(vehicle).__name__, "must be a vehicle with axles")
         law = contact_law(contact)
         if law.name not in ("bonded", "unilateral"):
             raise ParameterError("contact", law.name, "the OCP plant takes 'bonded' or 'unilateral'")
         self.vehicle, self.scenario, self.contact_law, self.g = vehicle, scenario, law, float(g)
-        self.traffic = rigid_traffic(vehicle, scenario)
-        self.structure = rigid_structure(vehicle)
-        self.span = Span()
+        self.span, self.traffic, self.structure = axle_run(vehicle, scenario, params, structure)
+        beam = structure is not None and structure.N > 0
         model = build_crossing_model(self.structure, scenario.profile, cache)
         problem = crossing_problem(self.structure, scenario.profile, cache)
         self.problem = problem
         n, N = vehicle.n_axles, model.N
-        o = model.state_offsets[0]
+        o = 0 if beam else model.state_offsets[0]  # the plant's states in the model's
+        self.offset = model.state_offsets[0] - o
         self.nx, self.nu = model.nx - o, n
         x, u, t = ca.SX.sym("x", self.nx), ca.SX.sym("u", n), model.t
         eps = ca.SX.sym("eps")
         q = ca.vertcat(model.base, eps)
-        full = ca.vertcat(ca.SX.zeros(2 * N), x)
+        full = x if beam else ca.vertcat(ca.SX.zeros(2 * N), x)
+        v = self.offset  # the vehicle's states in the plant's
         values = {name: model.base[model.vehicle_offsets[0] + i] for i, name in enumerate(type(vehicle).crossing_values)}
         sig = model.signals
 
@@ -137,9 +165,9 @@ class AxlePlant:
         xdot, R = at([model.xdot[o:], sig["R"]], s)
         Mq, diagonal, Gv, C = type(vehicle).bodies(values)
         nq = len(Gv)
-        qdd = xdot[nq + n : 2 * nq + n]
+        qdd = xdot[v + nq + n : v + 2 * nq + n]
         acc = ca.vertcat(*[sum(C[i][k] * qdd[k] for k in range(nq)) for i in range(n)])
-        travel = ca.vertcat(*[sum(C[i][k] * x[k] for k in range(nq)) - x[nq + i] for i in range(n)])
+        travel = ca.vertcat(*[sum(C[i][k] * x[v + k] for k in range(nq)) - x[v + nq + i] for i in range(n)])
         args, names = [x, u, t, q], ["x", "u", "t", "q"]
         self.f = ca.Function("axle_plant", args, [xdot], names, ["xdot"])
         self.outputs = ca.Function("axle_plant_outputs", args, [acc, R, R_if, travel, dz, s], names, list(OUTPUT_NAMES))
@@ -147,22 +175,23 @@ class AxlePlant:
         self.road_height = ca.Function("road_height", [t, q], [-sig["rC"][0]])
         self.ground = ca.Function("ground", [t, q], [sig["rC"]])
         base = problem.base_vector((self.span, self.g), self.traffic)
-        self.energy = ca.Function(
-            "axle_plant_energy",
-            [x],
-            [ca.substitute(_energy(type(vehicle), values, x, model.base[model.base_names.index("g")]), model.base, ca.DM(base))],
-            ["x"],
-            ["E"],
-        )
+        energy = _energy(type(vehicle), values, x[v:], model.base[model.base_names.index("g")], [0.0] * n)
+        if beam:  # the modes' energy, and each tyre on the deck's deflection under it (the axles stand still)
+            T, Td = x[:N], x[N : 2 * N]
+            omega2, modal_mass = self.span.frequencies(N) ** 2, self.span.modal_mass
+            wC = ca.substitute(at([sig["wC"]], ca.SX.ones(n))[0], t, 0.0)
+            energy = 0.5 * modal_mass * (ca.sumsqr(Td) + ca.dot(ca.DM(omega2), T * T))
+            energy += _energy(type(vehicle), values, x[v:], model.base[model.base_names.index("g")], [wC[i] for i in range(n)])
+        self.energy = ca.Function("axle_plant_energy", [x], [ca.substitute(energy, model.base, ca.DM(base))], ["x"], ["E"])
         self.q = np.append(base, 1.0)
         self.x0 = problem.initial_state((self.span, self.g), self.traffic, base)[o:]
         self.Q0 = np.array([W for W, _ in vehicle.static_loads(self.g)])
         Cn = np.array([[float(c) for c in row] for row in vehicle.bodies(vehicle.values())[3]])
-        self.travel0 = Cn @ self.x0[:nq] - self.x0[nq : nq + n]
+        self.travel0 = Cn @ self.x0[v : v + nq] - self.x0[v + nq : v + nq + n]
         self.static_load = ca.Function("static_load", [q], [ca.DM(self.Q0)])
         self.static_travel = ca.Function("static_travel", [q], [ca.DM(self.travel0)])
         self.E0 = float(self.energy(self.x0))
-        self.n_positions = nq + n
+        self.n_positions = nq + n  # the vehicle's position states (from offset)
 
     def with_eps(self, eps: float) -> np.ndarray:
         """The parameter vector q with the smoothing width ``eps`` [N]."""

@@ -27,12 +27,11 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
-from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.solvers.crossing_result import CrossingResult
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.optimal.actuators import PiecewiseConstantForce
-from wheelhop.ocp.optimal.axle_plant import AxlePlant, rigid_structure, rigid_traffic
+from wheelhop.ocp.optimal.axle_plant import AxlePlant, axle_run
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import OCPSolution
 from wheelhop.ocp.optimal.preview import (
@@ -98,8 +97,8 @@ def axle_grid(case: ControlCase, plant: AxlePlant) -> np.ndarray:
 def replay_axles(case: ControlCase, sol: OCPSolution, cache: Cache | None = None) -> CrossingResult:
     """The solution's forces, held over each interval, on the hybrid simulator (unilateral contact)."""
     actuator = PiecewiseConstantForce(sol.t[:-1], sol.U.T, sol.t[-1])
-    traffic, structure = rigid_traffic(case.vehicle, case.scenario), rigid_structure(case.vehicle)  # type: ignore[arg-type]
-    return simulate_crossing(Span(), traffic, structure=structure, g=case.params.g, cache=cache, actuator=actuator)
+    span, traffic, structure = axle_run(case.vehicle, case.scenario, case.params, case.structure)  # type: ignore[arg-type]
+    return simulate_crossing(span, traffic, structure=structure, g=case.params.g, cache=cache, actuator=actuator)
 
 
 @checked()
@@ -109,9 +108,10 @@ def axle_replay_check(plant: AxlePlant, sol: OCPSolution, replay: CrossingResult
     keep = np.append(np.diff(replay.t) > 0, True)
     npos = plant.n_positions
     X = np.array([np.interp(sol.t, replay.t[keep], replay.x[keep, o + i]) for i in range(npos)])
+    predicted = sol.X[plant.offset : plant.offset + npos]
     lever = np.ones(npos)
     lever[1 : npos - plant.nu] = max(abs(a.position) for a in plant.vehicle.all_axles())  # the pitch angles, as displacements at the axles
-    error = float(np.max(np.abs(X - sol.X[:npos]) * lever[:, None]))
+    error = float(np.max(np.abs(X - predicted) * lever[:, None]))
     lifts = sum(1 for e in replay.switches() if e.name == "lift-off")
     return AxleReplayCheck(lifts, error, lifts == 0 and error <= REPLAY_DISPLACEMENT_TOL)
 
@@ -134,7 +134,7 @@ def solve_axle_preview(
         raise ParameterError("method", method, "must be 'structured' or 'transcription'")
     cache = default_cache if cache is None else cache
     disc = discretisation or MultipleShooting()
-    plant = AxlePlant(case.vehicle, case.scenario, "bonded", cache, case.params.g)
+    plant = AxlePlant(case.vehicle, case.scenario, "bonded", cache, case.params.g, case.params, case.structure)
     grid = axle_grid(case, plant)
     ocp = build_problem(plant, grid, case.axles, case.weights, keep_contact=True)
     X_guess = np.repeat(plant.x0[:, None], grid.size, axis=1)
