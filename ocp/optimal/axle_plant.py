@@ -64,7 +64,9 @@ def rigid_structure(vehicle: BodiesOnAxles, contact: str = "unilateral") -> Cros
 
 
 @checked()
-def axle_run(vehicle: BodiesOnAxles, scenario: Scenario, params: Parameters | None = None, structure: Structure | None = None) -> tuple[Span, Traffic, CrossingStructure]:
+def axle_run(
+    vehicle: BodiesOnAxles, scenario: Scenario, params: Parameters | None = None, structure: Structure | None = None
+) -> tuple[Span, Traffic, CrossingStructure]:
     """(span, traffic, structure) of the crossing run of a control case: the rigid road where the
     structure has N = 0 (or none is given), else the paper's beam of ``params.road`` with N modes
     (the load divided by the front tyre's width b_L under the structure's ``"paper"`` load width,

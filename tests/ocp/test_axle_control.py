@@ -218,3 +218,28 @@ def test_the_nmpc_of_the_half_car(paper: Parameters) -> None:
     assert nmpc["nmpc"]["qp_failures"] == 0 and nmpc["timings"]["step"]["median"] > 0.0
     assert nmpc["acc_rms"] < 0.5 * passive["acc_rms"]
     assert sum(a["t_lc"] for a in nmpc["axles"]) < 0.5 * sum(a["t_lc"] for a in passive["axles"])
+
+
+def test_on_the_paper_beam_the_plant_keeps_the_energy_balance(paper: Parameters) -> None:
+    """The axle plant on the paper's beam (truck-2 fixed at mid-span, 6 modes, the consistent load
+    width): its energy (the modes' and the vehicle's, written in the plant) changes along its own
+    dynamics at the rate the crossing model's power terms give, -D + P_patch (flat road before the
+    bump, the axles standing still, no actuator force), at random states; at the static state the
+    state derivative vanishes."""
+    from wheelhop.model.physics.crossing import build_crossing_model
+
+    truck = built_in("truck-2")
+    structure = Structure(N=6, load_width="consistent")
+    plant = AxlePlant(truck, Scenario(tmax=1.0), cache=Cache(), params=paper, structure=structure)
+    model = build_crossing_model(plant.structure, plant.scenario.profile, Cache())
+    x = ca.SX.sym("x", plant.nx)
+    rate = ca.Function("rate", [x], [ca.dot(ca.gradient(plant.energy(x), x), plant.f(x, ca.DM.zeros(2), 0.1, plant.q))])
+    powers = ca.Function("powers", [model.t, model.x, model.s, model.u, model.base], [model.integrands])
+    base = plant.q[:-1]
+    assert np.max(np.abs(np.array(plant.f(plant.x0, ca.DM.zeros(2), 0.1, plant.q)))) < 1e-9
+    rng = np.random.default_rng(5)
+    for _ in range(3):
+        xs = plant.x0 + rng.normal(scale=1e-3, size=plant.nx) * (1 + 10 * (np.arange(plant.nx) >= plant.nx // 2))
+        D, road, patch, convective = np.array(powers(0.1, xs, np.ones(2), np.zeros(2), base)).ravel()
+        assert road == 0.0 and abs(convective) < 1e-12
+        assert float(rate(xs)) == pytest.approx(-D + patch, rel=1e-9, abs=1e-9 * D)

@@ -28,7 +28,7 @@ def setup(p: argparse.ArgumentParser) -> None:
     p.add_argument("--compiled", action="store_true", help="compile the OCP's and the NMPC's interval Functions (cached on disk)")
     p.add_argument("--vehicle", metavar="NAME|FILE.toml", help="the vehicle: quarter-car (default), a built-in vehicle with axles "
                    "(half-car, truck-2, truck-3, tractor-semitrailer) or a file with one [[vehicles]] table (kind = \"axles\"); "
-                   "an actuator at each axle, on the rigid road")  # fmt: skip
+                   "an actuator at each axle; on the rigid road with --modes 0, else on the paper's beam")  # fmt: skip
 
 
 def control_vehicle(spec: str | None) -> object:
