@@ -112,7 +112,8 @@ class CrossingProblem:
     def linear_key(self, P: np.ndarray) -> Any:
         """What :meth:`linear_part` depends on: base (the span's and the vehicles' values) and s."""
         nb = self.model.base.numel()
-        return np.ascontiguousarray(P[: nb + 2 * self.model.nc]).tobytes()
+        nc = self.model.nc
+        return np.ascontiguousarray(np.concatenate([P[:nb], P[nb + nc : nb + 2 * nc]])).tobytes()  # not the actuator forces u
 
     def linear_part(self, P: np.ndarray) -> np.ndarray:
         """The Jacobian of the right-hand side with every vehicle off the span: the span's modes as
