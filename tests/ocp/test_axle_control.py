@@ -243,3 +243,19 @@ def test_on_the_paper_beam_the_plant_keeps_the_energy_balance(paper: Parameters)
         D, road, patch, convective = np.array(powers(0.1, xs, np.ones(2), np.zeros(2), base)).ravel()
         assert road == 0.0 and abs(convective) < 1e-12
         assert float(rate(xs)) == pytest.approx(-D + patch, rel=1e-9, abs=1e-9 * D)
+
+
+def test_an_infeasible_axle_ocp_is_a_row_with_its_least_violation(paper: Parameters) -> None:
+    """The half car over the paper's bump with the tight limits (5 kN, 0.10 m at each axle): no
+    solution keeps the tyres on the road; the OCP controller's row says so, with the least
+    violation (the travel needed above 0.10 m)."""
+    from wheelhop.ocp.controllers.axle_ocp import AxleOCPReplay
+    from wheelhop.ocp.settings import TIGHT_LIMITS
+
+    case = ControlCase.build(
+        paper, Scenario(tmax=1.5), RIGID, TIGHT_LIMITS, settings=ControllerSettings(ocp_horizon=0.8), vehicle=built_in("half-car")
+    )
+    assert case.axles.u_max == (5000.0, 5000.0)  # type: ignore[union-attr]
+    result, row = AxleOCPReplay(case, cache=Cache()).run()
+    assert result is None and row["status"] == "infeasible" and "keeping the wheel on the road needs" in row["reason"]
+    assert row["least_violation"][0]["travel_needed_m"] > 0.10
