@@ -129,7 +129,7 @@ class ControlCase:
         """The limits in force, and whether each was set or derived."""
         r, c = self.limits, self.configured
         return {
-            "u_max": float(r.u_max), "u_max_from": "set" if c.u_max is not None else "m1 g",  # type: ignore[arg-type]
+            "u_max": float(r.u_max), "u_max_from": "set" if c.u_max is not None else ("m1 g" if self.vehicle is None else "sprung loads"),  # type: ignore[arg-type]
             "travel_max": float(r.travel_max), "travel_max_from": "set" if c.travel_max is not None else "road height",  # type: ignore[arg-type]
             "Q_min": r.Q_min,
         }  # fmt: skip
