@@ -232,6 +232,8 @@ def format_axle_table(rows: list[dict[str, Any]], case: ControlCase) -> str:
                          f"{a['u_rms']:9.0f} {a['t_lc']:9.4f}")  # fmt: skip
         if "replay_check" in r:
             c = r["replay_check"]
-            lines.append(f"{'':<14} OCP keeping every tyre on the road; replay: {c['lift_offs']} lift-offs, positions within "
-                         f"{1e3 * c['displacement_error_m']:.3f} mm: {'passed' if c['passed'] else 'NOT within 1 mm'}")  # fmt: skip
+            kind = "hybrid OCP (flight allowed)" if r.get("hybrid") else "OCP keeping every tyre on the road"
+            err = "-" if c.get("event_time_error_s") is None else f"{1e3 * c['event_time_error_s']:.2f} ms"
+            lines.append(f"{'':<14} {kind}; replay: {c['lift_offs']} lift-offs, switch times {err}, positions within "
+                         f"{1e3 * c['displacement_error_m']:.3f} mm: {'passed' if c['passed'] else 'NOT within 1 ms / 1 mm'}")  # fmt: skip
     return "\n".join(lines)

@@ -16,20 +16,22 @@ from wheelhop.ocp.optimal.preview import PreviewInfeasible
 
 @CONTROLLERS.register("ocp-axles")
 class AxleOCPReplay(AxleController):
-    """The contact-keeping full-preview OCP of the vehicle with axles, replayed;
+    """The full-preview OCP of the vehicle with axles (hybrid where keeping contact is infeasible;
+    ``hybrid`` as :func:`~wheelhop.ocp.optimal.axle_preview.solve_axle_preview` takes it), replayed;
     :attr:`preview` holds the solution after :meth:`run`."""
 
     name = "ocp-axles"
 
-    def __init__(self, case: ControlCase, *, cache: Cache | None = None) -> None:
+    def __init__(self, case: ControlCase, *, cache: Cache | None = None, hybrid: str = "auto") -> None:
         super().__init__(case, cache=cache)
+        self.hybrid = hybrid
         self.preview: AxlePreviewResult | None = None
 
     def run(self) -> tuple[CrossingResult | None, dict[str, Any]]:  # type: ignore[override]
         """The OCP's replay and its figures; None and the least violation where the limits admit
         no solution."""
         try:
-            preview = solve_axle_preview(self.case, cache=self.cache)
+            preview = solve_axle_preview(self.case, cache=self.cache, hybrid=self.hybrid)
         except PreviewInfeasible as exc:
             return None, {"status": "infeasible", "reason": str(exc), "least_violation": [r.as_dict() for r in exc.reports]}
         self.preview = preview
@@ -39,5 +41,8 @@ class AxleOCPReplay(AxleController):
         preview = self.preview
         if preview is None:
             return {}
-        return {"status": "solved", "ocp_cost": preview.solution.cost, "max_violation": preview.solution.max_violation,
-                "solves": preview.solves, "replay_check": preview.check.as_dict()}  # fmt: skip
+        extra = {"status": "solved", "hybrid": preview.hybrid, "ocp_cost": preview.solution.cost, "max_violation": preview.solution.max_violation,
+                 "solves": preview.solves, "replay_check": preview.check.as_dict()}  # fmt: skip
+        if preview.keeping_contact is not None:
+            extra["keeping_contact"] = f"infeasible: {preview.keeping_contact.message()}"
+        return extra

@@ -256,6 +256,26 @@ def test_an_infeasible_axle_ocp_is_a_row_with_its_least_violation(paper: Paramet
         paper, Scenario(tmax=1.5), RIGID, TIGHT_LIMITS, settings=ControllerSettings(ocp_horizon=0.8), vehicle=built_in("half-car")
     )
     assert case.axles.u_max == (5000.0, 5000.0)  # type: ignore[union-attr]
-    result, row = AxleOCPReplay(case, cache=Cache()).run()
+    result, row = AxleOCPReplay(case, cache=Cache(), hybrid="never").run()
     assert result is None and row["status"] == "infeasible" and "keeping the wheel on the road needs" in row["reason"]
     assert row["least_violation"][0]["travel_needed_m"] > 0.10
+
+
+def test_the_hybrid_axle_ocp_lets_each_tyre_fly(paper: Parameters) -> None:
+    """With the tight limits the OCP cannot keep the tyres on the road; the hybrid OCP (smoothed
+    unilateral contact per axle, homotopy to 20 N) is solved instead, and its replay on the hybrid
+    simulator lifts the front and then the rear tyre off and lands them, in the predicted order, each
+    axle's switches named, with the positions within the replay's 1 mm. (Its switch times differ
+    from the smoothed prediction's by a few ms: the quarter car's multi-phase refinement, which
+    brings them within 1 ms, is not done for the axles.)"""
+    from wheelhop.ocp.settings import TIGHT_LIMITS
+
+    case = ControlCase.build(
+        paper, Scenario(tmax=1.5), RIGID, TIGHT_LIMITS, settings=ControllerSettings(ocp_horizon=0.8), vehicle=built_in("half-car")
+    )
+    result = solve_axle_preview(case, cache=Cache())
+    check = result.check
+    assert result.hybrid and result.keeping_contact is not None and result.keeping_contact.tau > 0.0
+    assert [(a, k) for _, a, k in check.replay_events] == [(1, "lift-off"), (1, "touch-down"), (2, "lift-off"), (2, "touch-down")]
+    assert np.isfinite(check.event_time_error) and check.displacement_error <= 1e-3
+    assert np.all(np.abs(result.replay.u).max(axis=0) <= 5000.0 * (1 + 1e-9))
