@@ -183,7 +183,7 @@ def test_the_controllers_of_each_vehicle(paper: Parameters) -> None:
 
 def test_the_command_with_a_vehicle(capsys: pytest.CaptureFixture[str], tmp_path) -> None:  # type: ignore[no-untyped-def]
     """``wheelhop preview --vehicle half-car --json``: a row per controller with the per-axle keys;
-    a vehicle file; an unknown vehicle is one line on stderr, exit 2."""
+    a vehicle file, its speed taken unless --speed gives one; an unknown vehicle is one line on stderr, exit 2."""
     args = ["preview", "--json", "--modes", "0", "--set", "tmax=1.0", "--vehicle", "half-car", "--controller", "passive-axles",
             "--controller", "wheelbase-lqr"]  # fmt: skip
     assert main(args) == 0
@@ -199,7 +199,16 @@ def test_the_command_with_a_vehicle(capsys: pytest.CaptureFixture[str], tmp_path
                     + "".join(f"[[vehicles.axles]]\nposition = {p}\nmass = 700.0\nk_suspension = 400e3\nc_suspension = 10e3\nk_tyre = 1750e3\n"
                               f"c_tyre = 3e3\n" for p in (3.5, -2.0)))  # fmt: skip
     assert main(["preview", "--json", "--modes", "0", "--set", "tmax=1.0", "--vehicle", str(path), "--controller", "passive-axles"]) == 0
-    assert json.loads(capsys.readouterr().out)["controllers"][0]["axles"][1]["Q_min"] > 0.0
+    data = json.loads(capsys.readouterr().out)
+    assert data["controllers"][0]["axles"][1]["Q_min"] > 0.0 and data["speed_kmh"] == pytest.approx(15.0)  # the default: the file gives no speed
+    path.write_text(path.read_text().replace("pitch_inertia = 93457.0\n", "pitch_inertia = 93457.0\nspeed = 36.0\n"))
+    assert main(["preview", "--json", "--modes", "0", "--set", "tmax=1.0", "--vehicle", str(path), "--controller", "passive-axles"]) == 0
+    assert json.loads(capsys.readouterr().out)["speed_kmh"] == pytest.approx(36.0)  # the file's speed
+    assert (
+        main(["preview", "--json", "--modes", "0", "--set", "tmax=1.0", "--speed", "30", "--vehicle", str(path), "--controller", "passive-axles"])
+        == 0
+    )
+    assert json.loads(capsys.readouterr().out)["speed_kmh"] == pytest.approx(30.0)  # --speed over the file's
     assert main(["preview", "--modes", "0", "--vehicle", "bus"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "quarter-car, half-car" in err[0]

@@ -6,7 +6,7 @@ import argparse
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.flags import field_flag
-from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot
+from wheelhop.analysis.cli.options import add_modes, add_speed, add_vehicle, check_plot
 from wheelhop.analysis.cli.output import Output
 
 HELP = (
@@ -26,43 +26,20 @@ def setup(p: argparse.ArgumentParser) -> None:
     field_flag(p, "--travel-max", "travel_max", type=float, metavar="M", help="suspension travel limit [m] (the travel_max field)")
     field_flag(p, "--q-min", "Q_min", type=float, metavar="N", help="tyre force that keeps the wheel on the road [N] (the Q_min field)")
     p.add_argument("--compiled", action="store_true", help="compile the OCP's and the NMPC's interval Functions (cached on disk)")
-    p.add_argument("--vehicle", metavar="NAME|FILE.toml", help="the vehicle: quarter-car (default), a built-in vehicle with axles "
-                   "(half-car, truck-2, truck-3, tractor-semitrailer) or a file with one [[vehicles]] table (kind = \"axles\"); "
-                   "an actuator at each axle; on the rigid road with --modes 0, else on the paper's beam")  # fmt: skip
-
-
-def control_vehicle(spec: str | None) -> object:
-    """The vehicle ``--vehicle`` names: None for the quarter car, else a vehicle with axles (its
-    file's ``speed``, if any, is not read: ``--speed`` sets the speed)."""
-    from wheelhop.model.errors import ParameterError
-    from wheelhop.model.physics.axles import BodiesOnAxles
-    from wheelhop.model.physics.vehicle_library import AXLE_LIBRARY, built_in
-
-    if spec is None or spec == "quarter-car":
-        return None
-    if spec.endswith(".toml"):
-        from wheelhop.analysis.cli.cases import settings_text
-        from wheelhop.analysis.studies.bridge_case import passage_from
-        from wheelhop.model.fields import parse_toml
-
-        data = parse_toml(settings_text(spec, "--vehicle"), spec)
-        if set(data) != {"vehicles"} or not isinstance(data["vehicles"], list) or len(data["vehicles"]) != 1:
-            raise ParameterError("--vehicle", spec, "must hold one [[vehicles]] table and nothing else")
-        vehicle = passage_from(data["vehicles"][0], f"{spec}: vehicles[0]").vehicle
-        if not isinstance(vehicle, BodiesOnAxles):
-            raise ParameterError("--vehicle", spec, 'must be a vehicle with axles (kind = "axles", "articulated" or a built-in name)')
-        return vehicle
-    if spec not in AXLE_LIBRARY:
-        raise ParameterError("--vehicle", spec, f"must be a FILE.toml or one of quarter-car, {', '.join(AXLE_LIBRARY.names())}")
-    return built_in(spec)
+    add_vehicle(p, "the vehicle, an actuator at each axle; on the rigid road with --modes 0, else on the paper's beam")
 
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.preview import format_table, preview_study
 
-    config = case_from(args).case
+    resolved = case_from(args)
     check_plot(args)
-    vehicle = control_vehicle(args.vehicle)
+    if args.vehicle in (None, "quarter-car"):
+        config, vehicle = resolved.case, None
+    else:
+        from wheelhop.analysis.cli.vehicles import vehicle_config
+
+        vehicle, config = vehicle_config(args, resolved)
     from wheelhop.model.cache import default_cache
     from wheelhop.ocp.case import ControlCase
 
