@@ -45,18 +45,18 @@ def cache_dir() -> Path:
 
 
 @checked()
-def library_key(functions: list[ca.Function]) -> str:
+def library_key(functions: list[ca.Function], level: str | None = None) -> str:
     """SHA-256 of the Functions, the CasADi version and the compiler flags."""
     digest = hashlib.sha256()
     digest.update(ca.__version__.encode())
-    digest.update(" ".join(CC_FLAGS).encode() + repr(OPTIMISATION).encode())
+    digest.update(" ".join(CC_FLAGS).encode() + repr(OPTIMISATION if level is None else level).encode())
     for fn in functions:
         digest.update(fn.serialize().encode())
     return digest.hexdigest()
 
 
 @checked()
-def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.Function]:
+def compile_functions(functions: list[ca.Function], label: str, level: str | None = None) -> dict[str, ca.Function]:
     """Compiled versions of ``functions`` (by name), from the cache or compiled now.
 
     Parameters
@@ -66,6 +66,9 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
         not need them).
     label : str
         Prefix of the library's file name, for people looking into the cache.
+    level : str, optional
+        gcc's optimisation flag ("-O1", ...); default: by the generated code's size
+        (:data:`OPTIMISATION`).
 
     Raises
     ------
@@ -74,7 +77,7 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
     """
     compiler = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
     label = re.sub(r"[^0-9A-Za-z]+", "_", label).strip("_")
-    key = library_key(functions)
+    key = library_key(functions, level)
     folder = cache_dir()
     lib = folder / f"{label}_{key[:24]}.so"
     if not lib.exists():
@@ -94,7 +97,8 @@ def compile_functions(functions: list[ca.Function], label: str) -> dict[str, ca.
                     f"the generated code is {size / 2**20:.1f} MB (more than {MAX_SOURCE_BYTES >> 20} MB): gcc would take minutes "
                     "and gigabytes; use the plain path"
                 )
-            level = next(flag for limit, flag in OPTIMISATION if size <= limit) if size <= OPTIMISATION[-1][0] else "-O0"
+            if level is None:
+                level = next(flag for limit, flag in OPTIMISATION if size <= limit) if size <= OPTIMISATION[-1][0] else "-O0"
             partial = Path(tmp) / "lib.so"
             run_compiler([compiler, level, *CC_FLAGS, str(Path(tmp) / source), "-o", str(partial), "-lm"], source)
             os.replace(partial, lib)

@@ -27,31 +27,42 @@ from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl, initial_point
 from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
-from wheelhop.ocp.structured.stages import StageLayout, stage_functions
+from wheelhop.ocp.structured.stages import StageFunctions, stage_functions
+
+
+#: gcc's optimisation level for the stage Functions: measured on the NMPC's and the OCP's (N = 5,
+#: about 1 MB of C each), -O1 runs them as fast as -O2 (0.83 and 0.78 ms per 60 stages) and
+#: compiles in half the time (5 s against 11 s of CPU).
+OPTIMISATION = "-O1"
 
 
 @checked()
-def build_stage_functions(
-    ocp: OptimalControl, disc: Discretisation, compiled: bool | None = None
-) -> tuple[ca.Function, ca.Function, StageLayout, bool]:
-    """The stage and terminal Functions, compiled (cached on disk, built once per structure) or
-    plain, and whether they are compiled.
+def build_stage_functions(ocp: OptimalControl, disc: Discretisation, compiled: bool | None = None) -> tuple[StageFunctions, bool]:
+    """The stage Functions (:func:`~wheelhop.ocp.structured.stages.stage_functions`), compiled
+    (cached on disk, built once per structure) or plain, and whether they are compiled.
+
+    The core (the interval and its Jacobian, most of the code) goes into a library of its own,
+    keyed by what it computes: problems on the same plant and discretisation (the full-preview
+    OCP and the NMPC) share it, so that it is compiled once; the stage and terminal Functions of
+    each problem, small, into a second one.
 
     ``compiled=None`` compiles where a C compiler exists and otherwise warns once
     (:class:`~wheelhop.model.errors.WheelhopWarning`) and takes the plain path; ``True`` raises
     :class:`~wheelhop.model.errors.CompilerError` where compiling fails; ``False`` never compiles.
     """
-    stage, terminal, layout = stage_functions(ocp, disc)
+    functions = stage_functions(ocp, disc)
     if compiled is False:
-        return stage, terminal, layout, False
+        return functions, False
     try:
-        built = compile_functions([stage, terminal], f"wheelhop_structured_{disc.name}")
+        core = compile_functions([functions.core], f"wheelhop_structured_core_{disc.name}", OPTIMISATION)
+        rest = compile_functions([functions.stage, functions.terminal], f"wheelhop_structured_{disc.name}", OPTIMISATION)
     except CompilerError as exc:
         if compiled:
             raise
         warnings.warn(f"the structured OCP runs on the plain (not compiled) path: {exc}", WheelhopWarning, stacklevel=3)
-        return stage, terminal, layout, False
-    return built[stage.name()], built[terminal.name()], layout, True
+        return functions, False
+    f = functions
+    return StageFunctions(core[f.core.name()], rest[f.stage.name()], rest[f.terminal.name()], f.layout), True
 
 
 class StructuredProblem:
@@ -74,7 +85,8 @@ class StructuredProblem:
         self.ocp = ocp
         self.disc = discretisation or MultipleShooting()
         started = time.perf_counter()
-        stage, self.terminal, layout, self.compiled = build_stage_functions(ocp, self.disc, compiled)
+        functions, self.compiled = build_stage_functions(ocp, self.disc, compiled)
+        self.terminal, layout = functions.terminal, functions.layout
         self.layout = layout
         self.K = ocp.grid.size - 1
         self.nz, self.n_soft = layout.nz, layout.n_soft
@@ -82,22 +94,25 @@ class StructuredProblem:
         self.nw = self.ns * self.K + ocp.nx
         self.h = np.diff(ocp.grid)[None, :]
         self.qp = StructuredQP(layout, self.K, qp_tolerance)
-        self.linearisation = self._linearisation(stage)
+        self.linearisation = self._linearisation(functions.core, functions.stage)
         self.build_time = time.perf_counter() - started
         self._lo, self._hi = self._variable_bounds()
 
     # -- the two halves of an iteration -----------------------------------------------------------
 
-    def _linearisation(self, stage: ca.Function) -> ca.Function:
-        """``(H, grad, A, lba, uba, objective, cost) = L(w, t_offset, p)``: the stage Function mapped
-        over the grid, its blocks placed in the QP's H and A, in one Function call."""
+    def _linearisation(self, core: ca.Function, stage: ca.Function) -> ca.Function:
+        """``(H, grad, A, lba, uba, objective, cost) = L(w, t_offset, p)``: the core and stage
+        Functions mapped over the grid, the blocks placed in the QP's H and A, in one Function call."""
         ocp, nx, ns, K = self.ocp, self.ocp.nx, self.ns, self.K
         w, t_off, p = ca.MX.sym("w", self.nw), ca.MX.sym("t_offset"), ca.MX.sym("p", ocp.p.size)
         stages = ca.reshape(w[: ns * K], ns, K)
         x_last = w[ns * K :]
         x_next = ca.horzcat(stages[:nx, 1:], x_last)
         t = ca.DM(ocp.grid[None, :-1]) + t_off
-        hess, grad, jac, g, obj, cost = stage.map(K)(stages[:nx, :], stages[nx:, :], x_next, t, ca.DM(self.h), ca.repmat(p, 1, K))
+        X, W, h, P = stages[:nx, :], stages[nx:, :], ca.DM(self.h), ca.repmat(p, 1, K)
+        nu, nz = ocp.nu, self.nz
+        values, jac = core.map(K)(ca.DM(ocp.x_scale) * X, ca.DM(ocp.u_scale) * W[:nu, :], W[nu : nu + nz, :], t, h, P)
+        hess, grad, jac, g, obj, cost = stage.map(K)(X, W, x_next, t, h, P, values, jac)
         E, gE, HE = self.terminal(x_last, ocp.grid[-1] + t_off, p)
         H, A = self.qp.assemble(ca.vertcat(ca.vec(hess), HE), ca.vec(jac))
         g = ca.vec(g)

@@ -66,23 +66,63 @@ class StageLayout:
     terminal_hess: ca.Sparsity
 
 
+@dataclass(frozen=True)
+class StageFunctions:
+    """The Functions of one stage (see the module docstring) and their layout.
+
+    Attributes
+    ----------
+    core : casadi.Function
+        ``core(x, u, z, t, h, p) -> (values, jac)``: the interval's values (end state, scheme
+        equalities, raw path values, raw residual) and the nonzeros of their Jacobian with respect
+        to (x, u, z), in physical units; the same for every problem on the same plant,
+        discretisation and constraint Functions, whatever the bounds, weights, scales or slacks.
+    stage : casadi.Function
+        ``stage(x, w, x_next, t, h, p, values, core_jac)``: the QP blocks from the core's outputs.
+    terminal : casadi.Function
+        ``terminal(x, t, p)``.
+    layout : StageLayout
+    """
+
+    core: ca.Function
+    stage: ca.Function
+    terminal: ca.Function
+    layout: StageLayout
+
+
 @checked()
-def stage_functions(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Function, ca.Function, StageLayout]:
-    """The stage and terminal Functions of ``ocp`` under ``disc``, and their layout."""
+def stage_functions(ocp: OptimalControl, disc: Discretisation) -> StageFunctions:
+    """The core, stage and terminal Functions of ``ocp`` under ``disc``, and their layout."""
     nx, nu = ocp.nx, ocp.nu
     phi, nz, points = _stage_function(ocp, disc)
+    xu, uu, zu, t, h, p = phi.sx_in()
+    y = ca.vertcat(xu, uu, zu)
+    values = ca.vertcat(*phi(xu, uu, zu, t, h, p))
+    J = ca.jacobian(values, y)
+    core = ca.Function("structured_core", [xu, uu, zu, t, h, p], [values, ca.vertcat(*J.nonzeros())],
+                       ["x", "u", "z", "t", "h", "p"], ["values", "jac"])  # fmt: skip
     soft = [c for c in ocp.constraints if c.soft is not None]
     n_soft = sum(c.rows for c in soft)
     nw = nu + nz + n_soft
+    # The stage's blocks are written as before, on the core's linear model about the point: with
+    # symbols y_f for differentiation and the point's y, values(y_f) = values + J (y_f - y); the
+    # derivatives taken, y_f is replaced by y (so every block is the one of the exact linearisation).
     xs, w, x1 = ca.SX.sym("x", nx), ca.SX.sym("w", nw), ca.SX.sym("x_next", nx)
-    t, h, p = ca.SX.sym("t"), ca.SX.sym("h"), ca.SX.sym("p", ocp.p.size)
-    D = ca.DM(ocp.x_scale)
-    v, z, sigma = w[:nu], w[nu : nu + nz], w[nu + nz :]
-    x_end, eqs, path, r = phi(D * xs, ca.DM(ocp.u_scale) * v, z, t, h, p)
+    xf, wf, x1f = ca.SX.sym("x_f", nx), ca.SX.sym("w_f", nw), ca.SX.sym("x_next_f", nx)
+    vals, jac = ca.SX.sym("values", values.size1()), ca.SX.sym("jac", J.nnz())
+    Jm = ca.SX(J.sparsity(), jac)
+    D, Du = ca.DM(ocp.x_scale), ca.DM(ocp.u_scale)
+    y_point = ca.vertcat(D * xs, Du * w[:nu], *([w[nu : nu + nz]] if nz else []))
+    y_free = ca.vertcat(D * xf, Du * wf[:nu], *([wf[nu : nu + nz]] if nz else []))
+    linear = vals + ca.mtimes(Jm, y_free - y_point)
+    r_size = ocp.residual_weights.size
+    x_end, eqs = linear[:nx], linear[nx : nx + nz]
+    path, r = linear[nx + nz : values.size1() - r_size], linear[values.size1() - r_size :]
+    sigma = wf[nu + nz :]
     stage_rows = _rows([c for _ in range(points) for c in ocp.constraints], soft)
     path_s = path / ca.DM(stage_rows["scale"])
     lo, hi = stage_rows["lo"], stage_rows["hi"]
-    rows, lower, upper = [x_end / D - x1, eqs], [np.zeros(nx), np.zeros(nz)], [np.zeros(nx), np.zeros(nz)]
+    rows, lower, upper = [x_end / D - x1f, eqs], [np.zeros(nx), np.zeros(nz)], [np.zeros(nx), np.zeros(nz)]
     if n_soft:
         relaxation = ca.DM(stage_rows["slack_map"]) @ sigma
         keep_lo, keep_hi = np.nonzero(np.isfinite(lo))[0].tolist(), np.nonzero(np.isfinite(hi))[0].tolist()
@@ -104,19 +144,20 @@ def stage_functions(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Funct
         penalty = ca.DM(np.sqrt(rho[:, 1])) * sigma
         l1 = ca.dot(ca.DM(rho[:, 0]), sigma)
     res = ca.vertcat(residual, penalty)
-    y = ca.vertcat(xs, w)
-    J = ca.jacobian(res, y)
-    H = 2.0 * ca.mtimes(J.T, J)
-    grad = 2.0 * ca.mtimes(J.T, res) + ca.jacobian(l1, y).T
-    A = ca.jacobian(g, ca.vertcat(xs, w, x1))
+    yf = ca.vertcat(xf, wf)
+    Jr = ca.jacobian(res, yf)
+    H = 2.0 * ca.mtimes(Jr.T, Jr)
+    grad = 2.0 * ca.mtimes(Jr.T, res) + ca.jacobian(l1, yf).T
+    A = ca.jacobian(g, ca.vertcat(xf, wf, x1f))
     objective = ca.sumsqr(res) + l1
-    stage = ca.Function("structured_stage", [xs, w, x1, t, h, p],
-                        [ca.vertcat(*H.nonzeros()), grad, ca.vertcat(*A.nonzeros()), g, objective, ca.sumsqr(residual)],
-                        ["x", "w", "x_next", "t", "h", "p"], ["hess", "grad", "jac", "g", "objective", "cost"])  # fmt: skip
+    outputs = ca.substitute([ca.vertcat(*H.nonzeros()), grad, ca.vertcat(*A.nonzeros()), g, objective, ca.sumsqr(residual)],
+                            [xf, wf, x1f], [xs, w, x1])  # fmt: skip
+    stage = ca.Function("structured_stage", [xs, w, x1, t, h, p, vals, jac], outputs,
+                        ["x", "w", "x_next", "t", "h", "p", "values", "core_jac"], ["hess", "grad", "jac", "g", "objective", "cost"])  # fmt: skip
     xt = ca.SX.sym("x", nx)
     E = ocp.terminal(D * xt, t, p) if ocp.terminal is not None else ca.SX(0)
     HE, gE = ca.hessian(E, xt)
     terminal = ca.Function("structured_terminal", [xt, t, p], [E, gE, ca.vertcat(*HE.nonzeros())], ["x", "t", "p"], ["E", "grad", "hess"])
     layout = StageLayout(nx, nw, nz, n_soft, g.size1() - nx, H.sparsity(), A.sparsity(), np.concatenate(lower), np.concatenate(upper),
                          HE.sparsity())  # fmt: skip
-    return stage, terminal, layout
+    return StageFunctions(core, stage, terminal, layout)
