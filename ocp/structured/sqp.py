@@ -29,7 +29,6 @@ from wheelhop.ocp.optimal.optimal_control import OCPSolution, OptimalControl, in
 from wheelhop.ocp.structured.qp import CONVERGED, StructuredQP
 from wheelhop.ocp.structured.stages import StageFunctions, stage_functions
 
-
 #: gcc's optimisation level for the stage Functions: measured on the NMPC's and the OCP's (N = 5,
 #: about 1 MB of C each), -O1 runs them as fast as -O2 (0.83 and 0.78 ms per 60 stages) and
 #: compiles in half the time (5 s against 11 s of CPU).
