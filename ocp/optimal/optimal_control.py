@@ -58,7 +58,9 @@ from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 #: Solvers of the layer: CasADi's SQP with the Gauss-Newton Hessian and a QP solver, or IPOPT
 #: with the exact Hessian (for the hybrid OCP: the smooth contact switch curves the dynamics, and
 #: both SQP and IPOPT with the Gauss-Newton Hessian fail to converge on it, measured).
-SOLVERS = ("sqp", "ipopt")
+SOLVERS = ("sqp", "ipopt", "fatrop")
+#: CasADi's nlpsol plugin of each solver.
+PLUGINS = {"sqp": "sqpmethod", "ipopt": "ipopt", "fatrop": "fatrop"}
 #: The name of the control bounds, for a least-violation solve.
 CONTROL_BOUNDS = "control bounds"
 
@@ -272,6 +274,10 @@ class OptimalControl:
 
         Parameters
         ----------
+        solver : {"sqp", "ipopt", "fatrop"}
+            CasADi's SQP (Gauss-Newton Hessian, PIQP), IPOPT (exact Hessian) or FATROP (exact
+            Hessian, the stage structure given: stage by stage the state, then the controls, the
+            scheme's variables and the slacks, the gap rows first; not with ``relax``).
         relax : sequence of str
             Build the least-violation problem instead: the named path constraints (and, with
             ``"control bounds"``, the control bounds) may be violated by tau times their scale;
@@ -576,7 +582,9 @@ class Transcription:
 
     def __init__(self, ocp: OptimalControl, disc: Discretisation, solver: str, relax: tuple[str, ...], compiled: bool,
                  tol: float, max_iter: int, options: dict[str, Any]) -> None:  # fmt: skip
-        self.ocp, self.disc, self.solver, self.relax = ocp, disc, solver, relax
+        if solver == "fatrop" and relax:
+            raise ParameterError("relax", relax[0], "FATROP takes the problem's stage structure, which the least-violation rows break")
+        self.ocp, self.disc, self.solver, self.relax, self.compiled = ocp, disc, solver, relax, compiled
         nx, nu = ocp.nx, ocp.nu
         grid = ocp.grid
         K = grid.size - 1
@@ -607,6 +615,8 @@ class Transcription:
         t_nodes = ca.DM(grid[None, :-1]) + t_off
         x_end, eqs, path, r = phi.map(K)(X, U, Z, t_nodes, h[None, :], ca.repmat(p, 1, K))
         gaps = (x_end - ca.horzcat(X[:, 1:], x_last)) / ca.repmat(D, 1, K)
+        if solver == "fatrop":
+            gaps = -gaps  # FATROP takes the gap as x_{k+1} - F(x_k, u_k)
         # Rows of every stage block: each constraint at each point, scaled; a soft row's slack
         # widens it on both sides.
         stage_rows = _rows([c for _ in range(points) for c in ocp.constraints], soft)
@@ -649,7 +659,7 @@ class Transcription:
         opts = self._options(W, Pn, g, rvec, E_hess, relaxed, tol, max_iter)
         opts.update(options)
         with native_stderr_silenced(stdout=True):
-            self.nlpsol = ca.nlpsol("ocp", "sqpmethod" if solver == "sqp" else "ipopt", {"x": W, "p": Pn, "f": f_nlp, "g": g}, opts)
+            self.nlpsol = ca.nlpsol("ocp", PLUGINS[solver], {"x": W, "p": Pn, "f": f_nlp, "g": g}, opts)
 
     # -- building --------------------------------------------------------------------------------
 
@@ -678,6 +688,15 @@ class Transcription:
 
     def _options(self, W, Pn, g, rvec, E_hess, relaxed: bool, tol: float, max_iter: int) -> dict[str, Any]:  # type: ignore[no-untyped-def]
         opts: dict[str, Any] = {"print_time": False, "record_time": True}
+        if self.solver == "fatrop":
+            # The stage structure given: per stage the state, then the controls, scheme variables
+            # and slacks as FATROP's controls; the gap rows first, then the stage's other rows.
+            K, nx = self.K, self.ocp.nx
+            ng = self.lbg.size // K - nx
+            opts.update({"structure_detection": "manual", "N": K, "nx": [nx] * (K + 1), "nu": [self.ns - nx] * K + [0], "ng": [ng] * K + [0],
+                         "equality": (self.lbg == self.ubg).tolist(), "expand": not self.compiled,
+                         "fatrop": {"print_level": 0, "tol": tol, "max_iter": max_iter}})  # fmt: skip
+            return opts
         if self.solver == "ipopt":
             opts["ipopt"] = {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter, "mu_strategy": "adaptive"}
             return opts

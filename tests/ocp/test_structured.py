@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from wheelhop.model import Parameters, Scenario, Structure, simulate
-from wheelhop.model.errors import InfeasibleError, WheelhopWarning
+from wheelhop.model.errors import InfeasibleError, ParameterError, WheelhopWarning
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.nmpc import NMPC, RecedingHorizon
 from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
@@ -69,6 +69,30 @@ def test_gauss_newton_sqp_on_hpipm_reaches_ipopts_optimum(preview_ocp, disc) -> 
     assert mine["dynamics"] < 1e-8 and theirs["dynamics"] < 1e-6
     for name in ("travel", "tyre force"):
         assert mine[name] == pytest.approx(theirs[name], abs=1e-4)
+
+
+@pytest.mark.parametrize("disc", [MultipleShooting(), Collocation(3, "radau")], ids=["shooting", "collocation"])
+def test_fatrop_on_the_stage_structure_reaches_ipopts_optimum(preview_ocp, disc) -> None:
+    """FATROP (CasADi's nlpsol, the stage structure given) and IPOPT on the same transcription: both
+    interior point methods at the same tolerance, so the objectives agree within the sum of their
+    duality gaps, the controls within 1 % of u_max, and the measured violations agree."""
+    ocp, X0 = preview_ocp
+    runs = {}
+    for solver in ("ipopt", "fatrop"):
+        nlp = ocp.transcribe(disc, solver=solver, tol=IPOPT_TOL)
+        raw = nlp.run(nlp.initial(X0))
+        assert raw["stats"]["success"], solver
+        runs[solver] = (nlp, raw, float(nlp.objective(raw["w"], np.append(ocp.p, 0.0))))
+    (ipopt, ref, cost_ref), (fatrop, raw, cost) = runs["ipopt"], runs["fatrop"]
+    assert abs(cost - cost_ref) <= 2 * gap_bound(ipopt, cost_ref) * abs(cost_ref)
+    X, U, _ = fatrop.unpack(raw["w"])
+    X_ref, U_ref, _ = ipopt.unpack(ref["w"])
+    assert np.max(np.abs(U - U_ref)) <= 0.01 * ocp.u_scale[0]
+    mine, theirs = ocp.violations(disc, X, U), ocp.violations(disc, X_ref, U_ref)
+    for name in ("travel", "tyre force"):
+        assert mine[name] == pytest.approx(theirs[name], abs=1e-4)
+    with pytest.raises(ParameterError, match="relax"):
+        ocp.transcribe(disc, solver="fatrop", relax=("travel",))
 
 
 def test_a_solution_is_checked_not_assumed(preview_ocp) -> None:
