@@ -7,7 +7,7 @@ its 5 s closed loop <= 15 s, its cost within 10 % and its acc RMS within 15 % of
 ``wheelhop preview --speed 15`` <= 20 s; at each of Table 1's six speeds a contact-keeping OCP, a
 hybrid OCP whose replay passes (1 ms, 1 mm) or the least-violation report.
 
-Run: ``python bench/bench_ocp.py`` (about 10 minutes; the first run also compiles, once); the figures go to
+Run: ``python bench/bench_ocp.py`` (about 10 minutes quiet; the first run also compiles, once); the figures go to
 ``bench/results/bench_ocp.json``.
 """
 
@@ -17,6 +17,7 @@ import dataclasses
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 from common import Results, cpu_time, machine
@@ -46,6 +47,7 @@ def ocp_solvers(results: Results, structure: Structure) -> None:
     disc = MultipleShooting()
     candidates = [
         ("IPOPT, exact Hessian (before)", dict(solver="ipopt")),
+        ("FATROP, exact Hessian, stage structure", dict(solver="fatrop")),
         ("SQP, Gauss-Newton, PIQP", dict(solver="sqp")),
         ("SQP, Gauss-Newton, PIQP, compiled", dict(solver="sqp", compiled=True)),
         ("SQP, Gauss-Newton, HPIPM", dict(solver="sqp", options={"qpsol": "hpipm", "qpsol_options": {"error_on_fail": False}})),
@@ -137,12 +139,19 @@ def speeds(results: Results, structure: Structure, limits: ControlLimits, label:
 
 
 def preview_command(results: Results) -> None:
-    t, c = time.perf_counter(), cpu_time()
-    subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", "preview", "--speed", "15"], check=True,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ})  # fmt: skip
-    wall = time.perf_counter() - t
-    print(f"\nwheelhop preview --speed 15 (defaults): {wall:.1f} s  (target <= 20 s)")
-    results.time("wheelhop preview --speed 15 (defaults; CPU of the child)", cpu_time() - c, wall, "<= 20 s")
+    """``wheelhop preview --speed 15`` (every controller) cold, into an empty compile cache (a new
+    ``$WHEELHOP_CACHE``: gcc's time included), then warm from that cache; CPU of the child (gcc's
+    included) and the load average at the start."""
+    with tempfile.TemporaryDirectory() as empty:
+        for label, target in (("cold: empty compile cache", "<= 20 s"), ("warm: compiled Functions cached", "<= 10 s")):
+            load = os.getloadavg()[0]
+            t, c = time.perf_counter(), cpu_time()
+            subprocess.run([sys.executable, "-m", "wheelhop.analysis.cli", "preview", "--speed", "15"], check=True,
+                           stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env={**os.environ, "WHEELHOP_CACHE": empty})  # fmt: skip
+            wall, cpu = time.perf_counter() - t, cpu_time() - c
+            print(f"\nwheelhop preview --speed 15 (every controller), {label}: {wall:.1f} s wall, {cpu:.1f} s CPU, load {load:.1f} "
+                  f"(target {target})")  # fmt: skip
+            results.time(f"wheelhop preview --speed 15, {label} (CPU of the child)", cpu, wall, target, load=load)
 
 
 def main() -> None:

@@ -8,6 +8,7 @@ may be shared, so compare ratios within one run):
    compiled, with the first build's time), CasADi's SQP with PIQP on the whole NLP (the previous
    default), IPOPT with the exact Hessian (the reference); each with its objective relative to
    IPOPT's and its measured largest violation;
+   FATROP through CasADi's nlpsol on wheelhop's transcription (the stage structure given);
 2. rockit (``pip install 'wheelhop[bench]'``) with IPOPT and with FATROP against wheelhop on one
    problem: the same grid, dynamics, cost, constraints at the RK4 points and guess, on a cosine
    bump of the paper's bump's length and height. (On the paper's parabolic bump, whose slope jumps
@@ -90,7 +91,9 @@ def row(results: Results, case: str, label: str, build: float | None, clock: Clo
 
 
 def first_builds(results: Results, ocp: Any, disc: MultipleShooting) -> None:
-    """The first build of the compiled OCP's and the NMPC's stage Functions, into an empty cache."""
+    """The first build of the compiled OCP's and the NMPC's stage Functions, into an empty cache:
+    the OCP's builds the core library (the interval and its Jacobian) the NMPC then shares, and
+    its own small stage library; the NMPC's builds its stage library only."""
     with tempfile.TemporaryDirectory() as empty:
         previous = os.environ.get("WHEELHOP_CACHE")
         os.environ["WHEELHOP_CACHE"] = empty
@@ -133,6 +136,11 @@ def full_preview(
     with Clock() as c:
         sol = nlp.solution(nlp.run(nlp.initial(X0)))
     row(results, case, "SQP + PIQP on the whole NLP (before)", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
+    with Clock() as b:
+        nlp = ocp.transcribe(disc, solver="fatrop")
+    with Clock() as c:
+        sol = nlp.solution(nlp.run(nlp.initial(X0)))
+    row(results, case, "FATROP (CasADi), exact Hessian, stage structure", b.wall, c, sol.iterations, sol.cost, ref.cost, sol.max_violation)
     if first_build:
         first_builds(results, ocp, disc)
     compiled = None

@@ -690,11 +690,14 @@ class Transcription:
         opts: dict[str, Any] = {"print_time": False, "record_time": True}
         if self.solver == "fatrop":
             # The stage structure given: per stage the state, then the controls, scheme variables
-            # and slacks as FATROP's controls; the gap rows first, then the stage's other rows.
+            # and slacks as FATROP's controls; the gap rows first, then the stage's other rows. Not
+            # expanded to SX by default: measured, options={"expand": True} solves the rigid road's
+            # OCP in 0.13 s against 0.92 s, but at N = 5 expanding the exact Hessian took over 3 GB
+            # and minutes.
             K, nx = self.K, self.ocp.nx
             ng = self.lbg.size // K - nx
             opts.update({"structure_detection": "manual", "N": K, "nx": [nx] * (K + 1), "nu": [self.ns - nx] * K + [0], "ng": [ng] * K + [0],
-                         "equality": (self.lbg == self.ubg).tolist(), "expand": not self.compiled,
+                         "equality": (self.lbg == self.ubg).tolist(),
                          "fatrop": {"print_level": 0, "tol": tol, "max_iter": max_iter}})  # fmt: skip
             return opts
         if self.solver == "ipopt":
