@@ -1,22 +1,33 @@
 """One stage of an optimal control problem, linearised: the blocks of its Gauss-Newton QP.
 
 For an :class:`~wheelhop.ocp.optimal.optimal_control.OptimalControl` problem and a
-:class:`~wheelhop.ocp.optimal.discretisation.Discretisation`, :func:`stage_functions` builds two SX
-Functions, with no number of a particular solve in them:
+:class:`~wheelhop.ocp.optimal.discretisation.Discretisation`, :func:`stage_functions` builds three
+SX Functions, with no number of a particular solve in them (:class:`StageFunctions`):
 
-``stage(x, w, x_next, t, h, p)``
-    for stage k, the scaled node state x = x_k / x_scale, the stage's other variables
-    w = [u_k / u_scale, z_k (the scheme's), sigma_k (the soft constraints' slacks)] and the next
-    node's scaled state: the nonzeros of the Gauss-Newton Hessian 2 J_r' J_r of the stage's
-    least-squares residual with respect to (x, w), its gradient, the nonzeros of the Jacobian of
-    the stage's rows (first the gap x_end / x_scale - x_next, then the scheme's equalities and the
-    path rows, each side of a soft row on its own, rows infinite on both sides dropped) with respect
-    to (x, w, x_next), the rows' values, the stage's objective and its unpenalised part;
+``core(x, u, z, t, h, p)``
+    the interval in physical units (the node state, the controls, the scheme's variables): its
+    values (the end state, the scheme's equalities, the raw path values at every point, the raw
+    residual at the node) and the nonzeros of their Jacobian with respect to (x, u, z). It holds no
+    bound, weight, scale or slack of the problem, so that problems on the same plant,
+    discretisation and constraint Functions (the full-preview OCP and the NMPC) have the same
+    core, compiled once; it is most of the code.
+``stage(x, w, x_next, t, h, p, values, core_jac)``
+    for stage k, from the core's outputs at the point: with the scaled node state
+    x = x_k / x_scale, the stage's other variables w = [u_k / u_scale, z_k (the scheme's), sigma_k
+    (the soft constraints' slacks)] and the next node's scaled state, the nonzeros of the
+    Gauss-Newton Hessian 2 J_r' J_r of the stage's least-squares residual with respect to (x, w),
+    its gradient, the nonzeros of the Jacobian of the stage's rows (first the gap
+    x_end / x_scale - x_next, then the scheme's equalities and the path rows, each side of a soft
+    row on its own, rows infinite on both sides dropped) with respect to (x, w, x_next), the rows'
+    values, the stage's objective and its unpenalised part. It is written on the core's linear
+    model about the point (values + J (y - y_point), differentiated, then taken at the point), so
+    its blocks are those of the exact linearisation;
 ``terminal(x, t, p)``
     the terminal term's value, gradient and Hessian in the scaled last state.
 
 The derivatives are taken with respect to the states and controls only (never p, t or h), once, in
-SX, so that generated C is small and fast. :class:`StageLayout` records the sparsity patterns and
+SX, so that generated C is small and fast. Any number of controls and of path rows is taken (the
+blocks come from the problem's lists). :class:`StageLayout` records the sparsity patterns and
 the bounds of the rows, from which the structured QP places every block by a precomputed
 permutation. The variable layout is :class:`~wheelhop.ocp.optimal.optimal_control.Transcription`'s
 (stage by stage [x_k, v_k, z_k, sigma_k], then x_K), so solutions of both are interchangeable.

@@ -11,6 +11,7 @@ import pytest
 
 from wheelhop.model import Parameters, Scenario, Structure, simulate
 from wheelhop.model.errors import InfeasibleError, ParameterError, WheelhopWarning
+from wheelhop.model.solvers.compiler import library_key
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.nmpc import NMPC, RecedingHorizon
 from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
@@ -19,6 +20,7 @@ from wheelhop.ocp.optimal.preview import horizon_grid, sample, solve_full_previe
 from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 from wheelhop.ocp.structured.sqp import StructuredProblem
+from wheelhop.ocp.structured.stages import stage_functions
 
 RIGID = Structure(N=0)
 #: IPOPT's tolerance in the reference solves.
@@ -123,6 +125,19 @@ def test_sqp_iterations_per_sample_converge_to_ipopts_horizon_optimum(paper: Par
     assert ref["stats"]["success"]
     assert u == pytest.approx(float(nlp.unpack(ref["w"])[1][0, 0]), abs=1e-4 * ocp.u_scale[0])
     assert many.method == "sqp" and many.stats.iterations == [15]
+
+
+def test_the_ocp_and_the_nmpc_share_one_core_library(paper: Parameters, preview_ocp) -> None:
+    """The full-preview OCP (hard limits, energy terminal) and the NMPC's horizon (soft limits, its
+    cost-to-go, another grid) on the same plant and scheme (the NMPC's substeps): the same core
+    Function (one compiled library, by its key), different stage Functions."""
+    ocp, _ = preview_ocp
+    controller = NMPC(ControlCase.build(paper, Scenario(), RIGID), compiled=False)
+    nmpc = controller.horizon.problem
+    mine, theirs = stage_functions(ocp, nmpc.disc), stage_functions(nmpc.ocp, nmpc.disc)
+    assert mine.layout.n_soft == 0 < theirs.layout.n_soft
+    assert library_key([mine.core], "-O1") == library_key([theirs.core], "-O1")
+    assert library_key([mine.stage], "-O1") != library_key([theirs.stage], "-O1")
 
 
 def test_nmpc_reports_its_method_and_phase_times(paper: Parameters) -> None:
