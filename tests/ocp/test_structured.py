@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from wheelhop.model import Parameters, Scenario, Structure, simulate
-from wheelhop.model.errors import InfeasibleError, WheelhopWarning
+from wheelhop.model.errors import InfeasibleError, ParameterError, WheelhopWarning
+from wheelhop.model.solvers.compiler import library_key
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.nmpc import NMPC, RecedingHorizon
 from wheelhop.ocp.optimal.discretisation import Collocation, MultipleShooting
@@ -19,6 +20,7 @@ from wheelhop.ocp.optimal.preview import horizon_grid, sample, solve_full_previe
 from wheelhop.ocp.optimal.problem import build_problem
 from wheelhop.ocp.settings import ControllerSettings, ControlLimits, ControlWeights
 from wheelhop.ocp.structured.sqp import StructuredProblem
+from wheelhop.ocp.structured.stages import stage_functions
 
 RIGID = Structure(N=0)
 #: IPOPT's tolerance in the reference solves.
@@ -71,6 +73,30 @@ def test_gauss_newton_sqp_on_hpipm_reaches_ipopts_optimum(preview_ocp, disc) -> 
         assert mine[name] == pytest.approx(theirs[name], abs=1e-4)
 
 
+@pytest.mark.parametrize("disc", [MultipleShooting(), Collocation(3, "radau")], ids=["shooting", "collocation"])
+def test_fatrop_on_the_stage_structure_reaches_ipopts_optimum(preview_ocp, disc) -> None:
+    """FATROP (CasADi's nlpsol, the stage structure given) and IPOPT on the same transcription: both
+    interior point methods at the same tolerance, so the objectives agree within the sum of their
+    duality gaps, the controls within 1 % of u_max, and the measured violations agree."""
+    ocp, X0 = preview_ocp
+    runs = {}
+    for solver in ("ipopt", "fatrop"):
+        nlp = ocp.transcribe(disc, solver=solver, tol=IPOPT_TOL)
+        raw = nlp.run(nlp.initial(X0))
+        assert raw["stats"]["success"], solver
+        runs[solver] = (nlp, raw, float(nlp.objective(raw["w"], np.append(ocp.p, 0.0))))
+    (ipopt, ref, cost_ref), (fatrop, raw, cost) = runs["ipopt"], runs["fatrop"]
+    assert abs(cost - cost_ref) <= 2 * gap_bound(ipopt, cost_ref) * abs(cost_ref)
+    X, U, _ = fatrop.unpack(raw["w"])
+    X_ref, U_ref, _ = ipopt.unpack(ref["w"])
+    assert np.max(np.abs(U - U_ref)) <= 0.01 * ocp.u_scale[0]
+    mine, theirs = ocp.violations(disc, X, U), ocp.violations(disc, X_ref, U_ref)
+    for name in ("travel", "tyre force"):
+        assert mine[name] == pytest.approx(theirs[name], abs=1e-4)
+    with pytest.raises(ParameterError, match="relax"):
+        ocp.transcribe(disc, solver="fatrop", relax=("travel",))
+
+
 def test_a_solution_is_checked_not_assumed(preview_ocp) -> None:
     """Collocation keeps Q >= Q_min at its points; between them (re-integrated) the tyre force dips
     below: the violation is measured and the solution refused at a tolerance below it, accepted
@@ -99,6 +125,19 @@ def test_sqp_iterations_per_sample_converge_to_ipopts_horizon_optimum(paper: Par
     assert ref["stats"]["success"]
     assert u == pytest.approx(float(nlp.unpack(ref["w"])[1][0, 0]), abs=1e-4 * ocp.u_scale[0])
     assert many.method == "sqp" and many.stats.iterations == [15]
+
+
+def test_the_ocp_and_the_nmpc_share_one_core_library(paper: Parameters, preview_ocp) -> None:
+    """The full-preview OCP (hard limits, energy terminal) and the NMPC's horizon (soft limits, its
+    cost-to-go, another grid) on the same plant and scheme (the NMPC's substeps): the same core
+    Function (one compiled library, by its key), different stage Functions."""
+    ocp, _ = preview_ocp
+    controller = NMPC(ControlCase.build(paper, Scenario(), RIGID), compiled=False)
+    nmpc = controller.horizon.problem
+    mine, theirs = stage_functions(ocp, nmpc.disc), stage_functions(nmpc.ocp, nmpc.disc)
+    assert mine.layout.n_soft == 0 < theirs.layout.n_soft
+    assert library_key([mine.core], "-O1") == library_key([theirs.core], "-O1")
+    assert library_key([mine.stage], "-O1") != library_key([theirs.stage], "-O1")
 
 
 def test_nmpc_reports_its_method_and_phase_times(paper: Parameters) -> None:
