@@ -159,6 +159,11 @@ class BodiesOnAxles(CrossingVehicle):
         ydot = ca.vertcat(dq, du, *qdd, *wheel_acc)
         return VehicleBlock(ydot=ydot, contacts=contacts, body=qdd[0], axle=wheel_acc[0], energy=energy, dissipation=dissipation)
 
+    @classmethod
+    def patch_reach(cls, values: dict[str, Any]) -> list[Any]:
+        """Each axle's tyre radius r0_i: its patch is never longer than the tyre's diameter."""
+        return [values[f"r0_{i}"] for i in range(cls.n_axles)]
+
     def _equilibrium(self, g: float, ground: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(q, F): the bodies' rest position and each suspension's force [m, rad; N] with the
         ground (deck + road) under axle i at ``ground[i]`` (down positive): each axle is the tyre and

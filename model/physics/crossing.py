@@ -230,6 +230,10 @@ class CrossingModel:
         # -- each vehicle's block, at its contact points -------------------------------------------
         points: list[DeckPoint] = []
         blocks: list[VehicleBlock] = []
+        #: Each patch asked for: (contact point, its symbol (N,), the clipped form, the whole-patch form).
+        self._patches: list[tuple[int, ca.SX, ca.SX, ca.SX]] = []
+        starts: list[ca.SX] = []
+        reaches: list[ca.SX] = []
         acc = ca.SX.sym("a", self.nc)  # the deck's acceleration following each point, resolved below
         c = 0
         for j, cls in enumerate(classes):
@@ -250,8 +254,10 @@ class CrossingModel:
                 h, slope = road_fn(xi0 + val["w"] * self.t, theta)
                 own.append(DeckPoint(x=xj, v=val["v"], phi=phi, dphi=dphi, ddphi=ddphi, wC=ca.dot(phi, T), wt=ca.dot(phi, Td), wx=ca.dot(dphi, T),
                                      rC=-h, rCd=-val["w"] * slope, s=self.s[c], acc=acc[c], law=switching_law,
-                                     patch=functools.partial(patch_shape, law, kappa, xj, L=L)))  # fmt: skip
+                                     patch=functools.partial(self._patch, c, xj, phi, kappa, L)))  # fmt: skip
+                starts.append(x0)
                 c += 1
+            reaches += list(cls.patch_reach(val))
             y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
             block = cls.crossing_block(val, y, own, g)
             if len(block.contacts) != len(own):
@@ -293,12 +299,12 @@ class CrossingModel:
         body, axle = resolved([block.body for block in blocks]), resolved([block.axle for block in blocks])
         energy, dissipation = resolved([block.energy for block in blocks]), resolved([block.dissipation for block in blocks])
 
-        self.xdot = ca.vertcat(Td, Tdd, *ydot)
-        self.guards = ca.vertcat(*guards)
+        xdot = ca.vertcat(Td, Tdd, *ydot)
+        guards_all = ca.vertcat(*guards)
         F_total = sum((lf * out.psi * Rc for out, Rc in zip(outputs, R)), ca.SX.zeros(N))
         mid = ca.sin(kappa * L / 2.0)
         beam_energy = 0.5 * modal_mass * (ca.sumsqr(Td) + ca.dot(omega2, T * T))
-        self.signals: dict[str, ca.SX] = {
+        signals: dict[str, ca.SX] = {
             "position": ca.vertcat(*[p.x for p in points]),
             "R": ca.vertcat(*R),
             "R_if_contact": ca.vertcat(*R_if),
@@ -311,13 +317,50 @@ class CrossingModel:
             "acc_mid": ca.dot(mid, Tdd),
             "energy": beam_energy + sum(energy, ca.SX(0.0)),
         }
-        self.integrands = ca.vertcat(
+        integrands = ca.vertcat(
             modal_mass * ca.dot(damping, Td * Td) + sum(dissipation, ca.SX(0.0)),
             sum(resolved([out.road_power for out in outputs]), ca.SX(0.0)),
             ca.dot(Td, F_total) - sum((Rc * p.wt for Rc, p in zip(R, points)), ca.SX(0.0)),
             -sum((Rc * p.v * p.wx for Rc, p in zip(R, points)), ca.SX(0.0)),
         )
         self._points = points
+        #: The expressions with a symbol for each patch's shape: :meth:`expressions` puts in its forms.
+        self._symbolic = {"xdot": xdot, "guards": guards_all, "integrands": integrands, **signals}
+        #: The contact points with a patch (whose partial, clipped form :meth:`expressions` can leave out).
+        self.patched = tuple(sorted({c for c, *_ in self._patches}))
+        self._variants: dict[tuple[int, ...], dict[str, ca.SX]] = {}
+        general = self.expressions(self.patched)
+        self.xdot, self.guards, self.integrands = general["xdot"], general["guards"], general["integrands"]
+        self.signals: dict[str, ca.SX] = {name: general[name] for name in signals}
+        self.patch_window = ca.Function("patch_window", [self.base], [ca.vertcat(*starts), ca.vertcat(*[p.v for p in points]),
+                                                                      ca.vertcat(*[ca.SX(r) for r in reaches]), L])  # fmt: skip
+
+    def _patch(self, c: int, xj: ca.SX, phi: ca.SX, kappa: ca.SX, L: ca.SX, dC2: ca.SX) -> ca.SX:
+        """A symbol standing for the shape psi (N,) of a patch of squared length dC2 centred at
+        contact point c (``DeckPoint.patch``): its clipped form is :func:`patch_shape`, its
+        whole-patch form the closed one, phi_k(x_j) R(beta_k^2) (0 off the span)."""
+        symbol = ca.SX.sym(f"psi_{len(self._patches)}", self.N)
+        whole = phi * self.law.shape_ratio(kappa * kappa * dC2 / 4.0)
+        self._patches.append((c, symbol, patch_shape(self.law, kappa, xj, dC2, L), whole))
+        return symbol
+
+    @checked()
+    def expressions(self, clipped: tuple[int, ...]) -> dict[str, ca.SX]:
+        """``xdot``, ``guards``, ``integrands`` and the signals with the patches of the contact
+        points in ``clipped`` in their clipped form (:func:`patch_shape`: partly on the span, exact
+        everywhere) and every other patch in its whole-patch closed form, which is exact while the
+        patch is wholly on the span or wholly off it (the cheaper right-hand side of a segment of
+        the crossing where no patch straddles a span end; kept per key)."""
+        key = tuple(sorted(set(clipped) & set(self.patched)))
+        if key not in self._variants:
+            names = list(self._symbolic)
+            exprs = list(self._symbolic.values())
+            if self._patches:
+                symbols = [sym for _, sym, _, _ in self._patches]
+                forms = [general if c in key else whole for c, _, general, whole in self._patches]
+                exprs = ca.substitute(exprs, symbols, forms)
+            self._variants[key] = dict(zip(names, exprs))
+        return self._variants[key]
 
     @functools.cached_property
     def kinematics(self) -> ca.Function:

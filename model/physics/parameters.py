@@ -23,7 +23,7 @@ import os
 import types
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -75,6 +75,11 @@ class Vehicle(Checked, CrossingVehicle):
         energy = 0.5 * m1 * du1**2 + 0.5 * m2 * du2**2 + 0.5 * k1 * (u1 - u2) ** 2 + 0.5 * p.s * k2 * dz**2 - g * (m1 * u1 + m2 * u2)
         return VehicleBlock(ydot=ca.vertcat(du1, du2, acc1, acc2), contacts=[contact], body=acc1, axle=acc2, energy=energy,
                             dissipation=c1 * (du1 - du2) ** 2 + p.s * c2 * dzd**2)  # fmt: skip
+
+    @classmethod
+    def patch_reach(cls, values: dict[str, Any]) -> list[Any]:
+        """The tyre radius r0: the patch is never longer than the tyre's diameter."""
+        return [values["r0"]]
 
     @checked()
     def static_loads(self, g: float) -> list[tuple[float, float | None]]:

@@ -29,6 +29,7 @@ contact (:meth:`~wheelhop.model.solvers.crossing.CrossingProblem.reset`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -163,6 +164,15 @@ class CrossingVehicle:
         (symbols in the model, numbers for the run's times and positions: plain arithmetic
         serves both). Default: all at the reference point."""
         return [0.0] * len(cls.contact_points)
+
+    @classmethod
+    def patch_reach(cls, values: dict[str, Any]) -> list[Any]:
+        """How far each contact point's patch (``DeckPoint.patch``) can reach from its centre [m],
+        from the values (symbols in the model): a bound, whatever the tyre's deflection (a tyre's
+        patch of Eq. (1) is never longer than its diameter: its radius r0). Only while a patch
+        within this reach of a span end can straddle it does the model compute its clipped form.
+        Default: unbounded (the clipped form throughout)."""
+        return [math.inf] * len(cls.contact_points)
 
     def offsets(self) -> list[float]:
         """:meth:`contact_offsets` of this vehicle's values [m]."""

@@ -40,6 +40,7 @@ from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_kind import StaticDeck
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeFacts, Solver
+from wheelhop.model.solvers.buffered import SIGNAL_BLOCK, Blocks, Buffered
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
 from wheelhop.model.solvers.events import Event, EventKind
@@ -48,6 +49,11 @@ from wheelhop.model.traffic import Traffic
 
 #: A passing within this relative distance of the run's end is at its end (the two sums round apart).
 END_ROUNDING = 1e-12
+#: Right-hand sides and signal Functions (one per set of clipped patches) a problem keeps, and the
+#: runs' patch windows: past this many keys the general forms serve (the same values).
+VARIANTS_KEPT = 32
+#: The margin [m] around a patch's reach of a span end within which its clipped form is kept.
+WINDOW_MARGIN = 1e-6
 
 
 class CrossingProblem:
@@ -67,8 +73,11 @@ class CrossingProblem:
         self.key = ("crossing", model.structure, model.road_key, model.n_theta)
         #: What it asks of a solver (only those with Capability.CROSSINGS run it).
         self.needs = (Need(Capability.CROSSINGS, "solver"),)
-        switching = [i for i, on in enumerate(model.structure.switching) if on]
-        self.guard = ca.mmin(model.guards[switching]) if switching else ca.SX(1.0)
+        self._switching = [i for i, on in enumerate(model.structure.switching) if on]
+        # Per base, the patches' windows (_windows); per set of clipped patches, the signals' blocks.
+        self._window_store: dict[bytes, list[tuple[int, float, float]]] = {}
+        self._signal_store: dict[tuple[tuple[int, ...], int], Blocks] = {}
+        self.guard = self._least(model.guards)
         self._u = ca.SX.sym("u")
         self.P = ca.vertcat(model.base, self._u, model.s, ca.SX.sym("t0"), ca.SX.sym("t1"))
         n = self.P.numel()
@@ -82,28 +91,120 @@ class CrossingProblem:
 
     # -- the symbolic problem ------------------------------------------------------------------------
 
-    def interval_dynamics(self) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
+    def _least(self, guards: ca.SX) -> ca.SX:
+        """The least of the switching contact points' guards (+1 if none switches)."""
+        return ca.mmin(guards[self._switching]) if self._switching else ca.SX(1.0)
+
+    def interval_dynamics(self, clipped: tuple[int, ...] | None = None) -> tuple[ca.SX, ca.SX, ca.SX, ca.SX]:
         """P = [base, u, s, t0, t1] and (xdot, guard, integrands), with time held strictly inside
         [t0, t1] (:data:`~wheelhop.model.solvers.problem.ROAD_INSET`) so that no step sees the far
-        side of a stop."""
+        side of a stop; with ``clipped`` (a key of :meth:`segments`), the right-hand side of a
+        segment where only those contact points' patches may straddle a span end."""
         m, P = self.model, self.P
         n = P.numel()
         t0, t1 = P[n - 2], P[n - 1]
         inside = ca.fmin(ca.fmax(m.t, t0 + ROAD_INSET), t1 - ROAD_INSET)
-        exprs = ca.substitute([m.xdot, self.guard, m.integrands], [m.t], [inside])
+        if clipped is None:
+            xdot, guard, integrands = m.xdot, self.guard, m.integrands
+        else:
+            e = m.expressions(clipped)
+            xdot, guard, integrands = e["xdot"], self._least(e["guards"]), e["integrands"]
+        exprs = ca.substitute([xdot, guard, integrands], [m.t], [inside])
         return P, exprs[0], exprs[1], exprs[2]
 
     @functools.cached_property
     def signal_function(self) -> ca.Function:
         """``signals(t, x, s, u, base)``: :data:`CROSSING_SIGNALS` at an output point."""
+        return self._signal_function(self.model.patched)
+
+    def _signal_function(self, clipped: tuple[int, ...]) -> ca.Function:
         m = self.model
+        e = m.expressions(clipped)
         N = m.N
-        Tdd = m.xdot[N : 2 * N]
+        xdot = e["xdot"]
+        Tdd = xdot[N : 2 * N]
         # The modal accelerations' time derivative along the flow, so that maxima between output points
         # can be found from a cubic through two points and their slopes (crossing_result.hermite_peak).
-        Tddd = ca.jtimes(Tdd, m.x, m.xdot) + ca.jacobian(Tdd, m.t)
-        exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
+        Tddd = ca.jtimes(Tdd, m.x, xdot) + ca.jacobian(Tdd, m.t)
+        exprs = [e[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
         return ca.Function("crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS))
+
+    # -- segments: the patches' clipped form only where a patch may straddle a span end --------------
+
+    def _windows(self, base: np.ndarray) -> list[tuple[int, float, float]]:
+        """(bit, from, to): the times [s] during which the patch of contact point
+        ``model.patched[bit]`` may straddle a span end (its centre within its reach,
+        :meth:`~wheelhop.model.physics.vehicle_kind.CrossingVehicle.patch_reach`, of it), per base
+        (kept, at most :data:`VARIANTS_KEPT`)."""
+        key = np.ascontiguousarray(base).tobytes()
+        store = self._window_store
+        if key in store:
+            return store[key]
+        x0, v, reach, L = (np.array(a, dtype=float).ravel() for a in self.model.patch_window(base))
+        rows = []
+        for bit, c in enumerate(self.model.patched):
+            for end in (0.0, float(L[0])):
+                lo, hi = end - reach[c] - WINDOW_MARGIN, end + reach[c] + WINDOW_MARGIN
+                if not math.isfinite(reach[c]) or (v[c] == 0.0 and lo <= x0[c] <= hi):
+                    rows.append((bit, -math.inf, math.inf))
+                elif v[c] != 0.0:
+                    a, b = sorted(((lo - x0[c]) / v[c], (hi - x0[c]) / v[c]))
+                    rows.append((bit, a, b))
+        if len(store) >= VARIANTS_KEPT:
+            store.pop(next(iter(store)))
+        store[key] = rows
+        return rows
+
+    def _key(self, code: int) -> tuple[int, ...]:
+        return tuple(c for bit, c in enumerate(self.model.patched) if code >> bit & 1)
+
+    def segments(self, P: np.ndarray, t0: float, h: float, n: int) -> list[tuple[int, tuple[int, ...]]]:
+        """The n steps of length h from t0 as runs ``(count, clipped)``: ``clipped`` the contact
+        points whose patch may straddle a span end during a step (the key of
+        :meth:`interval_dynamics`; the others' patches are wholly on the span or off it, and their
+        closed form is exact)."""
+        windows = self._windows(np.asarray(P[: self.model.base.numel()], dtype=float))
+        starts = t0 + h * np.arange(n)
+        code = np.zeros(n, dtype=np.int64)
+        for bit, a, b in windows:
+            code |= ((starts <= b) & (starts + h >= a)).astype(np.int64) << bit
+        cuts = [0, *(np.flatnonzero(np.diff(code)) + 1).tolist(), n]
+        return [(cuts[i + 1] - cuts[i], self._key(int(code[cuts[i]]))) for i in range(len(cuts) - 1)]
+
+    def signals_at(self, t: np.ndarray, X: np.ndarray, s: np.ndarray, u: np.ndarray, base: np.ndarray) -> list[np.ndarray]:
+        """:data:`CROSSING_SIGNALS` at output points (times t (1, n), states X (nx, n), contact
+        states s (nc, n), u (1, n)), each point by the signal Function of its patches' forms."""
+        times = np.asarray(t, dtype=float).ravel()
+        code = np.zeros(times.size, dtype=np.int64)
+        for bit, a, b in self._windows(np.asarray(base, dtype=float)):
+            code |= ((times >= a) & (times <= b)).astype(np.int64) << bit
+        out: list[np.ndarray] = []
+        for value in np.unique(code):
+            key = self._key(int(value))
+            every = np.flatnonzero(code == value)
+            # Whole blocks, then the rest in the least block of a power of two that holds it.
+            full = every.size - every.size % SIGNAL_BLOCK
+            for idx in (every[:full], every[full:]):
+                if not idx.size:
+                    continue
+                width = SIGNAL_BLOCK if idx.size == SIGNAL_BLOCK or idx is every[:full] else max(16, 1 << (idx.size - 1).bit_length())
+                part = self._signal_blocks(key, width)(times[None, idx], X[:, idx], s[:, idx], np.asarray(u)[:, idx], base)
+                if not out:
+                    out = [np.empty((np.asarray(v).shape[0], times.size)) for v in part]
+                for whole, piece in zip(out, part):
+                    whole[:, idx] = np.asarray(piece).reshape(whole.shape[0], idx.size)
+        return out
+
+    def _signal_blocks(self, key: tuple[int, ...], width: int) -> Blocks:
+        """The signal Function of a set of clipped patches over blocks of ``width`` points (kept:
+        at most :data:`VARIANTS_KEPT` sets, past which the general one serves)."""
+        store = self._signal_store
+        if (key, width) not in store:
+            if len({k for k, _ in store}) >= VARIANTS_KEPT:
+                key = self.model.patched
+            fn = self.signal_function if key == self.model.patched else self._signal_function(key)
+            store[key, width] = Blocks(Buffered(fn.map("signals_block", "serial", width, [4], [])), None, width, shared=(4,))
+        return store[key, width]
 
     # -- the linear part (for the exponential integrator) --------------------------------------------
 
@@ -352,12 +453,14 @@ class CrossingProblem:
 
     def assemble(self, signals: Any, **parts: Any) -> CrossingResult:
         """The :class:`~wheelhop.model.solvers.crossing_result.CrossingResult` of a run, with the
-        passings at its last instant (not stops of the loop) among its events."""
+        passings at its last instant (not stops of the loop) among its events; its signals by
+        :meth:`signals_at` (the same Function as the solver's ``signals``, each point in its
+        patches' forms)."""
         traffic, params = parts["scenario"], parts["params"]
         tmax = traffic.tmax(params[0].L)
         last = [Event(min(t, tmax), EventKind.DISCONTINUITY, name) for t, name in self._passings(traffic, params)
                 if t >= tmax * (1.0 - END_ROUNDING) and name != "road kink"]  # fmt: skip
-        return assemble_crossing(self, signals, **{**parts, "events": [*parts["events"], *last]})
+        return assemble_crossing(self, self.signals_at, **{**parts, "events": [*parts["events"], *last]})
 
 
 @checked()

@@ -30,6 +30,7 @@ grid, as on the compiled paths.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import OrderedDict
 from dataclasses import dataclass
@@ -57,6 +58,8 @@ OPERATORS_KEPT = 16
 #: CasADi Function (its dense products are plain C loops). Measured per step: 17 / 96 us at N = 5,
 #: 63 / 119 us at N = 20, 282 / 180 us at N = 50 (CasADi / numpy).
 NUMPY_ABOVE = 80
+#: Right-hand sides (one per segment key of the problem) a stepper keeps.
+RATES_KEPT = 32
 
 
 @dataclass(frozen=True)
@@ -139,9 +142,10 @@ def etdrk4_step(x: Any, t: Any, h: float, ops: tuple[Any, ...], stage: Any, mm: 
     (RK4's weights on the stages)."""
     _, E, E2, Q, f1, f2, f3 = ops
     N0, j0 = stage(x, t)
-    a = mm(E2, x) + mm(Q, N0)
+    half = mm(E2, x)
+    a = half + mm(Q, N0)
     Na, ja = stage(a, t + 0.5 * h)
-    b = mm(E2, x) + mm(Q, Na)
+    b = half + mm(Q, Na)
     Nb, jb = stage(b, t + 0.5 * h)
     c = mm(E2, a) + mm(Q, 2.0 * Nb - N0)
     Nc, jc = stage(c, t + h)
@@ -174,17 +178,41 @@ class ExponentialStepper(Stepper):
         x, t = problem.x, problem.t
         self.nq = quad.numel()
         self.nP = P.numel()
-        self._rate_fn = ca.Function("rate", [x, t, P], [xdot, quad])
-        self._rate = Buffered(self._rate_fn)
+        #: The right-hand side (Function, and Buffered) per segment key (:meth:`_segments`).
+        self._rates: dict[Any, tuple[ca.Function, Buffered]] = {}
         guard_fn = ca.Function("guard", [t, x, P], [guard])
         self._guard = Blocks(Buffered(guard_fn.map("guard_block", "serial", chunk, [2], [])), Buffered(guard_fn), chunk, shared=(2,))
-        self._signals = signal_blocks(problem.signal_function)
         # Operators of the grid's step, and (apart, so that root finding never evicts them) of
         # the other step lengths.
         self._operators: OrderedDict[Any, tuple[np.ndarray, ...]] = OrderedDict()
         self._other_operators: OrderedDict[Any, tuple[np.ndarray, ...]] = OrderedDict()
         self._linear: dict[Any, Propagator] = {}
         self._kernels: OrderedDict[Any, dict[Any, Any]] = OrderedDict()
+
+    @functools.cached_property
+    def _signals(self) -> Blocks:  # type: ignore[override]
+        return signal_blocks(self.problem.signal_function)
+
+    # -- segments ----------------------------------------------------------------------------------
+
+    def _segments(self, P: np.ndarray, t0: float, h: float, n: int) -> list[tuple[int, Any]]:
+        """n steps of h from t0 as runs ``(count, key)`` of one right-hand side each: the problem's
+        ``segments`` where it has them (a crossing: only where a patch may straddle a span end its
+        clipped form), else one run of the right-hand side of ``interval_dynamics()`` (key None)."""
+        split = getattr(self.problem, "segments", None)
+        return [(n, None)] if split is None else split(P, t0, h, n)
+
+    def rate(self, key: Any) -> tuple[ca.Function, Buffered]:
+        """The right-hand side and integrands ``(x, t, P)`` of a segment key (None: the one of
+        ``interval_dynamics()``), built once per key (at most :data:`RATES_KEPT`; the general one
+        serves beyond: the same values)."""
+        if key not in self._rates:
+            if key is not None and len(self._rates) >= RATES_KEPT:
+                return self.rate(None)
+            P, xdot, _, quad = self.interval if key is None else self.problem.interval_dynamics(key)
+            fn = ca.Function("rate", [self.problem.x, self.problem.t, P], [xdot, quad])
+            self._rates[key] = (fn, Buffered(fn))
+        return self._rates[key]
 
     # -- the operators ---------------------------------------------------------------------------
 
@@ -221,15 +249,17 @@ class ExponentialStepper(Stepper):
         """``count`` steps of h from (x, t) in numpy: the end state and the integrals' increment."""
         ops = self.operators(P, h)
         A = ops[0]
-
-        def stage(xs: np.ndarray, ts: float) -> tuple[np.ndarray, np.ndarray]:
-            r, j = self._rate(xs, ts, P)
-            return r.ravel() - A @ xs, j.ravel()
-
         q = np.zeros(self.nq)
-        for _ in range(count):
-            x, dq = etdrk4_step(x, t, h, ops, stage, np.dot)
-            q, t = q + dq, t + h
+        for steps, key in self._segments(P, t, h, count):
+            rate = self.rate(key)[1]
+
+            def stage(xs: np.ndarray, ts: float) -> tuple[np.ndarray, np.ndarray]:
+                r, j = rate(xs, ts, P)  # noqa: B023 - called within this segment only
+                return r.ravel() - A @ xs, j.ravel()
+
+            for _ in range(steps):
+                x, dq = etdrk4_step(x, t, h, ops, stage, np.dot)
+                q, t = q + dq, t + h
         return x, q
 
     def grid(self, n: int) -> Any:
@@ -249,28 +279,34 @@ class ExponentialStepper(Stepper):
                     q = q + dq
                     X[:, k], Qc[:, k] = x, q
                 return {"xf": X, "qf": Qc}
-            acc = np.concatenate([x, np.zeros(stepper.nq), [P[stepper.nP - 2]]])
-            out = stepper._chunk(P, n)(acc, P)[0]
+            t0 = float(P[stepper.nP - 2])
+            acc = np.concatenate([x, np.zeros(stepper.nq), [t0]])
+            pieces = []
+            for steps, key in stepper._segments(P, t0, stepper.dt, n):
+                pieces.append(stepper._chunk(P, steps, key)(acc, P)[0])
+                acc = pieces[-1][:, -1]  # the run goes on from there: x, the integrals so far, t
+            out = pieces[0] if len(pieces) == 1 else np.hstack(pieces)
             return {"xf": out[: stepper.nx], "qf": out[stepper.nx : stepper.nx + stepper.nq]}
 
         return run
 
-    def _chunk(self, P: np.ndarray, n: int) -> Buffered:
+    def _chunk(self, P: np.ndarray, n: int, segment: Any = None) -> Buffered:
+        """n output steps of the right-hand side of segment key ``segment``, as one call."""
         h = self.dt / self.substeps
         ops = self.operators(P, h)
         key = self.problem.linear_key(P)
         kernels = self._kernels.setdefault(key, {})
         self._kernels.move_to_end(key)
-        if n not in kernels:
-            if "one" not in kernels:
-                kernels["one"] = self._output_step(ops, h)
+        if (segment, n) not in kernels:
+            if (segment, "one") not in kernels:
+                kernels[segment, "one"] = self._output_step(ops, h, segment)
             acc, Pm = ca.MX.sym("acc", self.nx + self.nq + 1), ca.MX.sym("P", self.nP)
-            kernels[n] = Buffered(ca.Function(f"etd{n}", [acc, Pm], [kernels["one"].mapaccum(f"etd_acc{n}", n)(acc, Pm)]))
+            kernels[segment, n] = Buffered(ca.Function(f"etd{n}", [acc, Pm], [kernels[segment, "one"].mapaccum(f"etd_acc{n}", n)(acc, Pm)]))
         if len(self._kernels) > OPERATORS_KEPT:
             self._kernels.pop(next(iter(self._kernels)))
-        return kernels[n]
+        return kernels[segment, n]
 
-    def _output_step(self, ops: tuple[np.ndarray, ...], h: float) -> ca.Function:
+    def _output_step(self, ops: tuple[np.ndarray, ...], h: float, segment: Any = None) -> ca.Function:
         """[x; q; t] -> the same one output step on: ``substeps`` ETDRK4 steps in MX, the
         operators as constants (dense products in CasADi's C loops)."""
         constants = tuple(ca.DM(o) for o in ops)
@@ -279,9 +315,10 @@ class ExponentialStepper(Stepper):
         acc = ca.MX.sym("acc", nx + nq + 1)
         Pm = ca.MX.sym("P", self.nP)
         x, q, t = acc[:nx], acc[nx : nx + nq], acc[nx + nq]
+        rate_fn = self.rate(segment)[0]
 
         def stage(xs: ca.MX, ts: ca.MX) -> tuple[ca.MX, ca.MX]:
-            r, j = self._rate_fn(xs, ts, Pm)
+            r, j = rate_fn(xs, ts, Pm)
             return r - ca.mtimes(A, xs), j
 
         for _ in range(self.substeps):
