@@ -308,8 +308,10 @@ class ExponentialStepper(Stepper):
 
     def _output_step(self, ops: tuple[np.ndarray, ...], h: float, segment: Any = None) -> ca.Function:
         """[x; q; t] -> the same one output step on: ``substeps`` ETDRK4 steps in MX, the
-        operators as constants (dense products in CasADi's C loops)."""
-        constants = tuple(ca.DM(o) for o in ops)
+        operators as constants (their products in CasADi's C loops, over the operators' nonzeros:
+        the span's modes and the vehicles decouple in the linear part, so each operator is block
+        diagonal; the structural zeros skipped add nothing to any sum)."""
+        constants = tuple(ca.sparsify(ca.DM(o)) for o in ops)
         A = constants[0]
         nx, nq = self.nx, self.nq
         acc = ca.MX.sym("acc", nx + nq + 1)
