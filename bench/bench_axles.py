@@ -89,8 +89,7 @@ def amplification_curve(results: Results) -> None:
     from wheelhop.analysis.studies.bridge_case import BridgeCase
 
     base = BridgeCase()
-    case = dataclasses.replace(base, passages=(dataclasses.replace(base.passages[0], vehicle=built_in("tractor-semitrailer")),),
-                               structure=dataclasses.replace(base.structure, kinds=("articulated-3-2",)))  # fmt: skip
+    case = dataclasses.replace(base, passages=(dataclasses.replace(base.passages[0], vehicle=built_in("tractor-semitrailer")),))
     speeds = [10.0 + 5.0 * i for i in range(60)]
     c, w = cpu_time(), time.perf_counter()
     rows = speed_sweep(case, speeds, workers=2, show_progress=False)

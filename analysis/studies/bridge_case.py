@@ -79,9 +79,7 @@ class BridgeCase:
     g: float = 9.81
 
     def __post_init__(self) -> None:
-        kinds = tuple(p.kind for p in self.passages)
-        if self.structure.kinds != kinds:
-            object.__setattr__(self, "structure", dataclasses.replace(self.structure, kinds=kinds))
+        object.__setattr__(self, "structure", self.structure.fitted(self.passages))  # the vehicles' kinds and shapes
         self.traffic()  # checks the settings and builds the road now, not in a worker
 
     def with_speed(self, V: float) -> BridgeCase:
@@ -127,7 +125,8 @@ class BridgeCase:
                 raise ParameterError(f"{source}: {key}", None, f"is not a section of a bridge file ({', '.join(sorted(known))})")
         span = span_from(data.get("span", {}), source)
         passages = tuple(passage_from(v, f"{source}: vehicles[{i}]") for i, v in enumerate(data.get("vehicles", [{}])))
-        structure = _checked(CrossingStructure, data.get("structure", {}), f"{source}: [structure]", kinds=tuple(p.kind for p in passages))
+        structure = _checked(CrossingStructure, data.get("structure", {}), f"{source}: [structure]", kinds=tuple(p.kind for p in passages), shapes=())
+        structure = structure.fitted(passages)
         traffic = data.get("traffic", {})
         for key in traffic:
             if key not in TRAFFIC_FIELDS:

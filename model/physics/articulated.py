@@ -11,8 +11,9 @@ a_i carries the body point z + a_i theta, a semitrailer axle at b_j (from the se
 gravity) the point z + h_1 theta + (b_j - h_2) theta_t. Everything else (the axles, their tyres,
 patches and contact states) is :class:`~wheelhop.model.physics.axles.BodiesOnAxles`'.
 
-The axle counts are structural: the kind ``"articulated-3-2"`` is the 1 + 2 + 2 layout (a steer
-axle and a drive tandem on the tractor, a tandem on the semitrailer), ``"articulated-2-3"`` the
+One kind, ``"articulated"``, serves the layouts; the axle counts are structural, the vehicle's
+:attr:`~Articulated.shape` (tractor axles, semitrailer axles): ``(3, 2)`` is the 1 + 2 + 2 layout
+(a steer axle and a drive tandem on the tractor, a tandem on the semitrailer), ``(2, 3)`` the
 2 + 3 layout of VBI-2D's example vehicle.
 """
 
@@ -76,6 +77,22 @@ class Articulated(Checked, BodiesOnAxles):
     def all_axles(self) -> tuple[Axle, ...]:
         return self.__dict__.get("tractor_axles", ()) + self.__dict__.get("trailer_axles", ())
 
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """``(tractor axles, semitrailer axles)``."""
+        return (self.n_tractor, self.n_trailer)
+
+    @classmethod
+    def of_shape(cls, shape: tuple[int, ...]) -> type[Articulated]:
+        """The class of a layout (:data:`ARTICULATED_CLASSES`)."""
+        if shape not in ARTICULATED_CLASSES:
+            raise ParameterError("shapes", shape, f"must be one of the layouts {', '.join(str(k) for k in ARTICULATED_CLASSES)} (tractor, semitrailer axles)")
+        return ARTICULATED_CLASSES[shape]
+
+    @classmethod
+    def kind_class(cls) -> type[Articulated]:
+        return Articulated
+
     @classmethod
     def bodies(cls, values: dict[str, Any]) -> tuple[list[Any], bool, list[Any], list[list[Any]]]:
         M1, J1, Mt, Jt = (values[n] for n in ARTICULATED_VALUES[:4])
@@ -121,8 +138,8 @@ def _articulated_class(nt: int, ns: int) -> type[Articulated]:
 #: The layouts, (tractor axles, semitrailer axles) -> class.
 Articulated32, Articulated23 = _articulated_class(3, 2), _articulated_class(2, 3)
 ARTICULATED_CLASSES: dict[tuple[int, int], type[Articulated]] = {(3, 2): Articulated32, (2, 3): Articulated23}
-#: Their kind names in VEHICLES.
-ARTICULATED_KINDS: dict[str, type[Articulated]] = {"articulated-3-2": Articulated32, "articulated-2-3": Articulated23}
+#: The kind's name in VEHICLES (one for every layout).
+ARTICULATED_KINDS: dict[str, type[Articulated]] = {"articulated": Articulated}
 
 
 @checked()

@@ -14,19 +14,20 @@ positive, so the body above axle i moves by z + a_i theta. With S_i = k_s,i (z +
     J theta''  = - sum a_i S_i
     m_i u_i''  = m_i g + S_i - R_i.
 
-With one axle at a = 0 this is the quarter car (the pitch stays at rest). The number of axles is
-part of the model's structure (one contact state each), so each count is its own vehicle kind in
-:data:`~wheelhop.model.physics.vehicles.VEHICLES`, ``"axles-1"`` to ``"axles-9"``
-(:data:`AXLE_KINDS`); :func:`axle_vehicle` (or :meth:`AxleVehicle.of`) builds the one of the
-right count. The reference point of a crossing (the passage's position) is the front axle: axle i
-runs a_1 - a_i behind it.
+With one axle at a = 0 this is the quarter car (the pitch stays at rest). One vehicle kind,
+``"axles"`` in :data:`~wheelhop.model.physics.vehicles.VEHICLES`, serves every axle count: the
+count is the vehicle's :attr:`~AxleVehicle.shape`, ``(n,)``, part of the model's structure (one
+contact state each), so the model is built once per count; :func:`axle_vehicle` (or
+:meth:`AxleVehicle.of`) builds a vehicle of the class of its count (:meth:`AxleVehicle.of_shape`).
+The reference point of a crossing (the passage's position) is the front axle: axle i runs
+a_1 - a_i behind it.
 
 Examples
 --------
 >>> from wheelhop.model.physics.axles import Axle, axle_vehicle
 >>> car = axle_vehicle(mass=1200.0, pitch_inertia=1500.0, axles=(Axle(position=1.2), Axle(position=-1.5)))
->>> type(car).__name__, [round(W) for W, _ in car.static_loads(9.81)]
-('AxleVehicle2', [11445, 10137])
+>>> car.shape, [round(W) for W, _ in car.static_loads(9.81)]
+((2,), [11445, 10137])
 """
 
 from __future__ import annotations
@@ -45,7 +46,7 @@ from wheelhop.model.fields import FINITE, NONNEGATIVE, Checked, quantity
 from wheelhop.model.physics.pressure import patch_length_squared
 from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
 
-#: The most axles of one vehicle (each count is its own kind).
+#: The most axles of one vehicle (each count is its own structure).
 MAX_AXLES = 9
 #: An axle's values, in the order of its entries in the model's ``base``.
 AXLE_VALUES = ("position", "mass", "k_suspension", "c_suspension", "k_tyre", "c_tyre", "r0")
@@ -278,7 +279,7 @@ class AxleVehicle(Checked, BodiesOnAxles):
     """A rigid body in bounce and pitch over axles (see the module docstring).
 
     Build one with :func:`axle_vehicle` / :meth:`of`: the class is the one of its axle count
-    (``AxleVehicle2`` for two axles, registered as ``"axles-2"``).
+    (``AxleVehicle2`` for two axles), the kind ``"axles"`` and the shape ``(2,)``.
 
     Parameters
     ----------
@@ -314,6 +315,22 @@ class AxleVehicle(Checked, BodiesOnAxles):
 
     def all_axles(self) -> tuple[Axle, ...]:
         return self.__dict__.get("axles", ())
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """``(n,)``: the number of axles."""
+        return (self.n_axles,)
+
+    @classmethod
+    def of_shape(cls, shape: tuple[int, ...]) -> type[AxleVehicle]:
+        """The class of ``(n,)`` axles, 1 <= n <= :data:`MAX_AXLES`."""
+        if not (isinstance(shape, tuple) and len(shape) == 1 and isinstance(shape[0], int) and 1 <= shape[0] <= MAX_AXLES):
+            raise ParameterError("shapes", shape, f"must be (n,), the number of axles, 1 <= n <= {MAX_AXLES}, for a vehicle with axles")
+        return AXLE_CLASSES[shape[0] - 1]
+
+    @classmethod
+    def kind_class(cls) -> type[AxleVehicle]:
+        return AxleVehicle
 
     @classmethod
     def bodies(cls, values: dict[str, Any]) -> tuple[list[Any], bool, list[Any], list[list[Any]]]:
@@ -359,10 +376,10 @@ def _axle_class(n: int) -> type[AxleVehicle]:
     return cls
 
 
-#: The classes of 1..MAX_AXLES axles.
+#: The classes of 1..MAX_AXLES axles (the structures of the shapes (1,) .. (MAX_AXLES,)).
 AXLE_CLASSES: tuple[type[AxleVehicle], ...] = tuple(_axle_class(n) for n in range(1, MAX_AXLES + 1))
-#: Their kind names in VEHICLES.
-AXLE_KINDS: tuple[str, ...] = tuple(f"axles-{n}" for n in range(1, MAX_AXLES + 1))
+#: The kind's name in VEHICLES (one for every axle count).
+AXLE_KINDS: tuple[str, ...] = ("axles",)
 # Module-level names, so that the classes pickle (the sweep's workers).
 AxleVehicle1, AxleVehicle2, AxleVehicle3, AxleVehicle4, AxleVehicle5, AxleVehicle6, AxleVehicle7, AxleVehicle8, AxleVehicle9 = AXLE_CLASSES
 

@@ -43,9 +43,11 @@ elastic and gravity energy (a moving force: -P w_C), and within a contact mode
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -89,7 +91,12 @@ class CrossingStructure(Checked):
         Number of span modes, all of them: sin(k pi x / L), k = 1..N.
     kinds : tuple of str
         The vehicles' kinds in order, names in :data:`~wheelhop.model.physics.vehicles.VEHICLES`
-        (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ...).
+        (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ``"axles"``, ...).
+    shapes : tuple of tuple of int
+        The vehicles' shapes in order (``Passage.shape``: the number of axles of each body of a
+        vehicle with axles, ``()`` for a kind of one structure); empty: not given, as for a
+        structure of kinds of one structure each (:func:`~wheelhop.model.solvers.crossing.simulate_crossing`
+        takes them from the traffic, :meth:`fitted` from passages).
     pressure_law : str
         The quarter cars' pressure law over the patch.
     contact : {"unilateral", "paper", "bonded"}
@@ -99,6 +106,7 @@ class CrossingStructure(Checked):
 
     N: int = integer(20, "number of span modes", minimum=1, maximum=400)
     kinds: tuple[str, ...] = field(default=("quarter-car",))
+    shapes: tuple[tuple[int, ...], ...] = field(default=())
     pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
     contact: str = choice("unilateral", "contact law of the contact points that can lose contact", CONTACT_LAWS.choices)
 
@@ -108,11 +116,26 @@ class CrossingStructure(Checked):
             raise ParameterError("kinds", self.kinds, "must be a non-empty tuple of vehicle kinds")
         for kind in self.kinds:
             VEHICLES[kind]
+        if not isinstance(self.shapes, tuple) or not all(isinstance(s, tuple) for s in self.shapes):
+            raise ParameterError("shapes", self.shapes, "must be a tuple of the vehicles' shapes (tuples of int)")
+        if self.shapes:
+            if len(self.shapes) != len(self.kinds):
+                raise ParameterError("shapes", self.shapes, f"must be one shape per kind ({len(self.kinds)})")
+            for kind, shape in zip(self.kinds, self.shapes):
+                VEHICLES[kind].of_shape(shape)
+
+    @checked()
+    def fitted(self, passages: tuple[Any, ...]) -> CrossingStructure:
+        """This structure with the kinds and shapes of ``passages`` (:class:`~wheelhop.model.physics.vehicles.Passage`)."""
+        kinds, shapes = tuple(p.kind for p in passages), tuple(p.shape for p in passages)
+        shapes = () if all(shape == () for shape in shapes) else shapes  # kinds of one structure: not given
+        return self if (self.kinds, self.shapes) == (kinds, shapes) else dataclasses.replace(self, kinds=kinds, shapes=shapes)
 
     @property
     def classes(self) -> tuple[type[CrossingVehicle], ...]:
-        """The vehicles' classes."""
-        return tuple(VEHICLES[k] for k in self.kinds)
+        """The vehicles' classes: each kind's class of its shape."""
+        shapes = self.shapes or ((),) * len(self.kinds)
+        return tuple(VEHICLES[k].of_shape(shape) for k, shape in zip(self.kinds, shapes))
 
     @property
     def contacts(self) -> tuple[tuple[int, ContactPoint], ...]:
@@ -261,7 +284,7 @@ class CrossingModel:
             y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
             block = cls.crossing_block(val, y, own, g)
             if len(block.contacts) != len(own):
-                raise ParameterError("vehicle", VEHICLES.name_of(cls), f"gave {len(block.contacts)} contacts for its {len(own)} contact points")
+                raise ParameterError("vehicle", VEHICLES.name_of(cls.kind_class()), f"gave {len(block.contacts)} contacts for its {len(own)} contact points")
             points += own
             blocks.append(block)
         outputs = [out for block in blocks for out in block.contacts]

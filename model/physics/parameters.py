@@ -77,6 +77,7 @@ class Vehicle(Checked, CrossingVehicle):
                             dissipation=c1 * (du1 - du2) ** 2 + p.s * c2 * dzd**2)  # fmt: skip
 
     @classmethod
+    @checked()
     def patch_reach(cls, values: dict[str, Any]) -> list[Any]:
         """The tyre radius r0: the patch is never longer than the tyre's diameter."""
         return [values["r0"]]

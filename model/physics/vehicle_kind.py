@@ -37,6 +37,8 @@ from typing import Any, ClassVar
 import casadi as ca
 import numpy as np
 
+from wheelhop.model.errors import ParameterError
+
 
 @dataclass(frozen=True)
 class ContactPoint:
@@ -151,6 +153,26 @@ class CrossingVehicle:
     crossing_values: ClassVar[tuple[str, ...]] = ()
     crossing_states: ClassVar[tuple[str, ...]] = ()
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint(),)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """What fixes this vehicle's model beyond its kind, hashable (the number of axles of each
+        body of a vehicle with axles); () for a kind of one structure. The crossing structure is
+        keyed by the vehicles' kinds and shapes (:class:`~wheelhop.model.physics.crossing.CrossingStructure`)."""
+        return ()
+
+    @classmethod
+    def of_shape(cls, shape: tuple[int, ...]) -> type[CrossingVehicle]:
+        """The class whose model (values, states, contact points, block) is that of vehicles of
+        this kind and shape: for a kind of one structure, the kind itself (shape ())."""
+        if shape != ():
+            raise ParameterError("shapes", shape, f"must be () for {cls.__name__}: a kind of one structure")
+        return cls
+
+    @classmethod
+    def kind_class(cls) -> type[CrossingVehicle]:
+        """The class registered as this vehicle's kind (itself, or the kind whose shape it is)."""
+        return cls
 
     @classmethod
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:

@@ -31,7 +31,7 @@ from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import NONNEGATIVE, Checked, choice, quantity
 from wheelhop.model.physics.articulated import ARTICULATED_KINDS
-from wheelhop.model.physics.axles import AXLE_CLASSES, AXLE_KINDS
+from wheelhop.model.physics.axles import AXLE_KINDS, AxleVehicle
 from wheelhop.model.physics.parameters import Vehicle
 from wheelhop.model.physics.vehicle_kind import ContactOutput, ContactPoint, CrossingVehicle, DeckPoint, StaticDeck, VehicleBlock
 from wheelhop.model.registry import Registry
@@ -150,7 +150,7 @@ for _name, _cls in (
     ("sprung-mass", SprungMass),
     ("force", MovingForce),
     ("mass", MovingMass),
-    *zip(AXLE_KINDS, AXLE_CLASSES),
+    *zip(AXLE_KINDS, (AxleVehicle,)),
     *ARTICULATED_KINDS.items(),
 ):
     VEHICLES.add(_name, _cls)
@@ -159,12 +159,13 @@ del _name, _cls
 
 @checked()
 def kind_of(vehicle: object) -> str:
-    """The name under which the vehicle's class is registered in :data:`VEHICLES`."""
+    """The name under which the vehicle's kind is registered in :data:`VEHICLES` (its class's
+    :meth:`~wheelhop.model.physics.vehicle_kind.CrossingVehicle.kind_class`)."""
     if not isinstance(vehicle, CrossingVehicle):
         raise ParameterError(
             "vehicle", type(vehicle).__name__, f"must be a vehicle kind ({', '.join(VEHICLES)}): a CrossingVehicle registered in VEHICLES"
         )
-    return VEHICLES.name_of(vehicle)
+    return VEHICLES.name_of(type(vehicle).kind_class())
 
 
 PATHS = ("forward", "backward", "fixed")
@@ -201,6 +202,11 @@ class Passage(Checked):
     @property
     def kind(self) -> str:
         return kind_of(self.vehicle)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """The vehicle's shape (:attr:`~wheelhop.model.physics.vehicle_kind.CrossingVehicle.shape`)."""
+        return self.vehicle.shape
 
     @checked()
     def kinematics(self, L: float) -> tuple[float, float]:

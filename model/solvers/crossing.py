@@ -256,6 +256,9 @@ class CrossingProblem:
             raise ParameterError(
                 "vehicles", ", ".join(kinds), f"do not match the structure this problem was built for ({', '.join(self.structure.kinds)})"
             )
+        shapes = tuple(p.shape for p in traffic.passages)
+        if shapes != (self.structure.shapes or ((),) * len(kinds)):
+            raise ParameterError("vehicles", shapes, f"do not have the shapes this problem was built for ({self.structure.shapes})")
         road = traffic.profile
         if road.key != self.model.road_key or road.theta.size != self.model.n_theta:
             raise ParameterError("road", road.name, f"does not have the shape this problem was built for ({self.model.road_key})")
@@ -491,8 +494,8 @@ def simulate_crossing(
     traffic : Traffic, optional
         The vehicles and the window; default one quarter car at 100 km/h.
     structure : CrossingStructure, optional
-        Modes N (default 20), pressure law and contact law; its vehicle kinds must match the
-        traffic's (default: taken from it).
+        Modes N (default 20), pressure law and contact law; its vehicle kinds (and shapes, if
+        given) must match the traffic's (default: taken from it; shapes not given: the traffic's).
     g : float
         Gravitational acceleration [m/s^2].
     solver : Solver, optional
@@ -524,6 +527,8 @@ def simulate_crossing(
     structure = CrossingStructure(kinds=kinds) if structure is None else structure
     if not isinstance(structure, CrossingStructure):
         raise ParameterError("structure", type(structure).__name__, "must be a CrossingStructure")
+    if not structure.shapes and structure.kinds == kinds:
+        structure = structure.fitted(traffic.passages)  # the vehicles' shapes
     cache = resolve_cache(cache)
     problem = crossing_problem(structure, traffic.profile, cache)
     note = ""

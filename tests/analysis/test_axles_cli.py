@@ -25,7 +25,7 @@ def test_the_example_file_is_the_built_in_truck() -> None:
     text = "[structure]\nN = 2\n" + EXAMPLE.read_text()
     case = BridgeCase.from_toml(text)
     assert case.passages[0].vehicle == built_in("truck-2") and case.passages[0].V == pytest.approx(25.0)
-    assert case.structure.kinds == ("axles-2",)
+    assert case.structure.kinds == ("axles",) and case.structure.shapes == ((2,),)
     with pytest.raises(ParameterError, match="vehicles\\[0\\]: axles\\[1\\] k_tyre = -1.0: must be > 0"):
         BridgeCase.from_toml(text.replace("k_tyre = 3500e3", "k_tyre = -1.0"))
     with pytest.raises(ParameterError, match="axles\\[1\\].k_tyre = 1.0: static tyre deflection must be < r0"):
@@ -44,7 +44,7 @@ def test_bridge_json_gives_each_axle(capsys: pytest.CaptureFixture[str], vehicle
     data = json.loads(out)
     v = data["vehicles"][0]
     n = 3 if vehicle == "truck-3" else 2
-    assert v["kind"] == f"axles-{n}" and len(v["axles"]) == n and v["pitch_acc_rms"] > 0.0
+    assert v["kind"] == "axles" and len(v["axles"]) == n and v["pitch_acc_rms"] > 0.0
     assert [a["name"] for a in v["axles"]] == [f"axle {i + 1}" for i in range(n)]
     assert set(v["axles"][0]) == {"name", "Q_rms", "Q_min", "t_lc", "lift_offs", "first_lift_off"}
     assert sum(a["lift_offs"] for a in v["axles"]) == v["lift_offs"]
@@ -67,6 +67,6 @@ def test_an_articulated_vehicle_from_a_table() -> None:
         f"[[vehicles.trailer_axles]]\n{axle(a)}" for a in v.trailer_axles
     )
     case = BridgeCase.from_toml(text)
-    assert case.passages[0].vehicle == v and case.structure.kinds == ("articulated-3-2",)
+    assert case.passages[0].vehicle == v and case.structure.kinds == ("articulated",) and case.structure.shapes == ((3, 2),)
     with pytest.raises(ParameterError, match="trailer_axles: must be one"):
         BridgeCase.from_toml(text.split("[[vehicles.trailer_axles]]")[0])

@@ -61,7 +61,7 @@ def test_matrices_from_the_free_bodies_and_the_hinge() -> None:
     expected = np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)) / (2.0 * math.pi)
     np.testing.assert_allclose(TRUCK.natural_frequencies(), np.sort(expected), rtol=1e-10)
     # The crossing block, linearised off the span, is [[0, I], [-M^-1 K, -M^-1 C]].
-    structure = CrossingStructure(N=2, kinds=(Passage(TRUCK).kind,))
+    structure = CrossingStructure(N=2).fitted((Passage(TRUCK),))
     model, problem = build_crossing_model(structure, Flat()), crossing_problem(structure, Flat())
     base = problem.base_vector((Span(), G), Traffic(passages=(Passage(TRUCK, V=20.0, entry=5.0),), approach=200.0))
     Jac = np.array(ca.Function("J", [model.t, model.x, model.s, model.base], [ca.jacobian(model.xdot, model.x)])(0.0, np.zeros(model.nx), 1.0, base))

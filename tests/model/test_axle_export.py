@@ -48,8 +48,7 @@ def test_the_crossing_block_is_m_inverse_of_f_minus_c_v_minus_k_x(name: str) -> 
     """At random states, the vehicle in contact off the span on a flat road: the model's
     accelerations against M^-1 (F - C x' - K x) of the exported matrices."""
     v = built_in(name)
-    kind = Passage(v).kind
-    structure = CrossingStructure(N=2, kinds=(kind,))
+    structure = CrossingStructure(N=2).fitted((Passage(v),))
     model, problem = build_crossing_model(structure, Flat()), crossing_problem(structure, Flat())
     base = problem.base_vector((Span(), G), Traffic(passages=(Passage(v, V=20.0, entry=5.0),), approach=200.0))
     f = ca.Function("f", [model.t, model.x, model.s, model.base], [model.xdot])

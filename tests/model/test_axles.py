@@ -30,8 +30,18 @@ EPS = np.finfo(float).eps
 
 
 def test_the_kinds_and_the_library() -> None:
-    assert type(CAR).__name__ == "AxleVehicle2" and Passage(CAR).kind == "axles-2"
-    assert all(k in VEHICLES for k in AXLE_KINDS)
+    # One kind for every axle count; the count is the shape, and the shape the structure.
+    assert type(CAR).__name__ == "AxleVehicle2" and Passage(CAR).kind == "axles" and Passage(CAR).shape == (2,)
+    assert AXLE_KINDS == ("axles",) and VEHICLES["axles"] is AxleVehicle and "axles-2" not in VEHICLES
+    assert [AxleVehicle.of_shape((n,)).n_axles for n in (1, 5, 9)] == [1, 5, 9]
+    with pytest.raises(ParameterError, match="1 <= n <= 9"):
+        AxleVehicle.of_shape((10,))
+    assert CrossingStructure(kinds=("axles",), shapes=((3,),)).classes[0].n_axles == 3
+    with pytest.raises(ParameterError, match="one shape per kind"):
+        CrossingStructure(kinds=("axles",), shapes=((3,), (2,)))
+    truck = built_in("truck-3")
+    with pytest.raises(ParameterError, match="shapes this problem was built for"):  # a 3-axle truck on the 2-axle structure
+        simulate_crossing(Span(), Traffic(passages=(Passage(truck),)), structure=CrossingStructure(N=2, kinds=("axles",), shapes=((2,),)))
     assert set(AXLE_LIBRARY.names()) == {"half-car", "truck-2", "truck-3", "tractor-semitrailer"}
     assert [v.n_axles for v in (built_in("half-car"), built_in("truck-2"), built_in("truck-3"))] == [2, 2, 3]
     with pytest.raises(ParameterError, match="strictly decreasing"):
@@ -47,9 +57,9 @@ def test_the_kinds_and_the_library() -> None:
 def _jacobian(vehicle: AxleVehicle) -> np.ndarray:
     """The crossing model's Jacobian of the vehicle's state derivative with respect to its states,
     the vehicle in contact off the span (a rigid deck)."""
-    kind = Passage(vehicle).kind
-    model = build_crossing_model(CrossingStructure(N=2, kinds=(kind,)), Flat())
-    problem = crossing_problem(CrossingStructure(N=2, kinds=(kind,)), Flat())
+    passage = Passage(vehicle)
+    model = build_crossing_model(CrossingStructure(N=2).fitted((passage,)), Flat())
+    problem = crossing_problem(CrossingStructure(N=2).fitted((passage,)), Flat())
     base = problem.base_vector((Span(), G), Traffic(passages=(Passage(vehicle, V=20.0, entry=5.0),), approach=200.0))
     f = ca.Function("J", [model.t, model.x, model.s, model.base], [ca.jacobian(model.xdot, model.x)])
     Jac = np.array(f(0.0, np.zeros(model.nx), np.ones(model.nc), base))
@@ -101,8 +111,7 @@ def test_static_axle_loads_by_hand() -> None:
 
 def test_the_static_state_is_at_rest() -> None:
     """At the static state on a rigid deck every state derivative of the vehicle is zero."""
-    kind = Passage(CAR).kind
-    structure = CrossingStructure(N=2, kinds=(kind,))
+    structure = CrossingStructure(N=2).fitted((Passage(CAR),))
     model, problem = build_crossing_model(structure, Flat()), crossing_problem(structure, Flat())
     traffic = Traffic(passages=(Passage(CAR, V=20.0, entry=5.0),), approach=200.0, duration=1.0)
     base = problem.base_vector((Span(), G), traffic)
