@@ -86,7 +86,9 @@ class Articulated(Checked, BodiesOnAxles):
     def of_shape(cls, shape: tuple[int, ...]) -> type[Articulated]:
         """The class of a layout (:data:`ARTICULATED_CLASSES`)."""
         if shape not in ARTICULATED_CLASSES:
-            raise ParameterError("shapes", shape, f"must be one of the layouts {', '.join(str(k) for k in ARTICULATED_CLASSES)} (tractor, semitrailer axles)")
+            raise ParameterError(
+                "shapes", shape, f"must be one of the layouts {', '.join(str(k) for k in ARTICULATED_CLASSES)} (tractor, semitrailer axles)"
+            )
         return ARTICULATED_CLASSES[shape]
 
     @classmethod

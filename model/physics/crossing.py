@@ -284,7 +284,9 @@ class CrossingModel:
             y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
             block = cls.crossing_block(val, y, own, g)
             if len(block.contacts) != len(own):
-                raise ParameterError("vehicle", VEHICLES.name_of(cls.kind_class()), f"gave {len(block.contacts)} contacts for its {len(own)} contact points")
+                raise ParameterError(
+                    "vehicle", VEHICLES.name_of(cls.kind_class()), f"gave {len(block.contacts)} contacts for its {len(own)} contact points"
+                )
             points += own
             blocks.append(block)
         outputs = [out for block in blocks for out in block.contacts]
