@@ -1,8 +1,11 @@
 """Vehicles with axles (issue 21): one crossing of the classic 25 m span at 100 km/h with N = 20
-modes, the quarter car against the half car, truck-2, truck-3 and a five-axle rigid vehicle (the
-articulated tractor-semitrailer is not built yet), on the default path; and the half car against
-the quarter car over the paper's bump on a rigid road (kept on the approach, 5 s), in the same run.
-CPU and wall time, median of repeats.
+modes, the quarter car against the half car, truck-2, truck-3, a five-axle rigid vehicle and the
+tractor-semitrailer, on the default path; the half car over the paper's bump (100 km/h, 5 s) on a
+rigid road (kept on the approach) and on the paper's road with N = 5 beam modes (fixed at
+mid-span, the road beneath), against the quarter car through the same crossing model and on its
+own default path (``simulate``, N = 0 and N = 5), in the same run, with the issue's targets on the
+CPU-time ratios (<= 2x rigid, <= 3x with N = 5); and the tractor-semitrailer's 60-speed
+amplification curve on 2 workers. CPU and wall time, median of repeats.
 
 Run: ``python bench/bench_axles.py [--no-curve]``; the figures go to ``bench/results/bench_axles.json``.
 """
@@ -17,12 +20,15 @@ from common import Results, cpu_time, machine
 
 from wheelhop.model.physics.axles import Axle, axle_vehicle
 from wheelhop.model.physics.crossing import CrossingStructure
-from wheelhop.model.physics.parameters import Vehicle
+from wheelhop.model.physics.equations import Structure
+from wheelhop.model.physics.parameters import Road, Vehicle
 from wheelhop.model.physics.roads import ParabolicBump
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_library import built_in
 from wheelhop.model.physics.vehicles import Passage
+from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.solvers.simulate import simulate
 from wheelhop.model.traffic import Traffic
 
 V = 100 / 3.6
@@ -53,15 +59,50 @@ def crossing(vehicle, N: int = 20):  # type: ignore[no-untyped-def]
 
 
 def rigid_road(vehicle):  # type: ignore[no-untyped-def]
-    bump = ParabolicBump(0.8, 0.15, start=V * 10.0 + 20.0 + V * 0.5)  # the paper's bump (L_E, h_E), met at t = 0.5 s
+    # The paper's bump (L_E, h_E), met at t = 0.5 s: the vehicle starts V entry before the span, at xi = approach - V entry = 20 m.
+    bump = ParabolicBump(0.8, 0.15, start=20.0 + V * 0.5)
     traffic = Traffic(passages=(Passage(vehicle, V=V, entry=10.0),), road=bump, approach=V * 10.0 + 20.0, duration=5.0)
     return lambda: simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(vehicle).kind,)))
+
+
+def paper_road(vehicle, N: int = 5):  # type: ignore[no-untyped-def]
+    """The paper's deformable road (its beam, the paper's load width), the vehicle fixed at mid-span
+    with the road beneath: the paper's bump met by the front axle at t = 0.5 s, 5 s."""
+    traffic = Traffic(passages=(Passage(vehicle, V=V, path="fixed"),), road=ParabolicBump(0.8, 0.15, start=V * 0.5), duration=5.0)
+    span = Span.from_road(Road(), load_width=Vehicle().bL)
+    return lambda: simulate_crossing(span, traffic, structure=CrossingStructure(N=N, kinds=(Passage(vehicle).kind,)))
+
+
+def quarter_car_default(N: int):  # type: ignore[no-untyped-def]
+    """The quarter car on its own default path: ``simulate`` over the paper's bump at the same speed."""
+    return lambda: simulate(None, Scenario(V=V), structure=Structure(N=N))
+
+
+def half_car_ratios(results: Results) -> None:
+    """The issue's targets: the half car over the paper's bump, 5 s, on the rigid road <= 2x the
+    quarter car's time on the default path, with N = 5 beam modes <= 3x (CPU time, same run)."""
+    print("paper's bump, 100 km/h, 5 s: the half car against the quarter car's default path (simulate)")
+    for title, default, half, limit in (
+        ("rigid road", quarter_car_default(0), rigid_road(built_in("half-car")), 2.0),
+        ("paper's road, N = 5", quarter_car_default(5), paper_road(built_in("half-car")), 3.0),
+    ):
+        cpu_q, wall_q, rq = timed(default)
+        cpu_h, wall_h, rh = timed(half)
+        results.time(f"{title}, paper's bump, 5 s: quarter car, default path (simulate)", cpu_q, wall_q, scheme=rq.stats["scheme"].split(",")[0])
+        results.time(f"{title}, paper's bump, 5 s: half-car (crossing model)", cpu_h, wall_h, switches=len(rh.switches()))
+        results.value(f"{title}, paper's bump, 5 s: half-car / quarter car (default path), CPU", round(cpu_h / cpu_q, 3), "x", f"<= {limit:g}x")
+        print(f"  {title:<20} quarter car {cpu_q:6.3f} s CPU ({wall_q:.3f} wall), half car {cpu_h:6.3f} s CPU ({wall_h:.3f} wall):"
+              f" {cpu_h / cpu_q:.2f}x  target <= {limit:g}x: {'OK' if cpu_h <= limit * cpu_q else 'MISSED'}")  # fmt: skip
 
 
 def main(results: Results) -> None:
     print(machine())
     print(f"{'case':<58} {'CPU [s]':>8} {'wall [s]':>9} {'ratio':>6}  scheme")
-    for title, make in (("25 m span, N = 20, 100 km/h:", crossing), ("rigid road, paper's bump, 5 s:", rigid_road)):
+    for title, make in (
+        ("25 m span, N = 20, 100 km/h:", crossing),
+        ("rigid road, paper's bump, 5 s:", rigid_road),
+        ("paper's road, N = 5, paper's bump, 5 s:", paper_road),
+    ):
         print(title)
         base = None
         vehicles = [("quarter car", Vehicle()), ("half-car", built_in("half-car"))]
@@ -103,6 +144,7 @@ def amplification_curve(results: Results) -> None:
 if __name__ == "__main__":
     results = Results("bench_axles")
     main(results)
+    half_car_ratios(results)
     if "--no-curve" not in sys.argv:
         amplification_curve(results)
     results.write()

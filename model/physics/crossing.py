@@ -14,7 +14,11 @@ R_j its contact force and psi_kj the mode's value under the load: phi_k(x_j) for
 and for the quarter car's patch the pressure law's integral over the part of the patch that is on
 the span: sin(k pi x_j / L) R(beta_k^2) when the whole patch is on it (the closed form of
 :mod:`wheelhop.model.physics.pressure`), 8-point Gauss-Legendre over the overlap while it enters
-or leaves. The tyre sees the deck under the patch centre, w_C = sum T_k phi_k(x_j), at the rate
+or leaves. Each patch is a symbol in the model's expressions, and :meth:`CrossingModel.expressions`
+puts in either form: the clipped one (exact everywhere) for the patches that may straddle a span
+end (centre within the vehicle's ``patch_reach`` of it), the closed one for the others, so that
+the segments of a crossing where no patch straddles an end run a right-hand side without the
+quadrature (:meth:`~wheelhop.model.solvers.crossing.CrossingProblem.segments`). The tyre sees the deck under the patch centre, w_C = sum T_k phi_k(x_j), at the rate
 
     dw_C/dt = sum T_k' phi_k(x_j) + v_j sum T_k phi_k'(x_j)         (the convective term),
 
@@ -68,6 +72,8 @@ SPAN_VALUES = ("L", "EI", "mu", "kS", "cS", "rayleigh_a", "rayleigh_b", "load_fa
 KINEMATICS = ("x0", "v", "xi0", "w")
 #: Gauss-Legendre points over a patch partly on the span.
 PATCH_POINTS = 8
+#: Expression sets (one per set of clipped patches, :meth:`CrossingModel.expressions`) a model keeps.
+EXPRESSIONS_KEPT = 64
 
 #: The vehicles' signals at an output point: per contact point (nc,) ``position``, ``R``,
 #: ``R_if_contact``, ``wC``, ``dz``, ``rC``; per vehicle (nv,) ``body_acc``, ``axle_acc``.
@@ -375,7 +381,8 @@ class CrossingModel:
         points in ``clipped`` in their clipped form (:func:`patch_shape`: partly on the span, exact
         everywhere) and every other patch in its whole-patch closed form, which is exact while the
         patch is wholly on the span or wholly off it (the cheaper right-hand side of a segment of
-        the crossing where no patch straddles a span end; kept per key)."""
+        the crossing where no patch straddles a span end; kept per key, at most
+        :data:`EXPRESSIONS_KEPT`)."""
         key = tuple(sorted(set(clipped) & set(self.patched)))
         if key not in self._variants:
             names = list(self._symbolic)
@@ -384,6 +391,8 @@ class CrossingModel:
                 symbols = [sym for _, sym, _, _ in self._patches]
                 forms = [general if c in key else whole for c, _, general, whole in self._patches]
                 exprs = ca.substitute(exprs, symbols, forms)
+            if len(self._variants) >= EXPRESSIONS_KEPT:
+                self._variants.pop(next(iter(self._variants)))
             self._variants[key] = dict(zip(names, exprs))
         return self._variants[key]
 

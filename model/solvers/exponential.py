@@ -113,26 +113,24 @@ class Propagator:
     def phis(self, h: float) -> list[np.ndarray]:
         """[phi0(hA), phi1(hA), phi2(hA), phi3(hA)], phi0 = exp(hA), phi_k(z) = (phi_{k-1}(z) -
         1/(k-1)!) / z."""
-        out = [np.zeros((self.n, self.n)) for _ in range(4)]
-        idx = np.ix_(self.modal_index, self.modal_index)
-        for k in range(4):
-            if self.modal_index.size:
-                out[k][idx] = np.real((self.V * _scalar_phi(k, h * self.w)) @ self.Vinv)
+        out = np.zeros((4, self.n, self.n))
+        if self.modal_index.size:
+            modal = np.real((self.V[None, :, :] * _scalar_phis(h * self.w)[:, None, :]) @ self.Vinv)
+            out[np.ix_(range(4), self.modal_index, self.modal_index)] = modal
         for block, Ab in self.defective:
-            for k, value in enumerate(_augmented_phis(Ab, h)):
-                out[k][np.ix_(block, block)] = value
-        return out
+            out[np.ix_(range(4), block, block)] = _augmented_phis(Ab, h)
+        return list(out)
 
 
-def _augmented_phis(A: np.ndarray, h: float) -> list[np.ndarray]:
-    """phi0..phi3 of hA from the exponential of [[hA, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], 0]."""
+def _augmented_phis(A: np.ndarray, h: float) -> np.ndarray:
+    """phi0..phi3 of hA (4, n, n) from the exponential of [[hA, I, 0, 0], [0, 0, I, 0], [0, 0, 0, I], 0]."""
     n = A.shape[0]
     Z = np.zeros((4 * n, 4 * n))
     Z[:n, :n] = h * A
     for k in range(3):
         Z[k * n : (k + 1) * n, (k + 1) * n : (k + 2) * n] = np.eye(n)
     E = scipy.linalg.expm(Z)
-    return [E[:n, k * n : (k + 1) * n] for k in range(4)]
+    return np.array([E[:n, k * n : (k + 1) * n] for k in range(4)])
 
 
 def etdrk4_step(x: Any, t: Any, h: float, ops: tuple[Any, ...], stage: Any, mm: Any) -> tuple[Any, Any]:
@@ -153,17 +151,27 @@ def etdrk4_step(x: Any, t: Any, h: float, ops: tuple[Any, ...], stage: Any, mm: 
     return x_next, h / 6.0 * (j0 + 2.0 * ja + 2.0 * jb + jc)
 
 
-def _scalar_phi(k: int, z: np.ndarray) -> np.ndarray:
-    """phi_k(z) for complex z: the closed form, or the Taylor series sum z^j / (j + k)! near 0."""
+#: The Taylor coefficients 1 / (j + k)! of phi_0..phi_3 (rows k), j = 0..13.
+_SERIES = np.array([[1.0 / math.factorial(j + k) for j in range(14)] for k in range(4)])
+
+
+def _scalar_phis(z: np.ndarray) -> np.ndarray:
+    """phi_0(z)..phi_3(z) (4, n) for complex z: the closed forms (phi_k = (phi_{k-1} - 1/(k-1)!) / z
+    from one exponential), or the Taylor series sum z^j / (j + k)! near 0 (Horner), where
+    |z| < :data:`SERIES_BELOW`."""
     small = np.abs(z) < SERIES_BELOW
-    series = np.zeros_like(z)
-    for j in range(13, -1, -1):  # Horner
-        series = series * z + 1.0 / math.factorial(j + k)
     zc = np.where(small, 1.0, z)
-    closed = np.exp(zc)
-    for j in range(k):
-        closed = (closed - 1.0 / math.factorial(j)) / zc
-    return np.where(small, series, closed)
+    closed = [np.exp(zc)]
+    for j in range(3):
+        closed.append((closed[-1] - 1.0 / math.factorial(j)) / zc)
+    out = np.array(closed)
+    if small.any():
+        zs = z[small]
+        series = np.zeros((4, zs.size), dtype=complex)
+        for j in range(13, -1, -1):  # Horner
+            series = series * zs + _SERIES[:, j : j + 1]
+        out[:, small] = series
+    return out
 
 
 class ExponentialStepper(Stepper):
