@@ -164,6 +164,8 @@ class CrossingProblem:
         :meth:`interval_dynamics`; the others' patches are wholly on the span or off it, and their
         closed form is exact)."""
         windows = self._windows(np.asarray(P[: self.model.base.numel()], dtype=float))
+        if not any(a <= t0 + n * h and b >= t0 for _, a, b in windows):
+            return [(n, ())]  # no patch near a span end during these steps
         starts = t0 + h * np.arange(n)
         code = np.zeros(n, dtype=np.int64)
         for bit, a, b in windows:
@@ -333,7 +335,11 @@ class CrossingProblem:
             if dC2 is None:
                 psi = np.where((xj >= 0.0) & (xj <= span.L), np.sin(kappa * xj), 0.0)
             else:
-                psi = np.array(self.model.loaded_shape.map(xj.size)(xj[None, :], dC2, span.L))
+                # Wholly off the span (beyond half the patch of an end) a patch loads no mode: 0 exactly.
+                near = np.flatnonzero((xj >= -0.5 * math.sqrt(dC2)) & (xj <= span.L + 0.5 * math.sqrt(dC2)))
+                psi = np.zeros((N, xj.size))
+                if near.size:
+                    psi[:, near] = np.array(self.model.loaded_shape.map(near.size)(xj[None, near], dC2, span.L))
             load += span.load_factor * psi * W
         return load / (span.modal_mass * span.frequencies(N)[:, None] ** 2)
 

@@ -109,16 +109,18 @@ class Propagator:
         self.w = np.concatenate([w for _, w, _ in modal]) if modal else np.zeros(0)
         V = scipy.linalg.block_diag(*[V for _, _, V in modal]) if modal else np.zeros((0, 0))
         self.V, self.Vinv = V, (np.linalg.inv(V) if modal else V)
+        # Where each part goes in the stacked (4, n, n) phi-functions.
+        self._modal_at = np.ix_(range(4), self.modal_index, self.modal_index)
+        self._defective_at = [np.ix_(range(4), idx, idx) for idx, _ in self.defective]
 
     def phis(self, h: float) -> list[np.ndarray]:
         """[phi0(hA), phi1(hA), phi2(hA), phi3(hA)], phi0 = exp(hA), phi_k(z) = (phi_{k-1}(z) -
         1/(k-1)!) / z."""
         out = np.zeros((4, self.n, self.n))
         if self.modal_index.size:
-            modal = np.real((self.V[None, :, :] * _scalar_phis(h * self.w)[:, None, :]) @ self.Vinv)
-            out[np.ix_(range(4), self.modal_index, self.modal_index)] = modal
-        for block, Ab in self.defective:
-            out[np.ix_(range(4), block, block)] = _augmented_phis(Ab, h)
+            out[self._modal_at] = np.real((self.V[None, :, :] * _scalar_phis(h * self.w)[:, None, :]) @ self.Vinv)
+        for at, (_, Ab) in zip(self._defective_at, self.defective):
+            out[at] = _augmented_phis(Ab, h)
         return list(out)
 
 
