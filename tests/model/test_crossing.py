@@ -407,6 +407,45 @@ def test_patch_load_over_the_span_edge(law: str) -> None:
         assert np.max(np.abs(got - ref)) < 2e-6
 
 
+def test_the_closed_patch_form_serves_where_no_patch_straddles_a_span_end() -> None:
+    """truck-3 crossing the 25 m span: the right-hand side with every patch in its whole-patch
+    closed form equals the general one (the clipped form) bit for bit while no patch is within its
+    tyre radius of a span end, and differs while a patch straddles the span's start (the clipped
+    integral is then not the whole patch's); the segments keep the clipped form exactly there."""
+    import casadi as ca
+
+    from wheelhop.model.physics.vehicle_library import built_in
+    from wheelhop.model.solvers.crossing import crossing_problem
+
+    car, V, entry = built_in("truck-3"), 20.0, 0.2
+    traffic = Traffic(passages=(Passage(car, V=V, entry=entry),), approach=10.0)
+    problem = crossing_problem(CrossingStructure(N=6).fitted(traffic.passages), traffic.profile)
+    m = problem.model
+    base = problem.base_vector((SPAN, 9.81), traffic)
+    x = problem.initial_state((SPAN, 9.81), traffic, base)
+    assert m.patched == (0, 1, 2)
+    rates = {key: ca.Function("f", [m.t, m.x, m.s, m.base], [m.expressions(key)["xdot"]]) for key in ((0, 1, 2), ())}
+    rate = lambda key, t: np.array(rates[key](t, x, np.ones(3), base)).ravel()  # noqa: E731
+    half = [0.5 * math.sqrt(dC2) for _, dC2 in car.static_loads(9.81)]  # the static patches' half-lengths (~0.1 m)
+    at = lambda position, axle=0: entry + (position + car.offsets()[axle]) / V  # noqa: E731 - when an axle's centre is there
+    for t in (0.05, at(2.0), at(12.5), at(12.5, 2), at(SPAN.L + 1.0, 2)):  # every axle farther than r0 = 0.45 m from the ends
+        assert np.array_equal(rate((), t), rate((0, 1, 2), t))
+    straddling = at(0.5 * half[0])
+    assert np.max(np.abs(rate((), straddling) - rate((0, 1, 2), straddling))) > 1e-6 * np.max(np.abs(rate((0, 1, 2), straddling)))
+    # The segments of a grid over the crossing: the clipped form of axle i exactly where its centre
+    # may be within r0 of an end during a step.
+    h, n = 1e-3, 2000
+    P = np.concatenate([base, [0.0], np.ones(3), [0.0, n * h]])
+    keys = [key for count, key in problem.segments(P, 0.0, h, n) for _ in range(count)]
+    for k in range(n):
+        for i, d in enumerate(car.offsets()):
+            lo, hi = V * (k * h - entry) - d, V * ((k + 1) * h - entry) - d  # the centre's positions over the step
+            r0 = car.axles[i].r0
+            near = any(lo - r0 - 1e-6 <= end <= hi + r0 + 1e-6 for end in (0.0, SPAN.L))
+            assert (i in keys[k]) == near, (k, i)
+    assert problem.segments(P, at(0.5 * half[0]) - 0.5 * h, h, 1) == [(1, (0,))]
+
+
 def test_bad_inputs_name_the_field() -> None:
     with pytest.raises(ParameterError, match="zeta"):
         Span(zeta=-0.1)
