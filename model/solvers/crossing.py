@@ -338,8 +338,9 @@ class CrossingProblem:
                 # Wholly off the span (beyond half the patch of an end) a patch loads no mode: 0 exactly.
                 near = np.flatnonzero((xj >= -0.5 * math.sqrt(dC2)) & (xj <= span.L + 0.5 * math.sqrt(dC2)))
                 psi = np.zeros((N, xj.size))
-                if near.size:
-                    psi[:, near] = np.array(self.model.loaded_shape.map(near.size)(xj[None, near], dC2, span.L))
+                if near.size:  # each position once (a vehicle fixed at mid-span has one)
+                    at, where = np.unique(xj[near], return_inverse=True)
+                    psi[:, near] = np.array(self.model.loaded_shape.map(at.size)(at[None, :], dC2, span.L))[:, where.ravel()]
             load += span.load_factor * psi * W
         return load / (span.modal_mass * span.frequencies(N)[:, None] ** 2)
 
