@@ -180,21 +180,23 @@ class CrossingProblem:
         code = np.zeros(times.size, dtype=np.int64)
         for bit, a, b in self._windows(np.asarray(base, dtype=float)):
             code |= ((times >= a) & (times <= b)).astype(np.int64) << bit
+        u = np.asarray(u)
         out: list[np.ndarray] = []
         for value in np.unique(code):
             key = self._key(int(value))
             every = np.flatnonzero(code == value)
             # Whole blocks, then the rest in the least block of a power of two that holds it.
             full = every.size - every.size % SIGNAL_BLOCK
-            for idx in (every[:full], every[full:]):
+            rest = every.size - full
+            for idx, width in ((every[:full], SIGNAL_BLOCK), (every[full:], max(16, 1 << max(rest - 1, 0).bit_length()))):
                 if not idx.size:
                     continue
-                width = SIGNAL_BLOCK if idx.size == SIGNAL_BLOCK or idx is every[:full] else max(16, 1 << (idx.size - 1).bit_length())
-                part = self._signal_blocks(key, width)(times[None, idx], X[:, idx], s[:, idx], np.asarray(u)[:, idx], base)
+                at: Any = slice(idx[0], idx[-1] + 1) if idx[-1] - idx[0] + 1 == idx.size else idx  # a run of points: views
+                part = self._signal_blocks(key, width)(times[None, at], X[:, at], s[:, at], u[:, at], base)
                 if not out:
                     out = [np.empty((np.asarray(v).shape[0], times.size)) for v in part]
                 for whole, piece in zip(out, part):
-                    whole[:, idx] = np.asarray(piece).reshape(whole.shape[0], idx.size)
+                    whole[:, at] = np.asarray(piece).reshape(whole.shape[0], idx.size)
         return out
 
     def _signal_blocks(self, key: tuple[int, ...], width: int) -> Blocks:
