@@ -14,7 +14,11 @@ R_j its contact force and psi_kj the mode's value under the load: phi_k(x_j) for
 and for the quarter car's patch the pressure law's integral over the part of the patch that is on
 the span: sin(k pi x_j / L) R(beta_k^2) when the whole patch is on it (the closed form of
 :mod:`wheelhop.model.physics.pressure`), 8-point Gauss-Legendre over the overlap while it enters
-or leaves. The tyre sees the deck under the patch centre, w_C = sum T_k phi_k(x_j), at the rate
+or leaves. Each patch is a symbol in the model's expressions, and :meth:`CrossingModel.expressions`
+puts in either form: the clipped one (exact everywhere) for the patches that may straddle a span
+end (centre within the vehicle's ``patch_reach`` of it), the closed one for the others, so that
+the segments of a crossing where no patch straddles an end run a right-hand side without the
+quadrature (:meth:`~wheelhop.model.solvers.crossing.CrossingProblem.segments`). The tyre sees the deck under the patch centre, w_C = sum T_k phi_k(x_j), at the rate
 
     dw_C/dt = sum T_k' phi_k(x_j) + v_j sum T_k phi_k'(x_j)         (the convective term),
 
@@ -43,9 +47,11 @@ elastic and gravity energy (a moving force: -P w_C), and within a contact mode
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -66,6 +72,8 @@ SPAN_VALUES = ("L", "EI", "mu", "kS", "cS", "rayleigh_a", "rayleigh_b", "load_fa
 KINEMATICS = ("x0", "v", "xi0", "w")
 #: Gauss-Legendre points over a patch partly on the span.
 PATCH_POINTS = 8
+#: Expression sets (one per set of clipped patches, :meth:`CrossingModel.expressions`) a model keeps.
+EXPRESSIONS_KEPT = 64
 
 #: The vehicles' signals at an output point: per contact point (nc,) ``position``, ``R``,
 #: ``R_if_contact``, ``wC``, ``dz``, ``rC``; per vehicle (nv,) ``body_acc``, ``axle_acc``.
@@ -89,7 +97,12 @@ class CrossingStructure(Checked):
         Number of span modes, all of them: sin(k pi x / L), k = 1..N.
     kinds : tuple of str
         The vehicles' kinds in order, names in :data:`~wheelhop.model.physics.vehicles.VEHICLES`
-        (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ...).
+        (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ``"axles"``, ...).
+    shapes : tuple of tuple of int
+        The vehicles' shapes in order (``Passage.shape``: the number of axles of each body of a
+        vehicle with axles, ``()`` for a kind of one structure); empty: not given, as for a
+        structure of kinds of one structure each (:func:`~wheelhop.model.solvers.crossing.simulate_crossing`
+        takes them from the traffic, :meth:`fitted` from passages).
     pressure_law : str
         The quarter cars' pressure law over the patch.
     contact : {"unilateral", "paper", "bonded"}
@@ -99,6 +112,7 @@ class CrossingStructure(Checked):
 
     N: int = integer(20, "number of span modes", minimum=1, maximum=400)
     kinds: tuple[str, ...] = field(default=("quarter-car",))
+    shapes: tuple[tuple[int, ...], ...] = field(default=())
     pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
     contact: str = choice("unilateral", "contact law of the contact points that can lose contact", CONTACT_LAWS.choices)
 
@@ -108,11 +122,26 @@ class CrossingStructure(Checked):
             raise ParameterError("kinds", self.kinds, "must be a non-empty tuple of vehicle kinds")
         for kind in self.kinds:
             VEHICLES[kind]
+        if not isinstance(self.shapes, tuple) or not all(isinstance(s, tuple) for s in self.shapes):
+            raise ParameterError("shapes", self.shapes, "must be a tuple of the vehicles' shapes (tuples of int)")
+        if self.shapes:
+            if len(self.shapes) != len(self.kinds):
+                raise ParameterError("shapes", self.shapes, f"must be one shape per kind ({len(self.kinds)})")
+            for kind, shape in zip(self.kinds, self.shapes):
+                VEHICLES[kind].of_shape(shape)
+
+    @checked()
+    def fitted(self, passages: tuple[Any, ...]) -> CrossingStructure:
+        """This structure with the kinds and shapes of ``passages`` (:class:`~wheelhop.model.physics.vehicles.Passage`)."""
+        kinds, shapes = tuple(p.kind for p in passages), tuple(p.shape for p in passages)
+        shapes = () if all(shape == () for shape in shapes) else shapes  # kinds of one structure: not given
+        return self if (self.kinds, self.shapes) == (kinds, shapes) else dataclasses.replace(self, kinds=kinds, shapes=shapes)
 
     @property
     def classes(self) -> tuple[type[CrossingVehicle], ...]:
-        """The vehicles' classes."""
-        return tuple(VEHICLES[k] for k in self.kinds)
+        """The vehicles' classes: each kind's class of its shape."""
+        shapes = self.shapes or ((),) * len(self.kinds)
+        return tuple(VEHICLES[k].of_shape(shape) for k, shape in zip(self.kinds, shapes))
 
     @property
     def contacts(self) -> tuple[tuple[int, ContactPoint], ...]:
@@ -232,6 +261,10 @@ class CrossingModel:
         # -- each vehicle's block, at its contact points -------------------------------------------
         points: list[DeckPoint] = []
         blocks: list[VehicleBlock] = []
+        #: Each patch asked for: (contact point, its symbol (N,), the clipped form, the whole-patch form).
+        self._patches: list[tuple[int, ca.SX, ca.SX, ca.SX]] = []
+        starts: list[ca.SX] = []
+        reaches: list[ca.SX] = []
         acc = ca.SX.sym("a", self.nc)  # the deck's acceleration following each point, resolved below
         c = 0
         for j, cls in enumerate(classes):
@@ -252,12 +285,16 @@ class CrossingModel:
                 h, slope = road_fn(xi0 + val["w"] * self.t, theta)
                 own.append(DeckPoint(x=xj, v=val["v"], phi=phi, dphi=dphi, ddphi=ddphi, wC=ca.dot(phi, T), wt=ca.dot(phi, Td), wx=ca.dot(dphi, T),
                                      rC=-h, rCd=-val["w"] * slope, s=self.s[c], acc=acc[c], law=switching_law,
-                                     patch=functools.partial(patch_shape, law, kappa, xj, L=L), actuator=self.u[c]))  # fmt: skip
+                                     patch=functools.partial(self._patch, c, xj, phi, kappa, L), actuator=self.u[c]))  # fmt: skip
+                starts.append(x0)
                 c += 1
+            reaches += list(cls.patch_reach(val))
             y = self.x[self.state_offsets[j] : self.state_offsets[j] + len(cls.crossing_states)]
             block = cls.crossing_block(val, y, own, g)
             if len(block.contacts) != len(own):
-                raise ParameterError("vehicle", VEHICLES.name_of(cls), f"gave {len(block.contacts)} contacts for its {len(own)} contact points")
+                raise ParameterError(
+                    "vehicle", VEHICLES.name_of(cls.kind_class()), f"gave {len(block.contacts)} contacts for its {len(own)} contact points"
+                )
             points += own
             blocks.append(block)
         outputs = [out for block in blocks for out in block.contacts]
@@ -295,12 +332,12 @@ class CrossingModel:
         body, axle = resolved([block.body for block in blocks]), resolved([block.axle for block in blocks])
         energy, dissipation = resolved([block.energy for block in blocks]), resolved([block.dissipation for block in blocks])
 
-        self.xdot = ca.vertcat(Td, Tdd, *ydot)
-        self.guards = ca.vertcat(*guards)
+        xdot = ca.vertcat(Td, Tdd, *ydot)
+        guards_all = ca.vertcat(*guards)
         F_total = sum((lf * out.psi * Rc for out, Rc in zip(outputs, R)), ca.SX.zeros(N))
         mid = ca.sin(kappa * L / 2.0)
         beam_energy = 0.5 * modal_mass * (ca.sumsqr(Td) + ca.dot(omega2, T * T))
-        self.signals: dict[str, ca.SX] = {
+        signals: dict[str, ca.SX] = {
             "position": ca.vertcat(*[p.x for p in points]),
             "R": ca.vertcat(*R),
             "R_if_contact": ca.vertcat(*R_if),
@@ -313,13 +350,53 @@ class CrossingModel:
             "acc_mid": ca.dot(mid, Tdd),
             "energy": beam_energy + sum(energy, ca.SX(0.0)),
         }
-        self.integrands = ca.vertcat(
+        integrands = ca.vertcat(
             modal_mass * ca.dot(damping, Td * Td) + sum(dissipation, ca.SX(0.0)),
             sum(resolved([out.road_power for out in outputs]), ca.SX(0.0)),
             ca.dot(Td, F_total) - sum((Rc * p.wt for Rc, p in zip(R, points)), ca.SX(0.0)),
             -sum((Rc * p.v * p.wx for Rc, p in zip(R, points)), ca.SX(0.0)),
         )
         self._points = points
+        #: The expressions with a symbol for each patch's shape: :meth:`expressions` puts in its forms.
+        self._symbolic = {"xdot": xdot, "guards": guards_all, "integrands": integrands, **signals}
+        #: The contact points with a patch (whose partial, clipped form :meth:`expressions` can leave out).
+        self.patched = tuple(sorted({c for c, *_ in self._patches}))
+        self._variants: dict[tuple[int, ...], dict[str, ca.SX]] = {}
+        general = self.expressions(self.patched)
+        self.xdot, self.guards, self.integrands = general["xdot"], general["guards"], general["integrands"]
+        self.signals: dict[str, ca.SX] = {name: general[name] for name in signals}
+        self.patch_window = ca.Function("patch_window", [self.base], [ca.vertcat(*starts), ca.vertcat(*[p.v for p in points]),
+                                                                      ca.vertcat(*[ca.SX(r) for r in reaches]), L])  # fmt: skip
+
+    def _patch(self, c: int, xj: ca.SX, phi: ca.SX, kappa: ca.SX, L: ca.SX, dC2: ca.SX) -> ca.SX:
+        """A symbol standing for the shape psi (N,) of a patch of squared length dC2 centred at
+        contact point c (``DeckPoint.patch``): its clipped form is :func:`patch_shape`, its
+        whole-patch form the closed one, phi_k(x_j) R(beta_k^2) (0 off the span)."""
+        symbol = ca.SX.sym(f"psi_{len(self._patches)}", self.N)
+        whole = phi * self.law.shape_ratio(kappa * kappa * dC2 / 4.0)
+        self._patches.append((c, symbol, patch_shape(self.law, kappa, xj, dC2, L), whole))
+        return symbol
+
+    @checked()
+    def expressions(self, clipped: tuple[int, ...]) -> dict[str, ca.SX]:
+        """``xdot``, ``guards``, ``integrands`` and the signals with the patches of the contact
+        points in ``clipped`` in their clipped form (:func:`patch_shape`: partly on the span, exact
+        everywhere) and every other patch in its whole-patch closed form, which is exact while the
+        patch is wholly on the span or wholly off it (the cheaper right-hand side of a segment of
+        the crossing where no patch straddles a span end; kept per key, at most
+        :data:`EXPRESSIONS_KEPT`)."""
+        key = tuple(sorted(set(clipped) & set(self.patched)))
+        if key not in self._variants:
+            names = list(self._symbolic)
+            exprs = list(self._symbolic.values())
+            if self._patches:
+                symbols = [sym for _, sym, _, _ in self._patches]
+                forms = [general if c in key else whole for c, _, general, whole in self._patches]
+                exprs = ca.substitute(exprs, symbols, forms)
+            if len(self._variants) >= EXPRESSIONS_KEPT:
+                self._variants.pop(next(iter(self._variants)))
+            self._variants[key] = dict(zip(names, exprs))
+        return self._variants[key]
 
     @functools.cached_property
     def kinematics(self) -> ca.Function:

@@ -29,12 +29,15 @@ contact (:meth:`~wheelhop.model.solvers.crossing.CrossingProblem.reset`).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
+
+from wheelhop.model.errors import ParameterError
 
 
 @dataclass(frozen=True)
@@ -155,6 +158,26 @@ class CrossingVehicle:
     crossing_states: ClassVar[tuple[str, ...]] = ()
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint(),)
 
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """What fixes this vehicle's model beyond its kind, hashable (the number of axles of each
+        body of a vehicle with axles); () for a kind of one structure. The crossing structure is
+        keyed by the vehicles' kinds and shapes (:class:`~wheelhop.model.physics.crossing.CrossingStructure`)."""
+        return ()
+
+    @classmethod
+    def of_shape(cls, shape: tuple[int, ...]) -> type[CrossingVehicle]:
+        """The class whose model (values, states, contact points, block) is that of vehicles of
+        this kind and shape: for a kind of one structure, the kind itself (shape ())."""
+        if shape != ():
+            raise ParameterError("shapes", shape, f"must be () for {cls.__name__}: a kind of one structure")
+        return cls
+
+    @classmethod
+    def kind_class(cls) -> type[CrossingVehicle]:
+        """The class registered as this vehicle's kind (itself, or the kind whose shape it is)."""
+        return cls
+
     @classmethod
     def crossing_block(cls, values: dict[str, ca.SX], y: ca.SX, points: list[DeckPoint], g: ca.SX) -> VehicleBlock:
         """The vehicle's symbolic block from its value symbols, its states ``y`` and its contact
@@ -167,6 +190,15 @@ class CrossingVehicle:
         (symbols in the model, numbers for the run's times and positions: plain arithmetic
         serves both). Default: all at the reference point."""
         return [0.0] * len(cls.contact_points)
+
+    @classmethod
+    def patch_reach(cls, values: dict[str, Any]) -> list[Any]:
+        """How far each contact point's patch (``DeckPoint.patch``) can reach from its centre [m],
+        from the values (symbols in the model): a bound, whatever the tyre's deflection (a tyre's
+        patch of Eq. (1) is never longer than its diameter: its radius r0). Only while a patch
+        within this reach of a span end can straddle it does the model compute its clipped form.
+        Default: unbounded (the clipped form throughout)."""
+        return [math.inf] * len(cls.contact_points)
 
     def offsets(self) -> list[float]:
         """:meth:`contact_offsets` of this vehicle's values [m]."""
