@@ -31,59 +31,15 @@ import numpy as np
 
 from wheelhop.analysis.studies.roads import RoadSpec
 from wheelhop.model.arguments import checked
-from wheelhop.model.errors import ParameterError
+from wheelhop.model.axle_road import axle_setup, check_axle_vehicle, road_lead
 from wheelhop.model.physics.axles import BodiesOnAxles
-from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.iso8608 import ISO8608
 from wheelhop.model.physics.parameters import Parameters, Vehicle
-from wheelhop.model.physics.profile import RoadProfile
-from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_library import axles_from_table
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
 from wheelhop.model.solvers.crossing_result import CrossingResult
-from wheelhop.model.traffic import Traffic
-
-#: How long after the window the vehicle on the rigid road would reach its span [s] (never, in the run).
-NEVER = 1.0
-
-
-def _check_vehicle(vehicle: Any) -> None:
-    if not isinstance(vehicle, BodiesOnAxles):
-        raise ParameterError("vehicle", type(vehicle).__name__, "must be a vehicle with axles")
-
-
-@checked()
-def axle_setup(vehicle: BodiesOnAxles, params: Parameters, N: int, scenario: Scenario, *, pressure_law: str = "uniform",
-               load_width: str = "paper", contact: str = "unilateral") -> tuple[Span, Traffic, CrossingStructure]:  # fmt: skip
-    """The span, traffic and structure of ``vehicle`` on the quarter car's road: the rigid road for
-    N = 0, else the paper's beam of ``params.road`` with 2N modes (see the module docstring);
-    ``scenario`` gives the speed, the window, the output step and the road profile."""
-    _check_vehicle(vehicle)
-    V = scenario.V
-    kind = Passage(vehicle).kind
-    lead = road_lead(vehicle, scenario.profile)
-    if N == 0:
-        entry = scenario.tmax + NEVER
-        traffic = Traffic(passages=(Passage(vehicle, V=V, entry=entry),), road=scenario.profile, approach=V * entry + lead, duration=scenario.tmax,
-                          dt=scenario.dt)  # fmt: skip
-        return Span(), traffic, CrossingStructure(N=1, kinds=(kind,), pressure_law=pressure_law, contact=contact)
-    if lead > 0.0:
-        raise ParameterError("road", scenario.profile.name, "is sampled from xi = 0: on the paper's beam the axles behind the front one would read it "
-                             "before it starts; run it on the rigid road (N = 0)")  # fmt: skip
-    width = vehicle.all_axles()[0].bL if load_width == "paper" else None
-    span = Span.from_road(params.road, load_width=width)
-    traffic = Traffic(passages=(Passage(vehicle, V=V, path="fixed"),), road=scenario.profile, duration=scenario.tmax, dt=scenario.dt)
-    return span, traffic, CrossingStructure(N=2 * N, kinds=(kind,), pressure_law=pressure_law, contact=contact)
-
-
-@checked()
-def road_lead(vehicle: BodiesOnAxles, profile: RoadProfile) -> float:
-    """How far ahead of V t the front axle reads the road [m]: 0 on a road defined everywhere (a
-    formula: the front axle at V t, axle i at V t - d_i); on a road sampled from xi = 0 (ISO 8608,
-    measured) the last axle's distance behind the front one, so that the last axle starts at xi = 0."""
-    return max(vehicle.offsets()) if math.isfinite(profile.extent) else 0.0
 
 
 @checked()
@@ -114,7 +70,7 @@ def _states(result: CrossingResult) -> np.ndarray:
 def pitch_acceleration(result: CrossingResult) -> np.ndarray:
     """The (first) body's pitch acceleration at the output points [rad/s^2] (nose down positive)."""
     vehicle = result.traffic.passages[0].vehicle
-    _check_vehicle(vehicle)
+    check_axle_vehicle(vehicle)
     return vehicle.pitch_acceleration(_states(result))
 
 
@@ -123,7 +79,7 @@ def suspension_travel(result: CrossingResult) -> np.ndarray:
     """Each axle's suspension travel from its static value (n, axles) [m]: the body over the axle
     (its bounce, and its pitch times the axle's position) less the axle."""
     vehicle = result.traffic.passages[0].vehicle
-    _check_vehicle(vehicle)
+    check_axle_vehicle(vehicle)
     M, _, K = vehicle.matrices()
     n = vehicle.n_axles
     q = _states(result)[:, : M.shape[0]]
@@ -155,7 +111,7 @@ def axle_summary(result: CrossingResult, contact: str = "unilateral", road: dict
     its kind and ``name`` (as given, e.g. the built-in name).
     """
     vehicle = result.traffic.passages[0].vehicle
-    _check_vehicle(vehicle)
+    check_axle_vehicle(vehicle)
     t, R = result.t, result.signals["R"][:, result.contact_columns(0)]
     axles = vehicle.crossing_summary(result, 0)["axles"]
     names = [p.name for p in vehicle.contact_points]

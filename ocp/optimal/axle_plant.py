@@ -5,11 +5,11 @@ The vehicle (:class:`~wheelhop.model.physics.axles.BodiesOnAxles`) has an actuat
 the crossing model's input u_i (:attr:`~wheelhop.model.physics.vehicle_kind.DeckPoint.actuator`),
 a force between the body and axle i, positive pushing them apart (the quarter car's sign). On the
 rigid road (a structure with N = 0) the vehicle is kept on the span's approach
-(:func:`rigid_traffic`): off the span the deck is rigid, so the span's modes stay at rest and the
+(:func:`axle_run`): off the span the deck is rigid, so the span's modes stay at rest and the
 plant's state is the vehicle's own (the bodies' coordinates q, the axles' u_i and their rates). On
 the paper's road (N > 0) the vehicle is fixed with its centre of gravity above the middle of the
 paper's beam (``Span.from_road``), axle i loading it at L/2 + a_i, the road moving beneath, and the
-plant's state is the crossing model's, the beam's N modes sin(k pi x / L) first (:func:`axle_run`).
+plant's state is the crossing model's, the beam's 2N modes sin(k pi x / L) first (:func:`axle_run`).
 Axle i reads the road d_i / V after the front axle (d_i its distance behind it), the front axle at
 xi = V t as the quarter car's wheel.
 
@@ -30,6 +30,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.arguments import checked
+from wheelhop.model.axle_road import axle_setup
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.physics.axles import AXLE_VALUES, BodiesOnAxles
@@ -38,48 +39,26 @@ from wheelhop.model.physics.crossing import CrossingStructure, build_crossing_mo
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.span import Span
-from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.crossing import crossing_problem
 from wheelhop.model.traffic import Traffic
 from wheelhop.ocp.optimal.plant import OUTPUT_NAMES
-
-#: How long after the run's end the front axle would reach the span (it never does) [s].
-OFF_SPAN = 10.0
-
-
-@checked()
-def rigid_traffic(vehicle: BodiesOnAxles, scenario: Scenario) -> Traffic:
-    """The scenario's road as the crossing model's rigid road: the vehicle at the scenario's speed
-    on the span's approach for the whole window (the front axle at xi = V t; output every dt)."""
-    entry = scenario.tmax + OFF_SPAN
-    passage = Passage(vehicle, V=scenario.V, entry=entry)
-    return Traffic(passages=(passage,), road=scenario.profile, approach=scenario.V * entry, duration=scenario.tmax, dt=scenario.dt)
-
-
-@checked()
-def rigid_structure(vehicle: BodiesOnAxles, contact: str = "unilateral") -> CrossingStructure:
-    """The crossing structure of the vehicle on the rigid road (one span mode, which stays at rest)."""
-    return CrossingStructure(N=1, kinds=(Passage(vehicle).kind,), contact=contact)
 
 
 @checked()
 def axle_run(
     vehicle: BodiesOnAxles, scenario: Scenario, params: Parameters | None = None, structure: Structure | None = None
 ) -> tuple[Span, Traffic, CrossingStructure]:
-    """(span, traffic, structure) of the crossing run of a control case: the rigid road where the
-    structure has N = 0 (or none is given), else the paper's beam of ``params.road`` with N modes
-    (the load divided by the front tyre's width b_L under the structure's ``"paper"`` load width,
-    by b under ``"consistent"``), the vehicle fixed at mid-span, the road beneath at V (unilateral
-    contact: the simulator's law)."""
+    """(span, traffic, structure) of the crossing run of a control case, as the simulator's
+    (:func:`~wheelhop.model.axle_road.axle_setup`, unilateral contact): the rigid road where the
+    structure has N = 0 (or none is given), else the paper's beam of ``params.road`` under the
+    structure's pressure law and load width, with all the modes sin(k pi x / L), k = 1..2N, the
+    vehicle fixed at mid-span and the road beneath at V."""
     if structure is None or structure.N == 0:
-        return Span(), rigid_traffic(vehicle, scenario), rigid_structure(vehicle)
+        return axle_setup(vehicle, params or Parameters(), 0, scenario)
     if params is None:
         raise ParameterError("params", None, "must give the paper's road beam for a structure with N > 0")
-    width = vehicle.all_axles()[0].bL if structure.load_width == "paper" else None
-    traffic = Traffic(passages=(Passage(vehicle, V=scenario.V, path="fixed"),), road=scenario.profile, duration=scenario.tmax, dt=scenario.dt)
-    crossing = CrossingStructure(N=structure.N, kinds=(Passage(vehicle).kind,), pressure_law=structure.pressure_law, contact="unilateral")
-    return Span.from_road(params.road, width), traffic, crossing
+    return axle_setup(vehicle, params, structure.N, scenario, pressure_law=structure.pressure_law, load_width=structure.load_width)
 
 
 def _energy(cls: type[BodiesOnAxles], values: dict[str, ca.SX], x: ca.SX, g: ca.SX, deck: list[ca.SX]) -> ca.SX:
