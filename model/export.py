@@ -31,6 +31,7 @@ from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.files import write_bytes_atomic, write_text_atomic, write_with_atomic
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, QuarterCarModel, Structure, build_model
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import static_state
@@ -177,7 +178,7 @@ def _export_c(model: QuarterCarModel, out: Path) -> list[Path]:
         gen = ca.CodeGenerator(f"{C_BASENAME}.c", {"with_header": True})
         for fn in model_functions(model).values():
             gen.add(fn)
-        gen.generate(tmp + os.sep)
+        interruptible(gen.generate, tmp + os.sep)
         paths = []
         for suffix in (".c", ".h"):
             src = Path(tmp) / f"{C_BASENAME}{suffix}"

@@ -6,5 +6,7 @@ EXIT_OK = 0
 EXIT_FAILED = 1
 #: Bad input (one line on stderr names it).
 EXIT_BAD_INPUT = 2
-#: Interrupted (Ctrl-C, SIGTERM).
+#: Interrupted by Ctrl-C (SIGINT): 128 + 2, as a shell reports it.
 EXIT_INTERRUPTED = 130
+#: Terminated by SIGTERM: 128 + 15.
+EXIT_TERMINATED = 143

@@ -17,7 +17,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
-from wheelhop.analysis.cli.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from wheelhop.analysis.cli.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_TERMINATED
 from wheelhop.analysis.cli.flags import field_flags
 from wheelhop.analysis.cli.options import add_common
 from wheelhop.analysis.cli.output import Output
@@ -128,21 +128,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         finally:
             for s, h in previous.items():
                 signal.signal(s, h)
-    if code == EXIT_INTERRUPTED:
+    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):
         _abandon_native_calls(code)
     return code
 
 
 def _abandon_native_calls(code: int) -> None:
     """End the process now if an interrupted native call still runs in its thread (see
-    :func:`~wheelhop.model.physics.profile.interruptible`): the interpreter's shutdown would
-    otherwise wait on CasADi's teardown under it. Everything the command cleans up (workers,
+    :func:`~wheelhop.model.native.interruptible`): the interpreter's shutdown would otherwise wait
+    on CasADi's call and its teardown under it. Everything the command cleans up (workers,
     compilers, temporary files) was cleaned up as the interrupt unwound."""
-    import threading
+    from wheelhop.model.native import abandoned_native_calls
 
-    from wheelhop.model.physics.profile import NATIVE_THREAD
-
-    if any(t.name == NATIVE_THREAD and t.is_alive() for t in threading.enumerate()):
+    if abandoned_native_calls():
         for stream in (sys.stdout, sys.stderr):
             if stream is not None:
                 stream.flush()
@@ -166,16 +164,16 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     except WheelhopError as exc:
         if signals:  # the failure is the interrupt, as a native solver saw it
             _error(args.command, "interrupted", prefix=False)
-            return EXIT_INTERRUPTED
+            return EXIT_TERMINATED if signals[-1] == signal.SIGTERM else EXIT_INTERRUPTED
         _error(args.command, str(exc))
         return EXIT_FAILED
     except OSError as exc:
         _error(args.command, f"{exc.strerror or exc}: {exc.filename or ''}".rstrip(": "))
         # A path that cannot be used is bad input; a device that fails (full, I/O error) is not.
         return EXIT_FAILED if exc.errno in (errno.ENOSPC, errno.EIO, errno.EDQUOT) else EXIT_BAD_INPUT
-    except (KeyboardInterrupt, Terminated):
+    except (KeyboardInterrupt, Terminated) as exc:
         _error(args.command, "interrupted", prefix=False)
-        return EXIT_INTERRUPTED
+        return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     except MemoryError:
         _error(args.command, "out of memory: choose a smaller size (fewer modes, points or runs)")
         return EXIT_FAILED

@@ -54,6 +54,7 @@ from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, default_cache
 from wheelhop.model.errors import ParameterError
 from wheelhop.model.fields import Checked, choice, integer
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.contact import CONTACT_LAWS, contact_law
 from wheelhop.model.physics.pressure import PRESSURE_LAWS, PressureLaw, pressure_law
 from wheelhop.model.physics.profile import RoadProfile
@@ -273,7 +274,7 @@ class CrossingModel:
         if riding:
             Phi = ca.horzcat(*[points[i].phi for i in riding])
             Psi = ca.horzcat(*[outputs[i].psi for i in riding])
-            inertia = ca.vertcat(*[-ca.jacobian(outputs[i].R, acc[i]) for i in riding])
+            inertia = interruptible(lambda: ca.vertcat(*[-ca.jacobian(outputs[i].R, acc[i]) for i in riding]))
             if ca.depends_on(inertia, acc):
                 raise ParameterError("vehicle", "riding contact", "its contact force must be affine in the deck's acceleration")
             cm = lf / modal_mass

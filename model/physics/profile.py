@@ -16,13 +16,12 @@ import hashlib
 import math
 import os
 import re
-import threading
 import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -30,8 +29,7 @@ import numpy as np
 from wheelhop.model.arguments import SAMPLES, checked
 from wheelhop.model.errors import ParameterError, ProfileError, WheelhopWarning
 from wheelhop.model.fields import Checked, check_value, checked_fields
-
-T = TypeVar("T")
+from wheelhop.model.native import interruptible
 
 
 class Source(enum.Enum):
@@ -344,35 +342,6 @@ class TabularProfile(RoadProfile):
                 return sum(block.count(b"\n") for block in iter(lambda: fh.read(1 << 20), b""))
         except (OSError, KeyError, TypeError):
             return 0
-
-
-#: The name of the threads :func:`interruptible` runs native calls in.
-NATIVE_THREAD = "wheelhop native call"
-
-
-@checked()
-def interruptible(call: Callable[..., T], *args: Any) -> T:
-    """``call(*args)``, where a signal can interrupt it: CasADi's long native calls (a spline over
-    millions of samples) release the GIL but never look at signals, so in the main thread the
-    call runs in a daemon thread while the main thread waits, and Ctrl-C or SIGTERM raise their
-    exceptions at once (the abandoned call ends with the process). Elsewhere it runs in place."""
-    if threading.current_thread() is not threading.main_thread():
-        return call(*args)
-    box: dict[str, Any] = {}
-
-    def run() -> None:
-        try:
-            box["value"] = call(*args)
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the caller's thread
-            box["error"] = exc
-
-    worker = threading.Thread(target=run, name=NATIVE_THREAD, daemon=True)
-    worker.start()
-    while worker.is_alive():
-        worker.join(0.05)
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
 
 
 def _path(value: Any) -> str:

@@ -30,6 +30,7 @@ import casadi as ca
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.fields import integer, quantity
+from wheelhop.model.native import interruptible
 from wheelhop.model.solvers.base import Capability, Run, Stepper
 from wheelhop.model.solvers.compiled import CompiledStepper
 from wheelhop.model.solvers.hybrid import HybridSolver
@@ -89,7 +90,7 @@ class AlphaStepper(CompiledStepper):
         x, t = problem.x, problem.t
         nq, nP = quad.numel(), P.numel()
         accel = ca.Function("accel", [x, t, P], [xdot[n:], quad])
-        jac = ca.Function("accel_jac", [x, t, P], [ca.jacobian(xdot[n:], x)])
+        jac = interruptible(lambda: ca.Function("accel_jac", [x, t, P], [ca.jacobian(xdot[n:], x)]))
         am, af, gamma, beta = alpha_coefficients(solver.rho_inf)
         eye = ca.DM.eye(n)
 

@@ -26,6 +26,7 @@ import casadi as ca
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import CompilerError
+from wheelhop.model.native import bound_to_parent
 
 CC_FLAGS = ("-shared", "-fPIC")
 
@@ -125,10 +126,11 @@ def _alive(pid: int) -> bool:
 @checked()
 def run_compiler(command: list[str], source: str) -> None:
     """Run the compiler in its own process group, bounded in time; an interrupt, a termination or
-    the timeout kills the whole group (no orphaned compiler), and the caller's temporary folder
-    is then removed."""
+    the timeout kills the whole group, and so does this process's end, however it ends
+    (:func:`~wheelhop.model.native.bound_to_parent`): no orphaned compiler. The caller's temporary
+    folder is then removed."""
     timeout = float(os.environ.get("WHEELHOP_COMPILE_TIMEOUT", COMPILE_TIMEOUT))
-    proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    proc = subprocess.Popen(bound_to_parent(command), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         _, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:

@@ -24,6 +24,7 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
     CROSSING_INTEGRANDS,
@@ -101,9 +102,11 @@ class CrossingProblem:
         Tdd = m.xdot[N : 2 * N]
         # The modal accelerations' time derivative along the flow, so that maxima between output points
         # can be found from a cubic through two points and their slopes (crossing_result.hermite_peak).
-        Tddd = ca.jtimes(Tdd, m.x, m.xdot) + ca.jacobian(Tdd, m.t)
+        Tddd = interruptible(lambda: ca.jtimes(Tdd, m.x, m.xdot) + ca.jacobian(Tdd, m.t))
         exprs = [m.signals[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
-        return ca.Function("crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS))
+        return interruptible(
+            ca.Function, "crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS)
+        )
 
     # -- the linear part (for the exponential integrator) --------------------------------------------
 
@@ -126,7 +129,7 @@ class CrossingProblem:
     @functools.cached_property
     def _jacobian(self) -> ca.Function:
         m = self.model
-        return ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)])
+        return interruptible(lambda: ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)]))
 
     def frequencies(self, params: tuple[Span, float], traffic: Traffic) -> np.ndarray:
         """The coupled system's natural frequencies [Hz], ascending: the imaginary parts of the

@@ -30,7 +30,7 @@ import numpy as np
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.fields import choice, integer, quantity
-from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.native import interruptible, native_stderr_silenced
 from wheelhop.model.solvers.base import Capability, LoopSettings, Run, Stepper
 from wheelhop.model.solvers.buffered import Blocks, Buffered, signal_blocks
 from wheelhop.model.solvers.hybrid import HybridSolver
@@ -153,7 +153,7 @@ class IDASStepper(Stepper):
         h = ca.SX.sym("h")
         at = t0 + h * sigma
         step_dae = {"x": x, "p": ca.vertcat(P, h), "t": sigma, "ode": h * sub(xdot, at), "quad": h * sub(quad, at)}
-        self._step = Buffered(ca.integrator("step", self.solver.plugin, step_dae, 0.0, 1.0, self._options(None)))
+        self._step = Buffered(interruptible(ca.integrator, "step", self.solver.plugin, step_dae, 0.0, 1.0, self._options(None)))
         self._grid: dict[int, Buffered] = {}
         self._events: dict[int, Buffered] = {}
         self._signals = signal_blocks(problem.signal_function)
@@ -176,7 +176,7 @@ class IDASStepper(Stepper):
         """Integrator over n output steps, without event detection (one per n, kept)."""
         if n not in self._grid:
             times = self.dt * np.arange(1, n + 1)
-            self._grid[n] = Buffered(ca.integrator(f"grid{n}", self.solver.plugin, self._grid_dae, 0.0, times, self._options(self.dt)))
+            self._grid[n] = Buffered(interruptible(ca.integrator, f"grid{n}", self.solver.plugin, self._grid_dae, 0.0, times, self._options(self.dt)))
         return self._grid[n]
 
     def events(self, n: int) -> Buffered:
@@ -186,5 +186,5 @@ class IDASStepper(Stepper):
             opts = self._options(self.dt)
             opts.update(transition=self._transition, max_events=1000, event_tol=self.solver.event_tol)
             with native_stderr_silenced():  # "Event support is experimental"
-                self._events[n] = Buffered(ca.integrator(f"events{n}", self.solver.plugin, self._event_dae, 0.0, times, opts))
+                self._events[n] = Buffered(interruptible(ca.integrator, f"events{n}", self.solver.plugin, self._event_dae, 0.0, times, opts))
         return self._events[n]

@@ -25,6 +25,7 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.contact import ContactLaw, ContactState, contact_law
 from wheelhop.model.physics.energy import energy_terms
 from wheelhop.model.physics.equations import MODEL_PARAMETERS, Structure, build_model
@@ -92,7 +93,7 @@ class Problem:
         Jacobians of xdot and of :data:`LINEAR_OUTPUTS` with respect to x, rC, rCd and u."""
         m = self.model
         y = ca.vertcat(*(self.signals[name] for name in LINEAR_OUTPUTS))
-        blocks = [ca.jacobian(e, v) for e in (self.xdot, y) for v in (m.x, m.rC, m.rCd, m.u)]
+        blocks = interruptible(lambda: [ca.jacobian(e, v) for e in (self.xdot, y) for v in (m.x, m.rC, m.rCd, m.u)])
         return ca.Function("jacobians", list(self.symbols), blocks, list(self.ARGS), ["A", "B_rC", "B_rCd", "B_u", "C", "D_rC", "D_rCd", "D_u"])
 
     def static(self, params: Parameters) -> StaticState:

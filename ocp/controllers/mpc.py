@@ -13,7 +13,7 @@ import scipy.linalg
 
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import ParameterError, SolverError
-from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.native import interruptible, native_stderr_silenced
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS
@@ -110,8 +110,8 @@ class MPC(PreviewLQR):
         A[2 * H :, :H], A[2 * H :, 2 * H :] = Fu * lim.u_max / self._Q0, np.eye(H)
         self._H, self._A = Hfull, A
         with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
-            self._solver = ca.conic("mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
-                                    {"printLevel": "none", "error_on_fail": False})  # fmt: skip
+            self._solver = interruptible(ca.conic, "mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
+                                         {"printLevel": "none", "error_on_fail": False})  # fmt: skip
 
     def report(self) -> dict[str, float]:
         """The median QP time [s] and the largest slack [-] over the run."""

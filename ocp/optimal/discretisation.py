@@ -17,6 +17,7 @@ import numpy as np
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.native import interruptible
 from wheelhop.model.solvers.rk4 import rk4
 
 # Stage times at an interval's ends are taken this far [s] inside it, so that a kink of the road
@@ -145,7 +146,7 @@ class Collocation(Discretisation):
         z = ca.SX.sym("z", nx * self.degree)
         step = self.interval(f, x, u, z, t, h, p)
         G = ca.Function("G", [z, x, u, t, h, p], [step.equalities])
-        solve = ca.rootfinder("collocation_newton", "newton", G, {"abstol": 1e-13, "max_iter": 50})
+        solve = interruptible(ca.rootfinder, "collocation_newton", "newton", G, {"abstol": 1e-13, "max_iter": 50})
         zs = solve(ca.repmat(x, self.degree, 1), x, u, t, h, p)
         x_end = ca.Function("x_end", [z, x, u, t, h, p], [step.x_end])(zs, x, u, t, h, p)
         return ca.Function("collocation_interval", [x, u, t, h, p], [x_end])

@@ -51,7 +51,7 @@ import numpy as np
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import InfeasibleError, ParameterError
-from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.native import interruptible, native_stderr_silenced
 from wheelhop.model.solvers.compiler import compile_functions
 from wheelhop.ocp.optimal.discretisation import Discretisation, MultipleShooting
 
@@ -583,7 +583,7 @@ class Transcription:
         h = np.diff(grid)
         phi, nz, points = _stage_function(ocp, disc)
         if compiled:
-            built = compile_functions([phi, phi.jacobian()], f"wheelhop_ocp_{disc.name}")
+            built = compile_functions([phi, interruptible(phi.jacobian)], f"wheelhop_ocp_{disc.name}")
             phi = built["stage"]
         self.K, self.nz, self.points = K, nz, points
         soft = [c for c in ocp.constraints if c.soft is not None]
@@ -641,7 +641,7 @@ class Transcription:
             t_last = grid[-1] + t_off
             objective = objective + ocp.terminal(x_last, t_last, p)
             xs, ts, ps = ca.SX.sym("xs", nx), ca.SX.sym("ts"), ca.SX.sym("ps", ocp.p.size)
-            E_hess = ca.Function("E_hess", [xs, ts, ps], [ca.hessian(ocp.terminal(xs, ts, ps), xs)[0]])(x_last, t_last, p)
+            E_hess = interruptible(lambda: ca.Function("E_hess", [xs, ts, ps], [ca.hessian(ocp.terminal(xs, ts, ps), xs)[0]]))(x_last, t_last, p)
         total = objective + ca.sumsqr(ca.vertcat(*residuals[1:])) + penalty_l1 if self.n_soft else objective
         f_nlp = tau + 1e-6 * total if relaxed else total
         self.objective = ca.Function("objective", [W, Pn], [objective])
@@ -649,7 +649,7 @@ class Transcription:
         opts = self._options(W, Pn, g, rvec, E_hess, relaxed, tol, max_iter)
         opts.update(options)
         with native_stderr_silenced(stdout=True):
-            self.nlpsol = ca.nlpsol("ocp", "sqpmethod" if solver == "sqp" else "ipopt", {"x": W, "p": Pn, "f": f_nlp, "g": g}, opts)
+            self.nlpsol = interruptible(ca.nlpsol, "ocp", "sqpmethod" if solver == "sqp" else "ipopt", {"x": W, "p": Pn, "f": f_nlp, "g": g}, opts)
 
     # -- building --------------------------------------------------------------------------------
 
@@ -682,7 +682,7 @@ class Transcription:
             opts["ipopt"] = {"print_level": 0, "sb": "yes", "tol": tol, "max_iter": max_iter, "mu_strategy": "adaptive"}
             return opts
         # Gauss-Newton: 2 J_r' J_r, plus the terminal term's exact Hessian (the energy is quadratic).
-        Jr = ca.jacobian(rvec, W)
+        Jr = interruptible(ca.jacobian, rvec, W)
         H = 2.0 * ca.mtimes(Jr.T, Jr)
         if E_hess is not None:
             nx, nw = self.ocp.nx, self.nw

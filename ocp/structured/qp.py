@@ -26,7 +26,7 @@ from typing import Any
 import casadi as ca
 import numpy as np
 
-from wheelhop.model.native import native_stderr_silenced
+from wheelhop.model.native import interruptible, native_stderr_silenced
 from wheelhop.ocp.structured.stages import StageLayout
 
 #: HPIPM's iteration bound.
@@ -92,7 +92,7 @@ class StructuredQP:
         options = {"N": K, "nx": [nx] * (K + 1), "nu": [nw] * K + [0], "ng": [ng] * K + [0], "inf": INF, "hpipm": hpipm,
                    "error_on_fail": False, "print_problem": False}  # fmt: skip
         with native_stderr_silenced(stdout=True):
-            self.solver = ca.conic("structured_qp", "hpipm", {"h": self.H_sparsity, "a": self.A_sparsity}, options)
+            self.solver = interruptible(ca.conic, "structured_qp", "hpipm", {"h": self.H_sparsity, "a": self.A_sparsity}, options)
 
     def assemble(self, hess: ca.MX, jac: ca.MX) -> tuple[ca.MX, ca.MX]:
         """The QP's sparse H and A from the blocks' nonzeros, stage after stage (the terminal

@@ -30,6 +30,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.arguments import checked
+from wheelhop.model.native import interruptible
 from wheelhop.ocp.optimal.discretisation import Discretisation
 from wheelhop.ocp.optimal.optimal_control import OptimalControl, _rows, _stage_function
 
@@ -105,17 +106,17 @@ def stage_functions(ocp: OptimalControl, disc: Discretisation) -> tuple[ca.Funct
         l1 = ca.dot(ca.DM(rho[:, 0]), sigma)
     res = ca.vertcat(residual, penalty)
     y = ca.vertcat(xs, w)
-    J = ca.jacobian(res, y)
+    J = interruptible(ca.jacobian, res, y)
     H = 2.0 * ca.mtimes(J.T, J)
-    grad = 2.0 * ca.mtimes(J.T, res) + ca.jacobian(l1, y).T
-    A = ca.jacobian(g, ca.vertcat(xs, w, x1))
+    grad = 2.0 * ca.mtimes(J.T, res) + interruptible(ca.jacobian, l1, y).T
+    A = interruptible(ca.jacobian, g, ca.vertcat(xs, w, x1))
     objective = ca.sumsqr(res) + l1
     stage = ca.Function("structured_stage", [xs, w, x1, t, h, p],
                         [ca.vertcat(*H.nonzeros()), grad, ca.vertcat(*A.nonzeros()), g, objective, ca.sumsqr(residual)],
                         ["x", "w", "x_next", "t", "h", "p"], ["hess", "grad", "jac", "g", "objective", "cost"])  # fmt: skip
     xt = ca.SX.sym("x", nx)
     E = ocp.terminal(D * xt, t, p) if ocp.terminal is not None else ca.SX(0)
-    HE, gE = ca.hessian(E, xt)
+    HE, gE = interruptible(ca.hessian, E, xt)
     terminal = ca.Function("structured_terminal", [xt, t, p], [E, gE, ca.vertcat(*HE.nonzeros())], ["x", "t", "p"], ["E", "grad", "hess"])
     layout = StageLayout(nx, nw, nz, n_soft, g.size1() - nx, H.sparsity(), A.sparsity(), np.concatenate(lower), np.concatenate(upper),
                          HE.sparsity())  # fmt: skip

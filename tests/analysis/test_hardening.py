@@ -199,7 +199,7 @@ def test_an_interrupted_sweep_leaves_no_process(tmp_path: Path, signum: int) -> 
     assert family  # the workers (and the resource tracker)
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop sweep: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop sweep: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
@@ -214,7 +214,7 @@ def test_an_interrupted_compile_kills_the_compiler_and_cleans_up(tmp_path: Path,
     family = [pid for pid, _ in _descendants(proc.pid)]
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
     left = [p.name for p in cache.rglob("*")] if cache.exists() else []
     assert not [name for name in left if name.startswith(".build-") or name.endswith((".c", ".o"))], left
@@ -454,7 +454,8 @@ def test_a_resumed_sweep_says_what_the_file_held(workdir: Path, capsys: pytest.C
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
     """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
-    signal must end the process within a second, with exit 130 and no process left."""
+    signal must end the process within a second, with exit 130 (SIGINT) or 143 (SIGTERM) and no
+    process left."""
     profile = tmp_path / "long.csv"
     samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
     np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
@@ -471,7 +472,46 @@ def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) 
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=30)
     assert time.perf_counter() - sent < 1.5
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_large_function_build_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
+    """A crossing with 250 span modes: the Jacobian of its right-hand side is one native CasADi call
+    of about 20 s CPU (from about 2 s in, measured) that never looks at signals. The signal, sent
+    4 s in, must end the process within 1.5 s, with nothing written."""
+    out = tmp_path / "b.png"
+    cmd = [*WHEELHOP, "bridge", "--modes", "250", "--no-limits", "--vehicle", "truck-3", "--plot", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
+    assert _wait_for(lambda: _cpu_seconds(proc.pid) > 4.0, 120.0)
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    sent = time.perf_counter()
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)
+    assert time.perf_counter() - sent < 1.5
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop bridge: interrupted"]
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_killed_compile_leaves_no_compiler(tmp_path: Path) -> None:
+    """SIGKILL gives wheelhop no chance to clean up: the compiler's supervisor kills it (and cc1,
+    as, ld) once wheelhop is gone; the build folder left is removed by the next compile."""
+    cache = tmp_path / "cache"
+    env = dict(os.environ, WHEELHOP_CACHE=str(cache))
+    proc = subprocess.Popen([*WHEELHOP, "simulate", "--compiled", "--modes", "3", "--tmax", "0.5"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, env=env)  # fmt: skip
+    compilers = ("gcc", "cc", "cc1", "as", "collect2", "ld")
+    assert _wait_for(lambda: any(comm in compilers for _, comm in _descendants(proc.pid)))
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    proc.kill()
+    proc.wait()
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
