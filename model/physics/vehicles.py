@@ -55,6 +55,9 @@ class SprungMass(Checked, CrossingVehicle):
     crossing_values: ClassVar[tuple[str, ...]] = ("m", "k", "c")
     crossing_states: ClassVar[tuple[str, ...]] = ("q", "dq")
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("foot"),)
+    #: The contact laws it runs under: its foot is bonded to the deck (a spring that pulls as well as
+    #: pushes), so a law under which contact can be lost is refused rather than ignored.
+    contact_laws: ClassVar[tuple[str, ...] | None] = ("bonded",)
 
     @classmethod
     @checked()
