@@ -21,6 +21,7 @@ group ``wheelhop.plugins`` (``[project.entry-points."wheelhop.plugins"] name = "
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Iterator, Sequence
 from importlib import import_module
 from importlib.metadata import entry_points
@@ -71,6 +72,31 @@ class Registry(Generic[T]):
         if name in self._items and not replace and self._items[name] is not item:
             raise ParameterError(f"{self.kind} name", name, f"is already registered (to {self._describe(self._items[name])})")
         self._items[name] = item
+
+    @checked()
+    def remove(self, name: str) -> T:
+        """Unregister ``name`` and return what it stood for (an unknown name: ParameterError listing
+        the names)."""
+        item = self[name]
+        del self._items[name]
+        return item
+
+    @contextlib.contextmanager
+    @checked()
+    def temporarily(self, name: str, item: T) -> Iterator[T]:
+        """Register ``item`` under ``name`` for the ``with`` block (over what the name stood for, if
+        anything), then restore the registry as it was, in its order::
+
+            with ROADS.temporarily("hump", Hump):
+                ...
+        """
+        before = list(self._items.items())
+        self.add(name, item, replace=True)
+        try:
+            yield item
+        finally:
+            self._items.clear()
+            self._items.update(before)
 
     def __getitem__(self, name: str) -> T:
         try:

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import pytest
 
@@ -32,3 +33,11 @@ def compiled_library_folder(tmp_path_factory: pytest.TempPathFactory) -> Iterato
 def paper() -> Parameters:
     """Section 4's data (Table 1's case) with rho = 2400 kg/m^3."""
     return Parameters()
+
+
+@pytest.fixture
+def registered() -> Iterator[Callable[..., object]]:
+    """``registered(REGISTRY, name, item)``: ``item`` registered under ``name`` for the test only
+    (:meth:`~wheelhop.model.registry.Registry.temporarily`)."""
+    with contextlib.ExitStack() as stack:
+        yield lambda registry, name, item: stack.enter_context(registry.temporarily(name, item))

@@ -122,3 +122,25 @@ def test_a_cli_sweep_takes_the_plugins_road_and_solver(site: Path, tmp_path: Pat
     with open(tmp_path / "s.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert [row["status"] for row in rows] == ["ok", "ok"]
+
+
+def test_a_registration_for_a_block_leaves_the_registry_as_it_was() -> None:
+    """``Registry.temporarily`` registers for a ``with`` block (over a name, too) and restores the
+    names, the items and their order after it, also when the block raises; ``remove`` unregisters."""
+    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.registry import Registry
+
+    reg: Registry[object] = Registry("thing", "thing")
+    first, second, other = object(), object(), object()
+    reg.add("a", first)
+    reg.add("b", second)
+    with reg.temporarily("c", other) as item:
+        assert item is other and reg.items() == (("a", first), ("b", second), ("c", other))
+    assert reg.items() == (("a", first), ("b", second))
+    with pytest.raises(RuntimeError), reg.temporarily("a", other):
+        assert reg["a"] is other and reg.names() == ("a", "b")
+        raise RuntimeError
+    assert reg.items() == (("a", first), ("b", second))
+    assert reg.remove("a") is first and reg.items() == (("b", second),)
+    with pytest.raises(ParameterError, match="thing = 'a': must be one of b"):
+        reg.remove("a")

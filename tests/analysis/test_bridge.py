@@ -68,10 +68,10 @@ class Axle(MovingForce):
     P: float = quantity(80e3, "N", "axle load")
 
 
-def test_a_registered_vehicle_kind_reads_from_a_bridge_file(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_registered_vehicle_kind_reads_from_a_bridge_file(registered) -> None:  # type: ignore[no-untyped-def]
     """``kind = "axle"`` builds the registered class from the table's fields, checked by their
     metadata; its crossing is the moving force's of the same load."""
-    monkeypatch.setitem(VEHICLES._items, "axle", Axle)
+    registered(VEHICLES, "axle", Axle)
     text = '[structure]\nN = 2\n[[vehicles]]\nkind = "axle"\nP = 1e5\nspeed = 90\n'
     case = BridgeCase.from_toml(text)
     assert case.passages[0].vehicle == Axle(P=1e5) and case.structure.kinds == ("axle",)

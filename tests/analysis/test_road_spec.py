@@ -41,8 +41,8 @@ class Hump(RoadProfile):
 
 
 @pytest.fixture
-def hump(monkeypatch: pytest.MonkeyPatch) -> type:
-    monkeypatch.setitem(ROADS._items, "hump", Hump)
+def hump(registered) -> type:  # type: ignore[no-untyped-def]
+    registered(ROADS, "hump", Hump)
     return Hump
 
 

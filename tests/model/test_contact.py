@@ -39,7 +39,7 @@ def quad_I0(law: str, d: float) -> float:
     return value
 
 
-def test_law_table_follows_the_structure_choices(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_law_table_follows_the_structure_choices(registered) -> None:  # type: ignore[no-untyped-def]
     from wheelhop.model.physics.crossing import CrossingStructure
     from wheelhop.model.physics.equations import Structure
 
@@ -48,7 +48,7 @@ def test_law_table_follows_the_structure_choices(monkeypatch: pytest.MonkeyPatch
         Structure(pressure_law="flat-top")
     # A law registered after import is a valid choice at once, for both structures.
     flat_top = PressureLaw("flat-top", 1.0, pressure_law("uniform").shape_ratio, pressure_law("uniform").shape)
-    monkeypatch.setitem(PRESSURE_LAWS._items, "flat-top", flat_top)
+    registered(PRESSURE_LAWS, "flat-top", flat_top)
     assert Structure(pressure_law="flat-top").pressure_law == CrossingStructure(pressure_law="flat-top").pressure_law == "flat-top"
     assert pressure_law("flat-top") is flat_top
 

@@ -469,11 +469,11 @@ class TwinForce(Checked, CrossingVehicle):
 
 
 @pytest.mark.parametrize("d", [0.0, 4.0])
-def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_crossing(monkeypatch: pytest.MonkeyPatch, d: float) -> None:
+def test_a_vehicle_kind_registered_outside_the_package_runs_through_simulate_crossing(registered, d: float) -> None:  # type: ignore[no-untyped-def]
     """A kind defined and registered here, with two contact points d apart, crosses the span as
     Frýba's series of the two forces predicts, the second entering d / V later (8 modes, 8
     terms, and the free vibration after the second leaves); its kind is its registered name."""
-    monkeypatch.setitem(VEHICLES._items, "twin-force", TwinForce)
+    registered(VEHICLES, "twin-force", TwinForce)
     V = 0.5 * SPAN.critical_speed()
     passage = Passage(TwinForce(d=d), V=V)
     assert passage.kind == "twin-force"

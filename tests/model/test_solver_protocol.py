@@ -71,13 +71,12 @@ class Midpoint(HybridSolver):
         return run.cache.get(("midpoint", *run.problem.key, run.dt, self), lambda: MidpointStepper(run.problem, run.dt, self.substeps, self.chunk))
 
 
-def test_solvers_defined_here_run_through_simulate(paper: Parameters, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_solvers_defined_here_run_through_simulate(paper: Parameters, registered) -> None:  # type: ignore[no-untyped-def]
     """Registered as a built-in one is, each runs through ``simulate``: the thin IDAS as IDAS with
     its settings does (the same integrators and loop: bit for bit), the midpoint rule converging
     at its second order to IDAS at a tight tolerance (rigid road, the bump and its flight)."""
-    monkeypatch.setattr(SOLVERS, "_items", dict(SOLVERS.items()))  # registered for this test only
-    SOLVERS.add(LooseIDAS.name, LooseIDAS)
-    SOLVERS.add(Midpoint.name, Midpoint)
+    registered(SOLVERS, LooseIDAS.name, LooseIDAS)  # for this test only
+    registered(SOLVERS, Midpoint.name, Midpoint)
     scenario, structure = Scenario(tmax=1.0), Structure(N=0)
     mine = simulate(paper, scenario, structure=structure, solver=SOLVERS.get("loose-idas")())
     theirs = simulate(paper, scenario, structure=structure, solver=IDAS(rtol=1e-6, atol=1e-8, events="chunked"))
