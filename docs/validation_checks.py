@@ -136,37 +136,21 @@ def yang_lin_check() -> str:
 
 
 def iri_check() -> str:
-    from wheelhop.analysis.studies.iri import GoldenCar, iri, smooth
-    from wheelhop.model import Bonded, Parameters, Scenario, Structure, simulate
-    from wheelhop.model.physics.roads import TabularProfile
+    from reference_iri import five_sines, simulated_iri, sine_iri
+
+    from wheelhop.analysis.studies.iri import GoldenCar, iri
 
     car = GoldenCar()
     rows = []
     A, dx = 0.005, 0.25
     x = np.arange(0.0, 4000.0 + dx / 2, dx)
     for wavelength in (1.37, 4.13, 12.3):
-        k = 2 * math.pi / wavelength
-        s = 1j * k * car.iri_speed
-        M = np.array([[s**2 + car.cs * s + car.ks, -(car.cs * s + car.ks)], [-(car.cs * s + car.ks), car.mu * s**2 + car.cs * s + car.ks + car.kt]])
-        zs, zu = np.linalg.solve(M, np.array([0.0, car.kt]))
-        sinc = math.sin(k * dx / 2) / (k * dx / 2)
-        expected = 1e3 * (2 / math.pi) * abs(zs - zu) * A * k * sinc**2
-        measured = iri(x, A * np.sin(k * x)).iri
+        expected = sine_iri(car, A, wavelength, dx)
+        measured = iri(x, A * np.sin(2 * math.pi * x / wavelength)).iri
         rows.append([f"sine, wavelength {wavelength:g} m", f"{measured:.4f}", f"{expected:.4f} (closed form)", f"{measured / expected - 1:+.1e}"])
-    dx = 0.05
-    x = np.arange(0.0, 300.0 + dx / 2, dx)
-    rng = np.random.default_rng(3)
-    z = np.zeros_like(x)
-    for lam in (3.0, 5.0, 8.0, 13.0, 21.0):
-        z += 0.004 * np.sin(2 * math.pi * x / lam + rng.uniform(0, 2 * math.pi))
-    z *= np.clip((x - 20.0) / 10.0, 0.0, 1.0)
+    x, z = five_sines()
     reference = iri(x, z).iri
-    p = smooth(z, dx, car.base)
-    m1 = 250.0
-    params = Parameters().with_values(m1=m1, k1=car.ks * m1, c1=car.cs * m1, m2=car.mu * m1, k2=car.kt * m1, c2=0.0)
-    scenario = Scenario(V=car.iri_speed, tmax=(p.size - 1) * dx / car.iri_speed, dt=2e-4, road=TabularProfile(x[: p.size], p))
-    result = simulate(params, scenario, structure=Structure(N=0), contact=Bonded())
-    simulated = 1e3 * np.trapezoid(np.abs(result.qd[:, 0] - result.qd[:, 1]), result.t) / ((p.size - 1) * dx)
+    simulated = simulated_iri(x, z)
     rows.append(
         [
             "five sines, 300 m",

@@ -79,10 +79,10 @@ BAD_INPUT = [
     (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
     (["statics", "--params", "negative.toml"], "error: negative.toml: m1 = -1.0: must be > 0"),
     (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
-    (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
+    (["convergence", "--max-modes", "0"], "--max-modes = 0: must be an integer >= 1"),
     (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
     (["random-road", "--speed", "-60"], "--speed = -60.0: must be > 0 km/h"),
-    (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
+    (["random-road", "--runs", "0"], "--runs = 0: must be an integer >= 1"),
     (["iri", "/nonexistent.csv"], "cannot read profile"),
     (["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
     (["simulate", "--compiled", "--set", "truncation=static"], "truncation = 'static': is not supported by CompiledRK4"),
@@ -99,7 +99,7 @@ BAD_INPUT = [
     (["bridge", "--speeds", "10:30:10", "--workers", "0"], "workers = 0: must be an integer >= 1"),
     (["bridge", "--speeds", "10:30:10", "--plot", "afile/x.png"], "afile is a file, not a folder"),
     (["bridge", "--speed", "1e4"], "--speed = 10000.0: is above 500"),
-    (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0 N"),
+    (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0"),
     (["drive-by", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
     # each field once, whichever way it is given; errors name what was typed
     (["preview", "--u-max", "3000", "--set", "u_max=4000"], "error: --set u_max: is also given by --u-max: give it once"),
@@ -451,52 +451,44 @@ def test_a_resumed_sweep_says_what_the_file_held(workdir: Path, capsys: pytest.C
     assert "0 new runs written to s.csv (0 failed); it holds 2 runs, 2 of them from earlier invocations" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
-    """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
-    signal must end the process within a second, with exit 130 (SIGINT) or 143 (SIGTERM) and no
-    process left."""
-    profile = tmp_path / "long.csv"
-    samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
-    np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
-    cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+def _interrupted_in_native_call(cmd: list[str], signum: int, cpu: float, cwd: Path) -> None:
+    """Run ``cmd``, send ``signum`` once it has used ``cpu`` seconds of CPU (inside the long native
+    call), and check that it ended within 1.5 s, with exit 128 + signum, one line, no process left."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=cwd)
 
     def cpu_seconds() -> float:
         fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
         return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
-    assert _wait_for(lambda: cpu_seconds() > 4.0, 60.0)  # past the imports and the file: in the spline
+    assert _wait_for(lambda: cpu_seconds() > cpu, 120.0)
     family = [pid for pid, _ in _descendants(proc.pid)]
     sent = time.perf_counter()
     proc.send_signal(signum)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=60)
     assert time.perf_counter() - sent < 1.5
-    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == [f"wheelhop {cmd[len(WHEELHOP)]}: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
-def _cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
+    """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
+    signal, 4 s in (past the imports and the file: in the spline), must end the process at once,
+    with exit 130 (SIGINT) or 143 (SIGTERM) and no process left."""
+    profile = tmp_path / "long.csv"
+    samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
+    np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
+    cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
+    _interrupted_in_native_call(cmd, signum, 4.0, tmp_path)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_a_large_function_build_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
     """A crossing with 250 span modes: the Jacobian of its right-hand side is one native CasADi call
     of about 20 s CPU (from about 2 s in, measured) that never looks at signals. The signal, sent
-    4 s in, must end the process within 1.5 s, with nothing written."""
-    out = tmp_path / "b.png"
-    cmd = [*WHEELHOP, "bridge", "--modes", "250", "--no-limits", "--vehicle", "truck-3", "--plot", str(out)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=tmp_path)
-    assert _wait_for(lambda: _cpu_seconds(proc.pid) > 4.0, 120.0)
-    family = [pid for pid, _ in _descendants(proc.pid)]
-    sent = time.perf_counter()
-    proc.send_signal(signum)
-    _, err = proc.communicate(timeout=60)
-    assert time.perf_counter() - sent < 1.5
-    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop bridge: interrupted"]
-    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+    4 s in, must end the process at once, with nothing written."""
+    cmd = [*WHEELHOP, "bridge", "--modes", "250", "--no-limits", "--vehicle", "truck-3", "--plot", "b.png", "--json"]
+    _interrupted_in_native_call(cmd, signum, 4.0, tmp_path)
     assert list(tmp_path.iterdir()) == []
 
 

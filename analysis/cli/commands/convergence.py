@@ -7,6 +7,7 @@ import argparse
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size, points
+from wheelhop.analysis.cli.option_rules import COUNT, check_options
 from wheelhop.analysis.cli.options import add_contact, add_speed, check_plot
 from wheelhop.analysis.cli.output import Output
 
@@ -32,11 +33,9 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.convergence import convergence, format_table
-    from wheelhop.model.errors import ParameterError
 
     config = case_from(args).case
-    if args.max_modes < 1:
-        raise ParameterError("--max-modes", args.max_modes, "must be >= 1")
+    check_options(args, max_modes=COUNT)
     check_plot(args)
     rows = convergence(config.params, config.structure, config.scenario, range(1, args.max_modes + 1), contact=args.contact,
                        static_correction=args.static_correction)  # fmt: skip

@@ -9,6 +9,7 @@ from wheelhop.analysis.cli.cases import BRIDGE, case_from, deck_scenario
 from wheelhop.analysis.cli.commands.bridge_options import add_bridge_case
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size
+from wheelhop.analysis.cli.option_rules import SEED, check_options
 from wheelhop.analysis.cli.options import check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
@@ -38,13 +39,10 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.bridge import drive_by, drive_by_json, format_drive_by
-    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.fields import quantity
 
     case = case_from(args).case
-    if args.seed < 0:
-        raise ParameterError("--seed", args.seed, "must be an integer >= 0")
-    if not (math.isfinite(args.truck) and args.truck > 0):
-        raise ParameterError("--truck", args.truck, "must be > 0 N")
+    check_options(args, seed=SEED, truck=quantity(300e3, "N", "the force crossing while the vehicle is parked"))
     check_plot(args)
     found = drive_by(case, args.road_class, args.seed, args.truck)
     if args.plot:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-import math
 
 from wheelhop.analysis.cli.cases import CONFIG, case_from
 from wheelhop.analysis.cli.flags import Resolved
 from wheelhop.analysis.cli.limits import Size, points
+from wheelhop.analysis.cli.option_rules import COUNT, SEED, check_options
 from wheelhop.analysis.cli.options import add_modes, add_speed, check_plot, road_classes
 from wheelhop.analysis.cli.output import Output
 
@@ -40,15 +40,10 @@ def budget(args: argparse.Namespace, resolved: Resolved) -> list[Size]:
 
 def run(args: argparse.Namespace, out: Output) -> int:
     from wheelhop.analysis.studies.random_road import RoadSpectrum, format_study, random_road_study
-    from wheelhop.model.errors import ParameterError
+    from wheelhop.model.fields import quantity
 
     config = case_from(args).case
-    if args.runs < 1:
-        raise ParameterError("--runs", args.runs, "must be >= 1")
-    if not (math.isfinite(args.duration) and args.duration > 0):
-        raise ParameterError("--duration", args.duration, "must be > 0 s")
-    if args.seed < 0:
-        raise ParameterError("--seed", args.seed, "must be an integer >= 0")
+    check_options(args, runs=COUNT, duration=quantity(30.0, "s", "analysed seconds per run"), seed=SEED)
     check_plot(args)
     road = RoadSpectrum(args.road_class, config.scenario.V, config.iso8608)
     study = random_road_study(config.params, road, config.structure, args.runs, args.duration, args.seed, dt=config.scenario.dt)
