@@ -44,6 +44,7 @@ from wheelhop.model.solvers.base import Capability, Need, Progress, Run, SchemeF
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
 from wheelhop.model.solvers.events import Event, EventKind
+from wheelhop.model.solvers.peaks import Reintegration
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
 
@@ -360,7 +361,8 @@ class CrossingProblem:
         tmax = traffic.tmax(params[0].L)
         last = [Event(min(t, tmax), EventKind.DISCONTINUITY, name) for t, name in self._passings(traffic, params)
                 if t >= tmax * (1.0 - END_ROUNDING) and name != "road kink"]  # fmt: skip
-        return assemble_crossing(self, signals, **{**parts, "events": [*parts["events"], *last]})
+        again = Reintegration(self, parts["solver"], params, traffic, parts["base"], signals)  # maxima between output points
+        return assemble_crossing(self, signals, **{**parts, "events": [*parts["events"], *last]}, reintegration=again)
 
 
 @checked()

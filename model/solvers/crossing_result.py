@@ -13,6 +13,7 @@ from wheelhop.model.errors import SolverError
 from wheelhop.model.physics.crossing import CROSSING_INTEGRANDS, CROSSING_SIGNALS, VEHICLE_SIGNALS
 from wheelhop.model.physics.span import Span
 from wheelhop.model.solvers.events import Event, EventKind
+from wheelhop.model.solvers.peaks import FINE_TURN, refined_abs_peak
 from wheelhop.model.traffic import Traffic
 
 #: The most an output step may turn the fastest mode [rad] for maxima between output points: a
@@ -61,6 +62,8 @@ class CrossingResult:
     kinds: tuple[str, ...]
     solver: dict[str, Any]
     stats: dict[str, Any] = field(default_factory=dict)
+    #: The run's solver, to re-integrate between output points (:mod:`~wheelhop.model.solvers.peaks`).
+    reintegration: Any = field(default=None, repr=False, compare=False)
 
     @property
     def T(self) -> np.ndarray:
@@ -156,6 +159,9 @@ class CrossingResult:
         omega = float(self.span.frequencies(self.N)[-1])
         if self.acceleration_resolved:
             return "between output points (cubic through the accelerations and their derivatives)"
+        if self.reintegration is not None:
+            return (f"between output points: re-integrated around the largest with steps turning mode {self.N} ({omega / (2 * math.pi):.0f} Hz) "
+                    f"at most {FINE_TURN} rad (the output step turns it {omega * self.traffic.dt:.1f} rad)")  # fmt: skip
         return (f"at the output points only: mode {self.N} ({omega / (2 * math.pi):.0f} Hz) turns {omega * self.traffic.dt:.1f} rad per output step; "
                 f"dt <= {RESOLVED_TURN / omega:.2g} s finds the peaks between them")  # fmt: skip
 
@@ -167,7 +173,7 @@ class CrossingResult:
         cubic through the accelerations and their time derivatives where the output step resolves
         every mode (:attr:`acceleration_resolved`), at the output points otherwise."""
         mid = self._mid()[None, :]
-        return _abs_peak(self.t, mid @ self.signals["Tdd"].T, self._acc_slopes(mid))[1:]
+        return self._acceleration_peak(mid)[1:]
 
     @checked()
     def deck_acceleration(self, points: int = 101) -> tuple[float, float, float]:
@@ -176,8 +182,16 @@ class CrossingResult:
         :meth:`midspan_acceleration_peak`)."""
         x = np.linspace(0.0, self.span.L, points)
         modes = np.sin(np.outer(x, self.span.wavenumbers(self.N)))
-        i, value, when = _abs_peak(self.t, modes @ self.signals["Tdd"].T, self._acc_slopes(modes))
+        i, value, when = self._acceleration_peak(modes)
         return value, float(x[i]), when
+
+    def _acceleration_peak(self, modes: np.ndarray) -> tuple[int, float, float]:
+        """The largest |modes @ Tdd| between output points: the row, the value, when."""
+        y = modes @ self.signals["Tdd"].T
+        if self.acceleration_resolved or self.reintegration is None:
+            return _abs_peak(self.t, y, self._acc_slopes(modes))
+        omega = float(self.span.frequencies(self.N)[-1])
+        return refined_abs_peak(self.t, self.s, self.x, y, modes, omega, self.reintegration, hermite_peak)
 
     @checked()
     def vehicle_summary(self, j: int) -> dict[str, Any]:
@@ -268,7 +282,7 @@ def _abs_peak(t: np.ndarray, y: np.ndarray, dy: np.ndarray) -> tuple[int, float,
 @checked()
 def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.ndarray, X: np.ndarray, s: np.ndarray, u: np.ndarray,
                       cumulative: np.ndarray, base: np.ndarray, params: tuple[Span, float], scenario: Traffic, solver: Any,
-                      events: list[Event], stats: dict[str, Any]) -> CrossingResult:  # fmt: skip
+                      events: list[Event], stats: dict[str, Any], reintegration: Any = None) -> CrossingResult:  # fmt: skip
     """A :class:`CrossingResult` from a run's output points, every signal evaluated.
 
     Raises
@@ -296,5 +310,5 @@ def assemble_crossing(problem: Any, signals: Any, *, t: np.ndarray, t_road: np.n
         peak = max(peak, float(np.max(mid @ problem.static_modes(span, g, scenario.passages, problem.positions(span, scenario, at_mid)))))
     return CrossingResult(
         t=t, x=X, s=s, signals=out, static_mid=static_mid, static_peak=peak, cumulative=cumulative, events=events, span=span, g=g,
-        traffic=scenario, N=problem.model.N, kinds=problem.structure.kinds, solver=solver.describe(), stats=stats,
+        traffic=scenario, N=problem.model.N, kinds=problem.structure.kinds, solver=solver.describe(), stats=stats, reintegration=reintegration,
     )  # fmt: skip

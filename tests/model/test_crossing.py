@@ -509,16 +509,19 @@ def test_hermite_peak_finds_a_cubic_maximum_between_points() -> None:
 def test_accelerations_between_points_only_where_the_step_resolves_the_modes() -> None:
     """The largest mid-span acceleration against a run at 10 us (every mode resolved): at 0.1 ms
     (the fastest mode turning 1.2 rad per step) found between points, within 2e-3 (the points
-    alone 6.5585, 1.3e-3 low; between them 6.5634, against 6.5671); at 1 ms read at the points
-    and said so."""
+    alone 6.5585, 1.3e-3 low; between them 6.5634, against 6.5671); at 1 ms re-integrated around
+    the largest points, and said so."""
     runs = {dt: force_run(0.5, 20, after=0.0, dt=dt)[1] for dt in (1e-5, 1e-4, 1e-3)}
     true = runs[1e-5].summary()["max_midspan_acceleration"]
     fine = runs[1e-4]
     assert fine.acceleration_resolved and fine.summary()["max_midspan_acceleration"] == pytest.approx(true, rel=1e-3)
     assert fine.summary()["max_midspan_acceleration"] > np.max(np.abs(fine.signals["acc_mid"]))
     coarse = runs[1e-3]
-    assert not coarse.acceleration_resolved and "output points only" in coarse.summary()["accelerations_read"]
-    assert coarse.summary()["max_midspan_acceleration"] == pytest.approx(np.max(np.abs(coarse.signals["acc_mid"])), rel=1e-15)
+    assert not coarse.acceleration_resolved and "re-integrated" in coarse.summary()["accelerations_read"]
+    # Re-integrated around the largest points (wheelhop.model.solvers.peaks; tests/model/test_peaks.py):
+    # 6e-4 high, where the points alone are 9e-3 low.
+    assert coarse.summary()["max_midspan_acceleration"] == pytest.approx(true, rel=2e-3)
+    assert np.max(np.abs(coarse.signals["acc_mid"])) < (1 - 2e-3) * true
 
 
 def test_the_moving_mass_contact_force_is_as_accurate_as_the_displacements() -> None:

@@ -1,0 +1,73 @@
+"""Accelerations' maxima between output points (wheelhop.model.solvers.peaks): re-integrated from
+the stored state at the point before each candidate, with the run's solver and tolerances. Against
+Frýba's closed form (one mode: the force's passage and the free vibration after it, whose peaks
+fall between output points 3 rad apart), and against a run at a 10x finer output step."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from reference_moving_loads import fryba_modal
+
+from wheelhop.model.physics.crossing import CrossingStructure
+from wheelhop.model.physics.span import Span
+from wheelhop.model.physics.vehicles import MovingForce, Passage
+from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.solvers.idas import IDAS
+from wheelhop.model.solvers.peaks import FINE_TURN
+from wheelhop.model.traffic import Traffic
+
+SPAN = Span()
+P = 1e5
+SOLVER = IDAS(rtol=1e-10, atol=1e-12)
+
+
+def _run(N: int, dt: float, after: float, alpha: float = 0.5):  # type: ignore[no-untyped-def]
+    V = alpha * SPAN.critical_speed()
+    traffic = Traffic(passages=(Passage(MovingForce(P), V=V),), after=after, dt=dt)
+    return V, simulate_crossing(SPAN, traffic, structure=CrossingStructure(N=N, kinds=("force",)), solver=SOLVER)
+
+
+def test_one_modes_acceleration_peak_against_the_closed_form() -> None:
+    """Mode 1 alone, output every 0.1 s (3 rad of the mode per step): the largest mid-span
+    acceleration and its time against T_1'' from Frýba's closed form on a 1 us grid (the force's
+    load 2 P / (mu L) sin(pi V t / L) - omega_1^2 T_1 on the span, -omega_1^2 T_1 after it)."""
+    omega = float(SPAN.frequencies(1)[0])
+    dt = 3.0 / omega
+    V, r = _run(1, dt, after=0.1)
+    assert not r.acceleration_resolved and "re-integrated" in r.summary()["accelerations_read"]
+    t = np.arange(0.0, r.t[-1], 1e-6)
+    T, _ = fryba_modal(t, 1, P, SPAN.L, SPAN.EI, SPAN.mu, V)
+    on = t <= SPAN.L / V
+    acc = np.where(on, 2 * P / (SPAN.mu * SPAN.L) * np.sin(math.pi * V * t / SPAN.L), 0.0) - omega**2 * T
+    k = int(np.argmax(np.abs(acc)))
+    value, when = r.midspan_acceleration_peak()
+    # The fine step turns the mode 0.25 rad: the cubic through it is within turn^4 / 384 (1e-5) of
+    # the peak (measured: 3e-6); the grid of the closed form within (omega 1 us)^2 / 8. A relative
+    # error e of a peak's value moves its time by up to sqrt(2 e) / omega.
+    bound = FINE_TURN**4 / 384 + 1e-8
+    assert value == pytest.approx(abs(acc[k]), rel=bound)
+    assert when == pytest.approx(t[k], abs=math.sqrt(2 * bound) / omega)
+    points = np.max(np.abs(r.signals["acc_mid"]))
+    assert points < 0.5 * value  # the output points alone miss the peak (by 59 %)
+
+
+def test_five_modes_against_a_run_at_a_ten_times_finer_step() -> None:
+    """Five modes at 10 ms (the fastest turning 7.5 rad per step: maxima re-integrated) against the
+    same run at 1 ms (0.75 rad: the cubic through the points, within turn^4 / 384 = 8e-4):
+    mid-span and anywhere on the deck."""
+    omega = float(SPAN.frequencies(5)[-1])
+    coarse_dt = 7.5 / omega
+    _, coarse = _run(5, coarse_dt, after=0.1, alpha=0.2)
+    _, fine = _run(5, coarse_dt / 10, after=0.1, alpha=0.2)
+    assert not coarse.acceleration_resolved and fine.acceleration_resolved
+    bound = (omega * coarse_dt / 10) ** 4 / 384 + FINE_TURN**4 / 384
+    # The values (measured: 7e-7 apart, the points alone 13 % low); not where and when: the undamped
+    # span has peaks equal to within the bound elsewhere (the time is checked on the closed form).
+    value, reference = coarse.midspan_acceleration_peak()[0], fine.midspan_acceleration_peak()[0]
+    assert value == pytest.approx(reference, rel=bound)
+    assert value > (1 + 1e-1) * np.max(np.abs(coarse.signals["acc_mid"]))  # what the points alone miss
+    deck, deck_reference = coarse.deck_acceleration(), fine.deck_acceleration()
+    assert deck[0] == pytest.approx(deck_reference[0], rel=bound)
