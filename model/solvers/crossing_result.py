@@ -190,8 +190,8 @@ class CrossingResult:
         y = modes @ self.signals["Tdd"].T
         if self.acceleration_resolved or self.reintegration is None:
             return _abs_peak(self.t, y, self._acc_slopes(modes))
-        omega = float(self.span.frequencies(self.N)[-1])
-        return refined_abs_peak(self.t, self.s, self.x, y, modes, omega, self.reintegration, hermite_peak)
+        return refined_abs_peak(self.t, self.s, self.x, modes, self.signals["Tdd"], self.signals["Tddd"], self.span.frequencies(self.N),
+                                self.reintegration, hermite_peak)  # fmt: skip
 
     @checked()
     def vehicle_summary(self, j: int) -> dict[str, Any]:

@@ -44,7 +44,7 @@ def test_one_modes_acceleration_peak_against_the_closed_form() -> None:
     acc = np.where(on, 2 * P / (SPAN.mu * SPAN.L) * np.sin(math.pi * V * t / SPAN.L), 0.0) - omega**2 * T
     k = int(np.argmax(np.abs(acc)))
     value, when = r.midspan_acceleration_peak()
-    # The fine step turns the mode 0.25 rad: the cubic through it is within turn^4 / 384 (1e-5) of
+    # The fine step turns the mode 0.5 rad: the cubic through it is within turn^4 / 384 (1.6e-4) of
     # the peak (measured: 3e-6); the grid of the closed form within (omega 1 us)^2 / 8. A relative
     # error e of a peak's value moves its time by up to sqrt(2 e) / omega.
     bound = FINE_TURN**4 / 384 + 1e-8
