@@ -5,6 +5,7 @@ one-line stderr, and the files and processes left behind."""
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import subprocess
@@ -512,3 +513,29 @@ def test_a_case_files_rough_deck_is_measured_before_it_is_built(workdir: Path, c
     --set used to rebuild the road, a 200k-sample spline, before any check)."""
     (workdir / "iso.toml").write_text('[span]\nL = 30\n[road]\nname = "iso8608"\nroad_class = "C"\n')
     _refused(["bridge", "--params", "iso.toml", "--set", "L=1e4"], workdir, capsys, "the deck's road", "road samples", "--no-limits")
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None:
+    """Walk every command: Ctrl-C once it is past its imports (1.5 s of CPU) either finds it done
+    (exit 0) or ends it with exit 130 and the one line "interrupted": never a traceback, no process
+    left behind."""
+    argv = [*WHEELHOP, name, *REQUIRED[name], "--no-limits"]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
+
+    def cpu_seconds() -> float:
+        try:
+            fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except FileNotFoundError:
+            return math.inf
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    _wait_for(lambda: proc.poll() is not None or cpu_seconds() > 1.5, 60.0)
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert "Traceback" not in err, err
+    interrupted = proc.returncode == 130 and err.strip().splitlines()[-1:] == [f"wheelhop {name}: interrupted"]
+    assert proc.returncode == 0 or interrupted, (proc.returncode, err)
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
