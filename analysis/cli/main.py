@@ -41,6 +41,14 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {printable(' '.join(message.split()))}\n")
 
+    def _get_value(self, action: argparse.Action, arg_string: str) -> object:
+        """Each value as argparse converts it, but an empty one (``--plot ''``, ``--out ''``) is
+        refused: it would read as the option not given and be ignored."""
+        if not arg_string.strip() and not isinstance(action, argparse._SubParsersAction):  # the command's own parser checks its values
+            name = action.option_strings[-1] if action.option_strings else action.metavar or action.dest
+            self.error(f"{name} = {arg_string!r}: must not be empty")
+        return super()._get_value(action, arg_string)  # type: ignore[misc]
+
 
 class Terminated(Exception):
     """SIGTERM: unwinds like an interrupt, so that compilers, workers and temporary files are
@@ -177,24 +185,35 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     except MemoryError:
         _error(args.command, "out of memory: choose a smaller size (fewer modes, points or runs)")
         return EXIT_FAILED
+    except (ArithmeticError, ValueError) as exc:  # numpy's LinAlgError is one; a value the rules let through broke the arithmetic
+        if not _numeric_failure(exc):
+            raise
+        _error(args.command, f"the computation failed: {exc} (are the parameters' magnitudes physical?)")
+        return EXIT_FAILED
 
 
 def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -> Callable[..., None]:
-    """A ``warnings.showwarning`` that prints the package's warnings as one line each (and keeps
-    them for the JSON output); other warnings go to ``fallback``."""
+    """A ``warnings.showwarning`` that prints every warning as one line (the package's are kept
+    for the JSON output too; ``fallback``, the previous printer, is no longer called)."""
     from wheelhop.model.errors import WheelhopWarning
 
     def show(message: Warning | str, category: type[Warning], filename: str, lineno: int, file: object = None,
              line: str | None = None) -> None:  # fmt: skip
+        text = printable(" ".join(str(message).split()))
         if issubclass(category, WheelhopWarning):
-            text = printable(" ".join(str(message).split()))
             out.warnings.append(text)
-            if sys.stderr is not None:
-                print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
-        else:
-            fallback(message, category, filename, lineno, file, line)
+        if sys.stderr is not None:  # one line, whoever warns (numpy's overflow, a library's deprecation)
+            print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
 
     return show
+
+
+def _numeric_failure(exc: BaseException) -> bool:
+    """Whether ``exc`` is arithmetic failing on non-finite or degenerate numbers (numpy's
+    LinAlgError, "array must not contain infs or NaNs", an overflow), not a fault of the code."""
+    if type(exc).__name__ == "LinAlgError" or isinstance(exc, (OverflowError, FloatingPointError, ZeroDivisionError)):
+        return True
+    return isinstance(exc, ValueError) and "infs or nans" in str(exc).lower()
 
 
 def _error(command: str, message: str, prefix: bool = True, name: str | None = None) -> None:

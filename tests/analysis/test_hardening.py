@@ -539,3 +539,23 @@ def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None
     interrupted = proc.returncode == 130 and err.strip().splitlines()[-1:] == [f"wheelhop {name}: interrupted"]
     assert proc.returncode == 0 or interrupted, (proc.returncode, err)
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_command_refuses_an_empty_value(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An empty value (``--plot ''``) read as the option not given, and was ignored: refused."""
+    _refused([name, *REQUIRED[name], "--plot", ""], workdir, capsys, "--plot = '': must not be empty")
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_magnitudes_that_break_the_arithmetic_fail_in_one_line(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A mass of 1e-320 kg passes the fields' rules (> 0, finite) and makes the arithmetic
+    non-finite (numpy raised LinAlgError, with a traceback): a failed computation in one line, or
+    a refusal, never a traceback or a warning over several lines."""
+    before = sorted(p.name for p in workdir.iterdir())
+    code = main([name, *REQUIRED[name], "--set", "m1=1e-320"])
+    err = capsys.readouterr().err
+    assert code in (0, 1, 2) and "Traceback" not in err, err
+    assert all(line.startswith(f"wheelhop {name}: ") for line in err.strip().splitlines()), err
+    if code == 2:  # refused: nothing written (a failed sweep records its failed rows, to be retried)
+        assert sorted(p.name for p in workdir.iterdir()) == before
