@@ -94,6 +94,37 @@ def command_parser(name: str) -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``wheelhop`` command; returns the exit code."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
+
+    def terminate(signum: int, frame: object) -> None:
+        signals.append(signum)
+        _mute_stderr()
+        raise Terminated()
+
+    def interrupt(signum: int, frame: object) -> None:
+        signals.append(signum)
+        _mute_stderr()
+        raise KeyboardInterrupt()
+
+    # From the start: Ctrl-C while the command's modules import (seconds for scipy) is an interrupt too.
+    previous = {s: signal.signal(s, h) for s, h in ((signal.SIGTERM, terminate), (signal.SIGINT, interrupt))} if _main_thread() else {}
+    try:
+        code = _main(argv, signals)
+    except (KeyboardInterrupt, Terminated) as exc:  # before the command ran (plugins, parser)
+        command = next((a for a in argv if a in COMMANDS), None)
+        _error("", "interrupted", prefix=False, name=f"wheelhop {command}" if command else "wheelhop")
+        code = EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+        if isinstance(sys.stderr, _Muted):
+            sys.stderr = sys.stderr.stream
+    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):
+        _abandon_native_calls(code)
+    return code
+
+
+def _main(argv: list[str], signals: list[int]) -> int:
     try:
         _load_plugins()
     except ValueError as exc:  # a plugin that fails to import (a ParameterError naming it): one line
@@ -116,29 +147,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     from wheelhop.model.errors import WheelhopWarning
 
-    signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
-
-    def terminate(signum: int, frame: object) -> None:
-        signals.append(signum)
-        raise Terminated()
-
-    def interrupt(signum: int, frame: object) -> None:
-        signals.append(signum)
-        raise KeyboardInterrupt()
-
-    previous = {s: signal.signal(s, h) for s, h in ((signal.SIGTERM, terminate), (signal.SIGINT, interrupt))} if _main_thread() else {}
     out = Output()
     with warnings.catch_warnings():
         warnings.simplefilter("always", WheelhopWarning)
         warnings.showwarning = _warning_printer(args.command, out, warnings.showwarning)
-        try:
-            code = _run(args, out, signals)
-        finally:
-            for s, h in previous.items():
-                signal.signal(s, h)
-    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):
-        _abandon_native_calls(code)
-    return code
+        return _run(args, out, signals)
 
 
 def _abandon_native_calls(code: int) -> None:
@@ -216,11 +229,32 @@ def _numeric_failure(exc: BaseException) -> bool:
     return isinstance(exc, ValueError) and "infs or nans" in str(exc).lower()
 
 
+class _Muted:
+    """``sys.stderr`` once an interrupt arrived: what native code prints through it as the
+    interrupt unwinds ("rhsQ failed: KeyboardInterrupt", from CasADi's integrators) is dropped; the
+    CLI's own line goes to ``stream``."""
+
+    def __init__(self, stream: object) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+
+def _mute_stderr() -> None:
+    if sys.stderr is not None and not isinstance(sys.stderr, _Muted):
+        sys.stderr = _Muted(sys.stderr)  # type: ignore[assignment]
+
+
 def _error(command: str, message: str, prefix: bool = True, name: str | None = None) -> None:
     line = printable(" ".join(message.split()))  # one line, whatever the message holds
-    if sys.stderr is None:  # started with stderr closed: the exit code still tells
+    stream = sys.stderr.stream if isinstance(sys.stderr, _Muted) else sys.stderr
+    if stream is None:  # started with stderr closed: the exit code still tells
         return
-    print(f"{name or f'wheelhop {command}'}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+    print(f"{name or f'wheelhop {command}'}: {'error: ' if prefix else ''}{line}", file=stream)
 
 
 def _load_plugins() -> None:

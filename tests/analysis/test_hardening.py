@@ -518,8 +518,9 @@ def test_a_case_files_rough_deck_is_measured_before_it_is_built(workdir: Path, c
 @pytest.mark.parametrize("name", list(COMMANDS))
 def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None:
     """Walk every command: Ctrl-C once it is past its imports (1.5 s of CPU) either finds it done
-    (exit 0) or ends it with exit 130 and the one line "interrupted": never a traceback, no process
-    left behind."""
+    (exit 0) or ends it with exit 130 and the one line "interrupted": never a traceback (preview's
+    imports, before the handlers, gave one), nor what native code prints as it unwinds ("rhsQ
+    failed: KeyboardInterrupt"), and no process left behind."""
     argv = [*WHEELHOP, name, *REQUIRED[name], "--no-limits"]
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
 
@@ -536,7 +537,9 @@ def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None
         proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert "Traceback" not in err, err
-    interrupted = proc.returncode == 130 and err.strip().splitlines()[-1:] == [f"wheelhop {name}: interrupted"]
+    lines = err.strip().splitlines()
+    warned = all(line.startswith(f"wheelhop {name}: warning: ") for line in lines[:-1])  # what it said before the interrupt
+    interrupted = proc.returncode == 130 and lines[-1:] == [f"wheelhop {name}: interrupted"] and warned
     assert proc.returncode == 0 or interrupted, (proc.returncode, err)
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
@@ -559,3 +562,14 @@ def test_magnitudes_that_break_the_arithmetic_fail_in_one_line(name: str, workdi
     assert all(line.startswith(f"wheelhop {name}: ") for line in err.strip().splitlines()), err
     if code == 2:  # refused: nothing written (a failed sweep records its failed rows, to be retried)
         assert sorted(p.name for p in workdir.iterdir()) == before
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.8])
+def test_ctrl_c_while_the_command_imports_is_an_interrupt(delay: float, workdir: Path) -> None:
+    """Ctrl-C in the first second (the parser and the command's modules importing): exit 130 and
+    one line, not a KeyboardInterrupt traceback."""
+    proc = subprocess.Popen([*WHEELHOP, "preview"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and err.strip().splitlines() in (["wheelhop preview: interrupted"], ["wheelhop: interrupted"]), err
