@@ -93,6 +93,7 @@ def command_parser(name: str) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``wheelhop`` command; returns the exit code."""
+    program = argv is None  # the process is wheelhop (not a caller's main(argv))
     argv = list(sys.argv[1:] if argv is None else argv)
     signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
 
@@ -116,7 +117,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         code = EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     finally:
         for s, h in previous.items():
-            signal.signal(s, h)
+            # A signal in the program's last instants (the interpreter exiting) ends it as at once.
+            signal.signal(s, (lambda signum, frame: os._exit(128 + signum)) if program else h)
         if isinstance(sys.stderr, _Muted):
             sys.stderr = sys.stderr.stream
     if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):

@@ -540,7 +540,9 @@ def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None
     lines = err.strip().splitlines()
     warned = all(line.startswith(f"wheelhop {name}: warning: ") for line in lines[:-1])  # what it said before the interrupt
     interrupted = proc.returncode == 130 and lines[-1:] == [f"wheelhop {name}: interrupted"] and warned
-    assert proc.returncode == 0 or interrupted, (proc.returncode, err)
+    # Done, interrupted, or (-SIGINT) signalled as the interpreter exits after it was done (Python restores the
+    # default handler then: a shell reports it as 130 too).
+    assert proc.returncode in (0, -signal.SIGINT) or interrupted, (proc.returncode, err)
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
