@@ -46,7 +46,9 @@ GAP_SCALE = 1e-3
 
 @dataclass(frozen=True)
 class SprungMass(Checked, CrossingVehicle):
-    """One mass on a spring and a damper; its foot follows the deck (and the road on it)."""
+    """One mass on a spring and a damper; its foot follows the deck (and the road on it) under every
+    contact law: it is bonded (its point cannot lose contact), so its contact force goes negative
+    where the deck pulls it (docs/guide/bridges.rst; lift-off needs a quarter car or a mass)."""
 
     m: float = quantity(5750.0, "kg", "sprung mass")
     k: float = quantity(1_595_000.0, "N/m", "suspension stiffness")
@@ -55,9 +57,6 @@ class SprungMass(Checked, CrossingVehicle):
     crossing_values: ClassVar[tuple[str, ...]] = ("m", "k", "c")
     crossing_states: ClassVar[tuple[str, ...]] = ("q", "dq")
     contact_points: ClassVar[tuple[ContactPoint, ...]] = (ContactPoint("foot"),)
-    #: The contact laws it runs under: its foot is bonded to the deck (a spring that pulls as well as
-    #: pushes), so a law under which contact can be lost is refused rather than ignored.
-    contact_laws: ClassVar[tuple[str, ...] | None] = ("bonded",)
 
     @classmethod
     @checked()
