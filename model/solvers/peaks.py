@@ -47,6 +47,11 @@ class Reintegration:
         #: share their windows.
         self._fine: dict[tuple[float, float, int], tuple[np.ndarray, dict[str, np.ndarray]]] = {}
 
+    def __reduce__(self) -> tuple[Any, tuple[()]]:
+        """A pickled result (to or from a worker process) carries no solver: it unpickles as None,
+        and the result reads its accelerations at the output points, as its note then says."""
+        return _nothing, ()
+
     def stepper(self) -> Any:
         if self._stepper is None:
             self._stepper = self.solver.stepper(Run(self.problem, self.params, self.scenario, resolve_cache(None)))
@@ -130,6 +135,10 @@ def refined_abs_peak(t: np.ndarray, s: np.ndarray, X: np.ndarray, weights: np.nd
             if values[k] > best[1]:
                 best = (k, float(values[k]), float(when[k]))
     return best
+
+
+def _nothing() -> None:
+    return None
 
 
 def _local_max(size: np.ndarray, i: int) -> bool:

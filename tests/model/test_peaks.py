@@ -71,3 +71,13 @@ def test_five_modes_against_a_run_at_a_ten_times_finer_step() -> None:
     assert value > (1 + 1e-1) * np.max(np.abs(coarse.signals["acc_mid"]))  # what the points alone miss
     deck, deck_reference = coarse.deck_acceleration(), fine.deck_acceleration()
     assert deck[0] == pytest.approx(deck_reference[0], rel=bound)
+
+
+def test_a_pickled_result_reads_its_accelerations_at_the_output_points() -> None:
+    """The solver does not travel with a pickled result (to or from a worker): it says so."""
+    import pickle
+
+    _, r = _run(1, 3.0 / float(SPAN.frequencies(1)[0]), after=0.1)
+    back = pickle.loads(pickle.dumps(r))
+    assert back.reintegration is None and "output points only" in back.summary()["accelerations_read"]
+    assert back.summary()["max_midspan_acceleration"] == pytest.approx(float(np.max(np.abs(r.signals["acc_mid"]))), rel=1e-12)
