@@ -17,7 +17,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
-from wheelhop.analysis.cli.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED
+from wheelhop.analysis.cli.exits import EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_TERMINATED
 from wheelhop.analysis.cli.flags import field_flags
 from wheelhop.analysis.cli.options import add_common
 from wheelhop.analysis.cli.output import Output
@@ -40,6 +40,14 @@ class _Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> NoReturn:
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {printable(' '.join(message.split()))}\n")
+
+    def _get_value(self, action: argparse.Action, arg_string: str) -> object:
+        """Each value as argparse converts it, but an empty one (``--plot ''``, ``--out ''``) is
+        refused: it would read as the option not given and be ignored."""
+        if not arg_string.strip() and not isinstance(action, argparse._SubParsersAction):  # the command's own parser checks its values
+            name = action.option_strings[-1] if action.option_strings else action.metavar or action.dest
+            self.error(f"{name} = {arg_string!r}: must not be empty")
+        return super()._get_value(action, arg_string)  # type: ignore[misc]
 
 
 class Terminated(Exception):
@@ -85,7 +93,40 @@ def command_parser(name: str) -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``wheelhop`` command; returns the exit code."""
+    program = argv is None  # the process is wheelhop (not a caller's main(argv))
     argv = list(sys.argv[1:] if argv is None else argv)
+    signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
+
+    def terminate(signum: int, frame: object) -> None:
+        signals.append(signum)
+        _mute_stderr()
+        raise Terminated()
+
+    def interrupt(signum: int, frame: object) -> None:
+        signals.append(signum)
+        _mute_stderr()
+        raise KeyboardInterrupt()
+
+    # From the start: Ctrl-C while the command's modules import (seconds for scipy) is an interrupt too.
+    previous = {s: signal.signal(s, h) for s, h in ((signal.SIGTERM, terminate), (signal.SIGINT, interrupt))} if _main_thread() else {}
+    try:
+        code = _main(argv, signals)
+    except (KeyboardInterrupt, Terminated) as exc:  # before the command ran (plugins, parser)
+        command = next((a for a in argv if a in COMMANDS), None)
+        _error("", "interrupted", prefix=False, name=f"wheelhop {command}" if command else "wheelhop")
+        code = EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
+    finally:
+        for s, h in previous.items():
+            # A signal in the program's last instants (the interpreter exiting) ends it as at once.
+            signal.signal(s, (lambda signum, frame: os._exit(128 + signum)) if program else h)
+        if isinstance(sys.stderr, _Muted):
+            sys.stderr = sys.stderr.stream
+    if code in (EXIT_INTERRUPTED, EXIT_TERMINATED):
+        _abandon_native_calls(code)
+    return code
+
+
+def _main(argv: list[str], signals: list[int]) -> int:
     try:
         _load_plugins()
     except ValueError as exc:  # a plugin that fails to import (a ParameterError naming it): one line
@@ -108,41 +149,21 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_BAD_INPUT
     from wheelhop.model.errors import WheelhopWarning
 
-    signals: list[int] = []  # the interrupts received (a native solver may report one as its failure)
-
-    def terminate(signum: int, frame: object) -> None:
-        signals.append(signum)
-        raise Terminated()
-
-    def interrupt(signum: int, frame: object) -> None:
-        signals.append(signum)
-        raise KeyboardInterrupt()
-
-    previous = {s: signal.signal(s, h) for s, h in ((signal.SIGTERM, terminate), (signal.SIGINT, interrupt))} if _main_thread() else {}
     out = Output()
     with warnings.catch_warnings():
         warnings.simplefilter("always", WheelhopWarning)
         warnings.showwarning = _warning_printer(args.command, out, warnings.showwarning)
-        try:
-            code = _run(args, out, signals)
-        finally:
-            for s, h in previous.items():
-                signal.signal(s, h)
-    if code == EXIT_INTERRUPTED:
-        _abandon_native_calls(code)
-    return code
+        return _run(args, out, signals)
 
 
 def _abandon_native_calls(code: int) -> None:
     """End the process now if an interrupted native call still runs in its thread (see
-    :func:`~wheelhop.model.physics.profile.interruptible`): the interpreter's shutdown would
-    otherwise wait on CasADi's teardown under it. Everything the command cleans up (workers,
+    :func:`~wheelhop.model.native.interruptible`): the interpreter's shutdown would otherwise wait
+    on CasADi's call and its teardown under it. Everything the command cleans up (workers,
     compilers, temporary files) was cleaned up as the interrupt unwound."""
-    import threading
+    from wheelhop.model.native import abandoned_native_calls
 
-    from wheelhop.model.physics.profile import NATIVE_THREAD
-
-    if any(t.name == NATIVE_THREAD and t.is_alive() for t in threading.enumerate()):
+    if abandoned_native_calls():
         for stream in (sys.stdout, sys.stderr):
             if stream is not None:
                 stream.flush()
@@ -166,44 +187,76 @@ def _run(args: argparse.Namespace, out: Output, signals: list[int]) -> int:
     except WheelhopError as exc:
         if signals:  # the failure is the interrupt, as a native solver saw it
             _error(args.command, "interrupted", prefix=False)
-            return EXIT_INTERRUPTED
+            return EXIT_TERMINATED if signals[-1] == signal.SIGTERM else EXIT_INTERRUPTED
         _error(args.command, str(exc))
         return EXIT_FAILED
     except OSError as exc:
         _error(args.command, f"{exc.strerror or exc}: {exc.filename or ''}".rstrip(": "))
         # A path that cannot be used is bad input; a device that fails (full, I/O error) is not.
         return EXIT_FAILED if exc.errno in (errno.ENOSPC, errno.EIO, errno.EDQUOT) else EXIT_BAD_INPUT
-    except (KeyboardInterrupt, Terminated):
+    except (KeyboardInterrupt, Terminated) as exc:
         _error(args.command, "interrupted", prefix=False)
-        return EXIT_INTERRUPTED
+        return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
     except MemoryError:
         _error(args.command, "out of memory: choose a smaller size (fewer modes, points or runs)")
+        return EXIT_FAILED
+    except (ArithmeticError, ValueError) as exc:  # numpy's LinAlgError is one; a value the rules let through broke the arithmetic
+        if not _numeric_failure(exc):
+            raise
+        _error(args.command, f"the computation failed: {exc} (are the parameters' magnitudes physical?)")
         return EXIT_FAILED
 
 
 def _warning_printer(command: str, out: Output, fallback: Callable[..., None]) -> Callable[..., None]:
-    """A ``warnings.showwarning`` that prints the package's warnings as one line each (and keeps
-    them for the JSON output); other warnings go to ``fallback``."""
+    """A ``warnings.showwarning`` that prints every warning as one line (the package's are kept
+    for the JSON output too; ``fallback``, the previous printer, is no longer called)."""
     from wheelhop.model.errors import WheelhopWarning
 
     def show(message: Warning | str, category: type[Warning], filename: str, lineno: int, file: object = None,
              line: str | None = None) -> None:  # fmt: skip
+        text = printable(" ".join(str(message).split()))
         if issubclass(category, WheelhopWarning):
-            text = printable(" ".join(str(message).split()))
             out.warnings.append(text)
-            if sys.stderr is not None:
-                print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
-        else:
-            fallback(message, category, filename, lineno, file, line)
+        if sys.stderr is not None:  # one line, whoever warns (numpy's overflow, a library's deprecation)
+            print(f"wheelhop {command}: warning: {text}", file=sys.stderr)
 
     return show
 
 
+def _numeric_failure(exc: BaseException) -> bool:
+    """Whether ``exc`` is arithmetic failing on non-finite or degenerate numbers (numpy's
+    LinAlgError, "array must not contain infs or NaNs", an overflow), not a fault of the code."""
+    if type(exc).__name__ == "LinAlgError" or isinstance(exc, (OverflowError, FloatingPointError, ZeroDivisionError)):
+        return True
+    return isinstance(exc, ValueError) and "infs or nans" in str(exc).lower()
+
+
+class _Muted:
+    """``sys.stderr`` once an interrupt arrived: what native code prints through it as the
+    interrupt unwinds ("rhsQ failed: KeyboardInterrupt", from CasADi's integrators) is dropped; the
+    CLI's own line goes to ``stream``."""
+
+    def __init__(self, stream: object) -> None:
+        self.stream = stream
+
+    def write(self, text: str) -> int:
+        return len(text)
+
+    def flush(self) -> None:
+        pass
+
+
+def _mute_stderr() -> None:
+    if sys.stderr is not None and not isinstance(sys.stderr, _Muted):
+        sys.stderr = _Muted(sys.stderr)  # type: ignore[assignment]
+
+
 def _error(command: str, message: str, prefix: bool = True, name: str | None = None) -> None:
     line = printable(" ".join(message.split()))  # one line, whatever the message holds
-    if sys.stderr is None:  # started with stderr closed: the exit code still tells
+    stream = sys.stderr.stream if isinstance(sys.stderr, _Muted) else sys.stderr
+    if stream is None:  # started with stderr closed: the exit code still tells
         return
-    print(f"{name or f'wheelhop {command}'}: {'error: ' if prefix else ''}{line}", file=sys.stderr)
+    print(f"{name or f'wheelhop {command}'}: {'error: ' if prefix else ''}{line}", file=stream)
 
 
 def _load_plugins() -> None:

@@ -46,7 +46,9 @@ GAP_SCALE = 1e-3
 
 @dataclass(frozen=True)
 class SprungMass(Checked, CrossingVehicle):
-    """One mass on a spring and a damper; its foot follows the deck (and the road on it)."""
+    """One mass on a spring and a damper; its foot follows the deck (and the road on it) under every
+    contact law: it is bonded (its point cannot lose contact), so its contact force goes negative
+    where the deck pulls it (docs/guide/bridges.rst; lift-off needs a quarter car or a mass)."""
 
     m: float = quantity(5750.0, "kg", "sprung mass")
     k: float = quantity(1_595_000.0, "N/m", "suspension stiffness")

@@ -24,6 +24,7 @@ import numpy as np
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache, resolve_cache
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.contact import ContactState
 from wheelhop.model.physics.crossing import (
     CROSSING_INTEGRANDS,
@@ -44,6 +45,7 @@ from wheelhop.model.solvers.buffered import SIGNAL_BLOCK, Blocks, Buffered
 from wheelhop.model.solvers.choose import Auto
 from wheelhop.model.solvers.crossing_result import CrossingResult, assemble_crossing
 from wheelhop.model.solvers.events import Event, EventKind
+from wheelhop.model.solvers.peaks import Reintegration
 from wheelhop.model.solvers.problem import ROAD_INSET
 from wheelhop.model.traffic import Traffic
 
@@ -127,9 +129,11 @@ class CrossingProblem:
         Tdd = xdot[N : 2 * N]
         # The modal accelerations' time derivative along the flow, so that maxima between output points
         # can be found from a cubic through two points and their slopes (crossing_result.hermite_peak).
-        Tddd = ca.jtimes(Tdd, m.x, xdot) + ca.jacobian(Tdd, m.t)
+        Tddd = interruptible(lambda: ca.jtimes(Tdd, m.x, xdot) + ca.jacobian(Tdd, m.t))
         exprs = [e[name] for name in VEHICLE_SIGNALS + SPAN_SIGNALS] + [Tdd, Tddd]
-        return ca.Function("crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS))
+        return interruptible(
+            ca.Function, "crossing_signals", [m.t, m.x, m.s, self._u, m.base], exprs, ["t", "x", "s", "u", "base"], list(CROSSING_SIGNALS)
+        )
 
     # -- segments: the patches' clipped form only where a patch may straddle a span end --------------
 
@@ -234,7 +238,7 @@ class CrossingProblem:
     @functools.cached_property
     def _jacobian(self) -> ca.Function:
         m = self.model
-        return ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)])
+        return interruptible(lambda: ca.Function("crossing_jacobian", [m.t, m.x, m.s, m.base], [ca.jacobian(m.xdot, m.x)]))
 
     def frequencies(self, params: tuple[Span, float], traffic: Traffic) -> np.ndarray:
         """The coupled system's natural frequencies [Hz], ascending: the imaginary parts of the
@@ -475,7 +479,11 @@ class CrossingProblem:
         tmax = traffic.tmax(params[0].L)
         last = [Event(min(t, tmax), EventKind.DISCONTINUITY, name) for t, name in self._passings(traffic, params)
                 if t >= tmax * (1.0 - END_ROUNDING) and name != "road kink"]  # fmt: skip
-        return assemble_crossing(self, self.signals_at, **{**parts, "events": [*parts["events"], *last]})
+        # Maxima between output points by re-integration, where no actuator acted (its forces are
+        # held between samples the result does not keep: an actuated run reads them at the points).
+        acted = np.any(np.asarray(parts["u"], dtype=float) != 0.0)
+        again = None if acted else Reintegration(self, parts["solver"], params, traffic, parts["base"], self.signals_at)
+        return assemble_crossing(self, self.signals_at, **{**parts, "events": [*parts["events"], *last]}, reintegration=again)
 
 
 @checked()

@@ -41,6 +41,7 @@ import casadi as ca
 import numpy as np
 
 from wheelhop.model.arguments import checked
+from wheelhop.model.native import interruptible
 from wheelhop.ocp.optimal.discretisation import Discretisation
 from wheelhop.ocp.optimal.optimal_control import OptimalControl, _rows, _stage_function
 
@@ -156,10 +157,10 @@ def stage_functions(ocp: OptimalControl, disc: Discretisation) -> StageFunctions
         l1 = ca.dot(ca.DM(rho[:, 0]), sigma)
     res = ca.vertcat(residual, penalty)
     yf = ca.vertcat(xf, wf)
-    Jr = ca.jacobian(res, yf)
+    Jr = interruptible(ca.jacobian, res, yf)
     H = 2.0 * ca.mtimes(Jr.T, Jr)
-    grad = 2.0 * ca.mtimes(Jr.T, res) + ca.jacobian(l1, yf).T
-    A = ca.jacobian(g, ca.vertcat(xf, wf, x1f))
+    grad = 2.0 * ca.mtimes(Jr.T, res) + interruptible(ca.jacobian, l1, yf).T
+    A = interruptible(ca.jacobian, g, ca.vertcat(xf, wf, x1f))
     objective = ca.sumsqr(res) + l1
     outputs = ca.substitute([ca.vertcat(*H.nonzeros()), grad, ca.vertcat(*A.nonzeros()), g, objective, ca.sumsqr(residual)],
                             [xf, wf, x1f], [xs, w, x1])  # fmt: skip
@@ -167,7 +168,7 @@ def stage_functions(ocp: OptimalControl, disc: Discretisation) -> StageFunctions
                         ["x", "w", "x_next", "t", "h", "p", "values", "core_jac"], ["hess", "grad", "jac", "g", "objective", "cost"])  # fmt: skip
     xt = ca.SX.sym("x", nx)
     E = ocp.terminal(D * xt, t, p) if ocp.terminal is not None else ca.SX(0)
-    HE, gE = ca.hessian(E, xt)
+    HE, gE = interruptible(ca.hessian, E, xt)
     terminal = ca.Function("structured_terminal", [xt, t, p], [E, gE, ca.vertcat(*HE.nonzeros())], ["x", "t", "p"], ["E", "grad", "hess"])
     layout = StageLayout(nx, nw, nz, n_soft, g.size1() - nx, H.sparsity(), A.sparsity(), np.concatenate(lower), np.concatenate(upper),
                          HE.sparsity())  # fmt: skip

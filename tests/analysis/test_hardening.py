@@ -5,6 +5,7 @@ one-line stderr, and the files and processes left behind."""
 
 from __future__ import annotations
 
+import math
 import os
 import signal
 import subprocess
@@ -79,10 +80,10 @@ BAD_INPUT = [
     (["statics", "--params", "/nonexistent/p.toml"], "cannot be read"),
     (["statics", "--params", "negative.toml"], "error: negative.toml: m1 = -1.0: must be > 0"),
     (["export", "--format", "xls", "--out", "d"], "invalid choice: 'xls'"),
-    (["convergence", "--max-modes", "0"], "--max-modes = 0: must be >= 1"),
+    (["convergence", "--max-modes", "0"], "--max-modes = 0: must be an integer >= 1"),
     (["random-road", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
     (["random-road", "--speed", "-60"], "--speed = -60.0: must be > 0 km/h"),
-    (["random-road", "--runs", "0"], "--runs = 0: must be >= 1"),
+    (["random-road", "--runs", "0"], "--runs = 0: must be an integer >= 1"),
     (["iri", "/nonexistent.csv"], "cannot read profile"),
     (["preview", "--controller", "pid"], "argument --controller: invalid choice: 'pid'"),
     (["simulate", "--compiled", "--set", "truncation=static"], "truncation = 'static': is not supported by CompiledRK4"),
@@ -99,7 +100,7 @@ BAD_INPUT = [
     (["bridge", "--speeds", "10:30:10", "--workers", "0"], "workers = 0: must be an integer >= 1"),
     (["bridge", "--speeds", "10:30:10", "--plot", "afile/x.png"], "afile is a file, not a folder"),
     (["bridge", "--speed", "1e4"], "--speed = 10000.0: is above 500"),
-    (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0 N"),
+    (["drive-by", "--truck", "-1"], "--truck = -1.0: must be > 0"),
     (["drive-by", "--class", "Z"], "argument --class: invalid choice: 'Z'"),
     # each field once, whichever way it is given; errors name what was typed
     (["preview", "--u-max", "3000", "--set", "u_max=4000"], "error: --set u_max: is also given by --u-max: give it once"),
@@ -199,7 +200,7 @@ def test_an_interrupted_sweep_leaves_no_process(tmp_path: Path, signum: int) -> 
     assert family  # the workers (and the resource tracker)
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop sweep: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop sweep: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
@@ -214,7 +215,7 @@ def test_an_interrupted_compile_kills_the_compiler_and_cleans_up(tmp_path: Path,
     family = [pid for pid, _ in _descendants(proc.pid)]
     proc.send_signal(signum)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
     left = [p.name for p in cache.rglob("*")] if cache.exists() else []
     assert not [name for name in left if name.startswith(".build-") or name.endswith((".c", ".o"))], left
@@ -451,27 +452,59 @@ def test_a_resumed_sweep_says_what_the_file_held(workdir: Path, capsys: pytest.C
     assert "0 new runs written to s.csv (0 failed); it holds 2 runs, 2 of them from earlier invocations" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
-    """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
-    signal must end the process within a second, with exit 130 and no process left."""
-    profile = tmp_path / "long.csv"
-    samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
-    np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
-    cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
-    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+def _interrupted_in_native_call(cmd: list[str], signum: int, cpu: float, cwd: Path) -> None:
+    """Run ``cmd``, send ``signum`` once it has used ``cpu`` seconds of CPU (inside the long native
+    call), and check that it ended within 1.5 s, with exit 128 + signum, one line, no process left."""
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=cwd)
 
     def cpu_seconds() -> float:
         fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
         return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
-    assert _wait_for(lambda: cpu_seconds() > 4.0, 60.0)  # past the imports and the file: in the spline
+    assert _wait_for(lambda: cpu_seconds() > cpu, 120.0)
     family = [pid for pid, _ in _descendants(proc.pid)]
     sent = time.perf_counter()
     proc.send_signal(signum)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=60)
     assert time.perf_counter() - sent < 1.5
-    assert proc.returncode == 130 and err.strip().splitlines() == ["wheelhop simulate: interrupted"]
+    assert proc.returncode == 128 + signum and err.strip().splitlines() == [f"wheelhop {cmd[len(WHEELHOP)]}: interrupted"]
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_long_native_call_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
+    """CasADi's spline over 4e5 road samples takes about a minute and never looks at signals: the
+    signal, 4 s in (past the imports and the file: in the spline), must end the process at once,
+    with exit 130 (SIGINT) or 143 (SIGTERM) and no process left."""
+    profile = tmp_path / "long.csv"
+    samples = np.column_stack([0.05 * np.arange(400_000), np.zeros(400_000)])
+    np.savetxt(profile, samples, delimiter=",", header="distance_m,height_m", comments="", fmt="%.2f")
+    cmd = [*WHEELHOP, "simulate", "--road", "csv", "--profile", str(profile), "--no-limits", "--modes", "0", "--tmax", "1"]
+    _interrupted_in_native_call(cmd, signum, 4.0, tmp_path)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_large_function_build_is_interrupted_at_once(tmp_path: Path, signum: int) -> None:
+    """A crossing with 250 span modes: the Jacobian of its right-hand side is one native CasADi call
+    of about 20 s CPU (from about 2 s in, measured) that never looks at signals. The signal, sent
+    4 s in, must end the process at once, with nothing written."""
+    cmd = [*WHEELHOP, "bridge", "--modes", "250", "--no-limits", "--vehicle", "truck-3", "--plot", "b.png", "--json"]
+    _interrupted_in_native_call(cmd, signum, 4.0, tmp_path)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_killed_compile_leaves_no_compiler(tmp_path: Path) -> None:
+    """SIGKILL gives wheelhop no chance to clean up: the compiler's supervisor kills it (and cc1,
+    as, ld) once wheelhop is gone; the build folder left is removed by the next compile."""
+    cache = tmp_path / "cache"
+    env = dict(os.environ, WHEELHOP_CACHE=str(cache))
+    proc = subprocess.Popen([*WHEELHOP, "simulate", "--compiled", "--modes", "3", "--tmax", "0.5"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, env=env)  # fmt: skip
+    compilers = ("gcc", "cc", "cc1", "as", "collect2", "ld")
+    assert _wait_for(lambda: any(comm in compilers for _, comm in _descendants(proc.pid)))
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    proc.kill()
+    proc.wait()
     assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
 
 
@@ -480,3 +513,65 @@ def test_a_case_files_rough_deck_is_measured_before_it_is_built(workdir: Path, c
     --set used to rebuild the road, a 200k-sample spline, before any check)."""
     (workdir / "iso.toml").write_text('[span]\nL = 30\n[road]\nname = "iso8608"\nroad_class = "C"\n')
     _refused(["bridge", "--params", "iso.toml", "--set", "L=1e4"], workdir, capsys, "the deck's road", "road samples", "--no-limits")
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None:
+    """Walk every command: Ctrl-C once it is past its imports (1.5 s of CPU) either finds it done
+    (exit 0) or ends it with exit 130 and the one line "interrupted": never a traceback (preview's
+    imports, before the handlers, gave one), nor what native code prints as it unwinds ("rhsQ
+    failed: KeyboardInterrupt"), and no process left behind."""
+    argv = [*WHEELHOP, name, *REQUIRED[name], "--no-limits"]
+    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
+
+    def cpu_seconds() -> float:
+        try:
+            fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
+        except FileNotFoundError:
+            return math.inf
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+    _wait_for(lambda: proc.poll() is not None or cpu_seconds() > 1.5, 60.0)
+    family = [pid for pid, _ in _descendants(proc.pid)]
+    if proc.poll() is None:
+        proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert "Traceback" not in err, err
+    lines = err.strip().splitlines()
+    warned = all(line.startswith(f"wheelhop {name}: warning: ") for line in lines[:-1])  # what it said before the interrupt
+    interrupted = proc.returncode == 130 and lines[-1:] == [f"wheelhop {name}: interrupted"] and warned
+    # Done, interrupted, or (-SIGINT) signalled as the interpreter exits after it was done (Python restores the
+    # default handler then: a shell reports it as 130 too).
+    assert proc.returncode in (0, -signal.SIGINT) or interrupted, (proc.returncode, err)
+    assert _wait_for(lambda: not any(_alive(pid) for pid in family), 10.0)
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_every_command_refuses_an_empty_value(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """An empty value (``--plot ''``) read as the option not given, and was ignored: refused."""
+    _refused([name, *REQUIRED[name], "--plot", ""], workdir, capsys, "--plot = '': must not be empty")
+
+
+@pytest.mark.parametrize("name", list(COMMANDS))
+def test_magnitudes_that_break_the_arithmetic_fail_in_one_line(name: str, workdir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A mass of 1e-320 kg passes the fields' rules (> 0, finite) and makes the arithmetic
+    non-finite (numpy raised LinAlgError, with a traceback): a failed computation in one line, or
+    a refusal, never a traceback or a warning over several lines."""
+    before = sorted(p.name for p in workdir.iterdir())
+    code = main([name, *REQUIRED[name], "--set", "m1=1e-320"])
+    err = capsys.readouterr().err
+    assert code in (0, 1, 2) and "Traceback" not in err, err
+    assert all(line.startswith(f"wheelhop {name}: ") for line in err.strip().splitlines()), err
+    if code == 2:  # refused: nothing written (a failed sweep records its failed rows, to be retried)
+        assert sorted(p.name for p in workdir.iterdir()) == before
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.8])
+def test_ctrl_c_while_the_command_imports_is_an_interrupt(delay: float, workdir: Path) -> None:
+    """Ctrl-C in the first second (the parser and the command's modules importing): exit 130 and
+    one line, not a KeyboardInterrupt traceback."""
+    proc = subprocess.Popen([*WHEELHOP, "preview"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130 and err.strip().splitlines() in (["wheelhop preview: interrupted"], ["wheelhop: interrupted"]), err
