@@ -20,6 +20,7 @@ from wheelhop.analysis.studies.axle_run import axle_setup
 from wheelhop.analysis.studies.modes import Mode, modes_of
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import ParameterError
+from wheelhop.model.native import interruptible
 from wheelhop.model.physics.axles import BodiesOnAxles
 from wheelhop.model.physics.crossing import build_crossing_model
 from wheelhop.model.physics.parameters import Parameters
@@ -56,7 +57,7 @@ def axle_modes(vehicle: BodiesOnAxles, params: Parameters, N: int, *, pressure_l
     problem = crossing_problem(structure, road)
     base = problem.base_vector((span, params.g), traffic)
     x0 = problem.initial_state((span, params.g), traffic, base)
-    jacobian = ca.Function("J", [model.t, model.x, model.s, model.base], [ca.jacobian(model.xdot, model.x)])
+    jacobian = interruptible(lambda: ca.Function("J", [model.t, model.x, model.s, model.base], [ca.jacobian(model.xdot, model.x)]))
     J = np.array(jacobian(0.0, x0, np.ones(model.nc), base))
     nb = structure.N
     nv = M.shape[0]

@@ -110,7 +110,7 @@ def stage_functions(ocp: OptimalControl, disc: Discretisation) -> StageFunctions
     xu, uu, zu, t, h, p = phi.sx_in()
     y = ca.vertcat(xu, uu, zu)
     values = ca.vertcat(*phi(xu, uu, zu, t, h, p))
-    J = ca.jacobian(values, y)
+    J = interruptible(ca.jacobian, values, y)
     core = ca.Function("structured_core", [xu, uu, zu, t, h, p], [values, ca.vertcat(*J.nonzeros())],
                        ["x", "u", "z", "t", "h", "p"], ["values", "jac"])  # fmt: skip
     soft = [c for c in ocp.constraints if c.soft is not None]
