@@ -524,14 +524,7 @@ def test_every_command_stops_cleanly_on_ctrl_c(name: str, workdir: Path) -> None
     argv = [*WHEELHOP, name, *REQUIRED[name], "--no-limits"]
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
 
-    def cpu_seconds() -> float:
-        try:
-            fields = Path(f"/proc/{proc.pid}/stat").read_text().rsplit(")", 1)[1].split()
-        except FileNotFoundError:
-            return math.inf
-        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-
-    _wait_for(lambda: proc.poll() is not None or cpu_seconds() > 1.5, 60.0)
+    _wait_for(lambda: proc.poll() is not None or _cpu_seconds(proc.pid) > 1.5, 60.0)
     family = [pid for pid, _ in _descendants(proc.pid)]
     if proc.poll() is None:
         proc.send_signal(signal.SIGINT)
@@ -566,12 +559,23 @@ def test_magnitudes_that_break_the_arithmetic_fail_in_one_line(name: str, workdi
         assert sorted(p.name for p in workdir.iterdir()) == before
 
 
-@pytest.mark.parametrize("delay", [0.3, 0.8])
+def _cpu_seconds(pid: int) -> float:
+    """The CPU time a process has used [s] (inf once it is gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except FileNotFoundError:
+        return math.inf
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+@pytest.mark.parametrize("delay", [0.15, 0.5])
 def test_ctrl_c_while_the_command_imports_is_an_interrupt(delay: float, workdir: Path) -> None:
     """Ctrl-C in the first second (the parser and the command's modules importing): exit 130 and
     one line, not a KeyboardInterrupt traceback."""
     proc = subprocess.Popen([*WHEELHOP, "preview"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, cwd=workdir)
-    time.sleep(delay)
+    # After ``delay`` s of the process's own CPU time (the interpreter starts in a few hundredths;
+    # preview's imports take over a second), whatever the machine's load.
+    _wait_for(lambda: proc.poll() is not None or _cpu_seconds(proc.pid) > delay, 60.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and err.strip().splitlines() in (["wheelhop preview: interrupted"], ["wheelhop: interrupted"]), err
