@@ -26,7 +26,7 @@ import casadi as ca
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.errors import CompilerError
-from wheelhop.model.native import bound_to_parent
+from wheelhop.model.native import bound_to_parent, interruptible
 
 CC_FLAGS = ("-shared", "-fPIC")
 
@@ -91,7 +91,7 @@ def compile_functions(functions: list[ca.Function], label: str, level: str | Non
             gen = ca.CodeGenerator(source, {"with_header": False})
             for fn in functions:
                 gen.add(fn)
-            gen.generate(tmp + os.sep)
+            interruptible(gen.generate, tmp + os.sep)
             size = (Path(tmp) / source).stat().st_size
             if size > MAX_SOURCE_BYTES:
                 raise CompilerError(

@@ -39,7 +39,6 @@ EXEMPT = {
     ("model/physics/profile.py", "function", "jacobian"): "the slope of a road's height: one variable",
     ("model/physics/profile.py", "symbolic_road_input", "jacobian"): "the slope of a road's height: one variable",
     ("model/physics/crossing.py", "__init__", "jacobian"): "the slope of the deck's road: one variable",
-    ("model/solvers/compiler.py", "compile_functions", "generate"): "left to compile_functions' owner: code generation of at most 8 MB",
 }
 
 
