@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -618,16 +619,36 @@ def _coded(values: list) -> tuple[np.ndarray, list[str] | None]:
 def matrices_figure(params: Parameters, structure: Structure) -> Figure:
     """The static M, C and K of Eqs. (31)-(34), each entry with its sign (a symmetric logarithmic
     colour scale: zero white)."""
-    from matplotlib.colors import SymLogNorm
-
     from wheelhop.model.export import static_matrices
 
     data = static_matrices(params, structure)
+    n = data["M"].shape[0]
+    labels = ["u1", "u2"] + [f"T{k}" for k in range(1, n - 1)]
+    return _matrix_panels(data, labels, "static matrices of Eqs. (31)-(34), signed, on a logarithmic colour scale (blank: zero)", "kg")
+
+
+@checked()
+def axle_matrices_figure(vehicle: Any) -> Figure:
+    """The M, C and K of a vehicle with axles on a flat rigid road, every tyre in contact
+    (:func:`~wheelhop.model.axle_export.numeric_matrices`), as :func:`matrices_figure` draws the
+    quarter car's: the bodies' coordinates (bounce [m], pitch [rad]) then each axle's, front first."""
+    from wheelhop.model.axle_export import numeric_matrices
+
+    data = numeric_matrices(vehicle)
+    n = data["M"].shape[0]
+    words = {"z": "bounce z", "theta": "pitch", "theta_trailer": "trailer pitch"}
+    labels = [words.get(name, f"axle {int(name[2:]) + 1} u" if name.startswith("u_") else name) for name in type(vehicle).crossing_states[:n]]
+    return _matrix_panels(data, labels, "matrices of the vehicle with axles, tyres in contact, signed, on a logarithmic colour scale (blank: zero)",
+                          "kg or kg m^2")  # fmt: skip
+
+
+def _matrix_panels(data: dict[str, np.ndarray], labels: list[str], heading: str, mass_unit: str) -> Figure:
+    from matplotlib.colors import SymLogNorm
+
     fig = new_figure(15, 4.8)
     axes = fig.subplots(1, 3)
     n = data["M"].shape[0]
-    labels = ["u1", "u2"] + [f"T{k}" for k in range(1, n - 1)]
-    names = {"M": ("mass matrix M", "kg"), "C": ("damping matrix C", "N s/m"), "K": ("stiffness matrix K", "N/m")}
+    names = {"M": ("mass matrix M", mass_unit), "C": ("damping matrix C", "N s/m"), "K": ("stiffness matrix K", "N/m")}
     for ax, key in zip(axes, ("M", "C", "K")):
         mat = np.asarray(data[key], dtype=float)
         top = float(np.max(np.abs(mat))) or 1.0
@@ -645,5 +666,5 @@ def matrices_figure(params: Parameters, structure: Structure) -> Figure:
         ax.set_xlabel("coordinate (column)")
         ax.set_ylabel("coordinate (row)")
         title(ax, f"{names[key][0]} at the static state")
-    suptitle(fig, "static matrices of Eqs. (31)-(34), signed, on a logarithmic colour scale (blank: zero)")
+    suptitle(fig, heading)
     return fig

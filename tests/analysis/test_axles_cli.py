@@ -83,3 +83,22 @@ def test_one_vehicle_option_on_every_command(capsys: pytest.CaptureFixture[str],
     names = vehicle_names(kinds=command == "bridge")
     assert code == 2 and f"invalid choice: 'truck-9' (choose from {', '.join(names)}, or give a FILE.toml)" in err
     assert set(AXLE_LIBRARY.names()) | {"quarter-car"} <= set(names)
+
+
+def test_export_with_a_vehicle_writes_its_matrices(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """``export --vehicle half-car``: the file the library writes for that vehicle (whose matrices
+    tests/model/test_axle_export.py checks against the hand-typed ones), and its figure; a format
+    the vehicle's export has not (C code) refused in one line, exit 2, nothing written."""
+    from wheelhop.model.axle_export import numeric_matrices
+
+    code, out, _ = run(capsys, "export", "--vehicle", "half-car", "--format", "json", "--out", str(tmp_path / "e"), "--json",
+                       "--plot", str(tmp_path / "m.png"))  # fmt: skip
+    assert code == 0 and (tmp_path / "m.png").stat().st_size > 0
+    (path,) = json.loads(out)["files"]
+    data = json.loads(Path(path).read_text())
+    expected = numeric_matrices(built_in("half-car"), 9.81)
+    for key in ("M", "C", "K", "F"):
+        assert data[key] == expected[key].tolist()
+    assert data["states"] == ["z", "theta", "u_0", "u_1"]
+    code, _, err = run(capsys, "export", "--vehicle", "half-car", "--format", "c", "--out", str(tmp_path / "c"))
+    assert code == 2 and len(err.strip().splitlines()) == 1 and "--format" in err and not (tmp_path / "c").exists()

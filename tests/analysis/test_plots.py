@@ -227,6 +227,20 @@ def test_export_matrices_keep_their_signs() -> None:
     assert np.nanmin(K) < 0.0 < np.nanmax(K)  # the coupling terms are negative
 
 
+def test_export_matrices_of_a_vehicle_with_axles() -> None:
+    """The half car's M, C, K drawn as the quarter car's, labelled by coordinate, front axle first;
+    the drawn K is the vehicle's (the pitch row couples the axles with opposite signs)."""
+    from wheelhop.model.physics.vehicle_library import built_in
+
+    car = built_in("half-car")
+    fig = plots.axle_matrices_figure(car)
+    check_figure(fig, "export")
+    assert [t.get_text() for t in fig.axes[0].get_xticklabels()] == ["bounce z", "pitch", "axle 1 u", "axle 2 u"]
+    K = np.nan_to_num(np.asarray(fig.axes[2].images[0].get_array()))
+    a = [axle.position for axle in car.axles]
+    assert K[1, 2] * K[1, 3] < 0.0 and np.sign(K[1, 2]) == -np.sign(a[0])  # -k_s,i a_i: front and rear opposite
+
+
 @pytest.fixture(scope="module")
 def crossing():
     from wheelhop.analysis.studies.bridge_case import BridgeCase
