@@ -60,7 +60,7 @@ def axle_setup(vehicle: BodiesOnAxles, params: Parameters, N: int, scenario: Sce
         entry = scenario.tmax + NEVER
         traffic = Traffic(passages=(Passage(vehicle, V=V, entry=entry),), road=scenario.profile, approach=V * entry + lead, duration=scenario.tmax,
                           dt=scenario.dt)  # fmt: skip
-        return Span(), traffic, CrossingStructure(N=1, pressure_law=pressure_law, contact=contact).fitted(traffic.passages)
+        return Span(), traffic, CrossingStructure(N=0, pressure_law=pressure_law, contact=contact).fitted(traffic.passages)
     if lead > 0.0:
         raise ParameterError("road", scenario.profile.name, "is sampled from xi = 0: on the paper's beam the axles behind the front one would read it "
                              "before it starts; run it on the rigid road (N = 0)")  # fmt: skip

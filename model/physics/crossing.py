@@ -110,7 +110,7 @@ class CrossingStructure(Checked):
         under the paper's rule is unilateral).
     """
 
-    N: int = integer(20, "number of span modes", minimum=1, maximum=400)
+    N: int = integer(20, "number of span modes", minimum=0, maximum=400)
     kinds: tuple[str, ...] = field(default=("quarter-car",))
     shapes: tuple[tuple[int, ...], ...] = field(default=())
     pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
@@ -164,6 +164,8 @@ def harmonics(theta: ca.SX, N: int) -> tuple[ca.SX, ca.SX]:
     """(sin k theta, cos k theta) for k = 1..N, by the angle-addition recurrence from one sine and
     one cosine (the trigonometric calls had been most of the right-hand side's cost; the
     recurrence's rounding grows like k eps)."""
+    if N == 0:
+        return ca.SX(0, 1), ca.SX(0, 1)
     s1, c1 = ca.sin(theta), ca.cos(theta)
     S, C = [s1], [c1]
     for _ in range(N - 1):

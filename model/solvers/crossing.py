@@ -250,8 +250,14 @@ class CrossingProblem:
         """For the solver choice: the span's modes and each vehicle's own dynamics are exact in
         the exponential integrator whatever their frequency (they count as fast), their coupling
         a remainder - but for a moving mass in contact, which changes the modes' inertia (measured
-        with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late)."""
+        with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late). With no span
+        modes (N = 0, the rigid road) the vehicles run alone and count as oscillatory, not fast
+        (Adams, as the quarter car's default; their eigenvalues are not computed here: the
+        facts are per parameter set, the vehicles' values per traffic)."""
         split = "a moving mass couples the modes' inertia" if self.structure.riding else None
+        if self.model.N == 0:
+            # Measured, the half car over the paper's bump, 5 s: Adams 0.065 s, the exponential 0.08 s (CPU).
+            return SchemeFacts(0.0, 0.0, "no span modes, the vehicles alone on the rigid road", split)
         return SchemeFacts(0.0, math.inf, "the span's modes exact", split)
 
     # -- numbers of a run ------------------------------------------------------------------------------

@@ -152,10 +152,12 @@ class CrossingResult:
         then the accelerations' maxima are found between output points; otherwise they are read at
         the output points only (a cubic through points a fast mode turns between would invent
         peaks: measured at N = 20, dt = 1 ms, +5 %), and :meth:`acceleration_note` says so."""
-        return float(self.span.frequencies(self.N)[-1]) * self.traffic.dt <= RESOLVED_TURN
+        return self.N == 0 or float(self.span.frequencies(self.N)[-1]) * self.traffic.dt <= RESOLVED_TURN
 
     def acceleration_note(self) -> str:
         """How the accelerations' maxima were read."""
+        if self.N == 0:
+            return "no span modes (the rigid road)"
         omega = float(self.span.frequencies(self.N)[-1])
         if self.acceleration_resolved:
             return "between output points (cubic through the accelerations and their derivatives)"

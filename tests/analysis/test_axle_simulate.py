@@ -62,13 +62,12 @@ def test_the_rigid_road_run_is_the_library_crossing_set_up_by_hand(capsys: pytes
     assert got["scenario"]["V"] == pytest.approx(V, rel=1e-15)
     scenario = Scenario(V=V)
     traffic = Traffic(passages=(Passage(car, V=V, entry=6.0),), road=scenario.profile, approach=V * 6.0, duration=scenario.tmax, dt=scenario.dt)
-    r = simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(car).kind,)))
-    assert np.max(np.abs(r.T)) == 0.0  # the span is never reached
+    r = simulate_crossing(Span(), traffic, structure=CrossingStructure(N=0, kinds=(Passage(car).kind,)))  # no span modes: the rigid road
     R = r.signals["R"]
     assert got["Q_min"] == pytest.approx(float(R.min()), abs=1e-9 * car.weight(9.81))
     assert got["acc_rms"] == pytest.approx(trapezoid_rms(r.t, r.signals["body_acc"][:, 0]), rel=1e-12)
     assert got["Q_rms"] == pytest.approx(trapezoid_rms(r.t, R.sum(axis=1)), rel=1e-12)
-    assert got["pitch_acc_rms"] == pytest.approx(trapezoid_rms(r.t, car.pitch_acceleration(r.x[:, 2:])), rel=1e-12)
+    assert got["pitch_acc_rms"] == pytest.approx(trapezoid_rms(r.t, car.pitch_acceleration(r.x)), rel=1e-12)
     events = [(e.t, e.name, int(e.contact[-1])) for e in r.switches()]
     assert [(e["kind"], e["axle"]) for e in got["events"]] == [(name, axle) for _, name, axle in events] and events
     assert [e["t"] for e in got["events"]] == pytest.approx([t for t, _, _ in events], rel=1e-12)

@@ -424,8 +424,8 @@ def test_the_closed_patch_form_serves_where_no_patch_straddles_a_span_end() -> N
     base = problem.base_vector((SPAN, 9.81), traffic)
     x = problem.initial_state((SPAN, 9.81), traffic, base)
     assert m.patched == (0, 1, 2)
-    rates = {key: ca.Function("f", [m.t, m.x, m.s, m.base], [m.expressions(key)["xdot"]]) for key in ((0, 1, 2), ())}
-    rate = lambda key, t: np.array(rates[key](t, x, np.ones(3), base)).ravel()  # noqa: E731
+    rates = {key: ca.Function("f", [m.t, m.x, m.s, m.u, m.base], [m.expressions(key)["xdot"]]) for key in ((0, 1, 2), ())}
+    rate = lambda key, t: np.array(rates[key](t, x, np.ones(3), np.zeros(3), base)).ravel()  # noqa: E731
     half = [0.5 * math.sqrt(dC2) for _, dC2 in car.static_loads(9.81)]  # the static patches' half-lengths (~0.1 m)
     at = lambda position, axle=0: entry + (position + car.offsets()[axle]) / V  # noqa: E731 - when an axle's centre is there
     for t in (0.05, at(2.0), at(12.5), at(12.5, 2), at(SPAN.L + 1.0, 2)):  # every axle farther than r0 = 0.45 m from the ends
