@@ -18,10 +18,11 @@ import time
 
 from common import Results, cpu_time, machine
 
-from wheelhop.model.physics.axles import Axle, axle_vehicle
+from wheelhop.model.axle_road import axle_setup
+from wheelhop.model.physics.axles import Axle, BodiesOnAxles, axle_vehicle
 from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Road, Vehicle
+from wheelhop.model.physics.parameters import Parameters, Road, Vehicle
 from wheelhop.model.physics.roads import ParabolicBump
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_library import built_in
@@ -59,10 +60,17 @@ def crossing(vehicle, N: int = 20):  # type: ignore[no-untyped-def]
 
 
 def rigid_road(vehicle):  # type: ignore[no-untyped-def]
+    """The rigid road as the simulator's commands run it (model/axle_road.py ``axle_setup``, N = 0:
+    no span modes, the vehicle alone on the approach): the paper's bump met at t = 0.5 s, 5 s."""
+    span, traffic, structure = axle_setup(vehicle, Parameters(), 0, Scenario(V=V, tmax=5.0)) if isinstance(vehicle, BodiesOnAxles) else rigid_quarter_car(vehicle)
+    return lambda: simulate_crossing(span, traffic, structure=structure)
+
+
+def rigid_quarter_car(vehicle):  # type: ignore[no-untyped-def]
     # The paper's bump (L_E, h_E), met at t = 0.5 s: the vehicle starts V entry before the span, at xi = approach - V entry = 20 m.
     bump = ParabolicBump(0.8, 0.15, start=20.0 + V * 0.5)
     traffic = Traffic(passages=(Passage(vehicle, V=V, entry=10.0),), road=bump, approach=V * 10.0 + 20.0, duration=5.0)
-    return lambda: simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(vehicle).kind,)))
+    return Span(), traffic, CrossingStructure(N=0, kinds=(Passage(vehicle).kind,))
 
 
 def paper_road(vehicle, N: int = 5):  # type: ignore[no-untyped-def]

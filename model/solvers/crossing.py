@@ -296,8 +296,15 @@ class CrossingProblem:
         return np.array(values, dtype=float)
 
     def load_scale(self, params: tuple[Span, float], traffic: Traffic) -> float:
-        """The heaviest vehicle's weight [N], the scale of the guards."""
-        return max(p.vehicle.weight(params[1]) for p in traffic.passages)
+        """The scale of the guards [N]: the least static load of a contact point that can switch,
+        as the quarter car's static tyre load is its (a solver's ``screen`` is a fraction of it:
+        the heaviest vehicle's weight had screened a half car's axles at twice the quarter car's
+        level, calling CasADi's events on most chunks); the heaviest vehicle's weight where no
+        contact point switches."""
+        g = params[1]
+        loads = [W for p in traffic.passages for W, _ in p.vehicle.static_loads(g)]
+        switching = [W for W, on in zip(loads, self.structure.switching) if on and W > 0.0]
+        return min(switching) if switching else max(p.vehicle.weight(g) for p in traffic.passages)
 
     def window(self, params: tuple[Span, float], traffic: Traffic) -> tuple[float, float]:
         """(dt, tmax) of a run [s]."""
