@@ -62,7 +62,10 @@ def crossing(vehicle, N: int = 20):  # type: ignore[no-untyped-def]
 def rigid_road(vehicle):  # type: ignore[no-untyped-def]
     """The rigid road as the simulator's commands run it (model/axle_road.py ``axle_setup``, N = 0:
     no span modes, the vehicle alone on the approach): the paper's bump met at t = 0.5 s, 5 s."""
-    span, traffic, structure = axle_setup(vehicle, Parameters(), 0, Scenario(V=V, tmax=5.0)) if isinstance(vehicle, BodiesOnAxles) else rigid_quarter_car(vehicle)
+    if isinstance(vehicle, BodiesOnAxles):
+        span, traffic, structure = axle_setup(vehicle, Parameters(), 0, Scenario(V=V, tmax=5.0))
+    else:
+        span, traffic, structure = rigid_quarter_car(vehicle)
     return lambda: simulate_crossing(span, traffic, structure=structure)
 
 

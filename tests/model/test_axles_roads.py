@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 from wheelhop.model.physics.crossing import CrossingStructure
@@ -110,9 +111,11 @@ def test_energy_balance_with_the_convective_work() -> None:
     assert abs(r.integral("convective_work")) > 100 * abs(residual)
 
 
-def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
-    """truck-2 over a 6 cm bump on a rigid road (kept on the approach: off the span the deck is
-    rigid), unilateral tyres: both axles lift off, each on its own, the rear one V / l later. The
+@pytest.mark.parametrize("N", [0, 1])
+def test_a_rigid_road_with_lift_off_per_axle_against_a_reference(N: int) -> None:
+    """truck-2 over a 6 cm bump on a rigid road (N = 0: no span modes, the vehicle alone, as
+    ``axle_setup`` runs the rigid road; N = 1: kept on the approach of a span, off which the deck
+    is rigid), unilateral tyres: both axles lift off, each on its own, the rear one V / l later. The
     model against the vehicle's ODE written here with one contact state per axle, switched at
     events by solve_ivp (lift-off at R = 0, touch-down when the tyre is compressed and pressing);
     both to tolerance 1e-10."""
@@ -122,8 +125,9 @@ def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
     start, length, height = 20.0 + V * 0.2, 0.5, 0.06
     traffic = Traffic(passages=(Passage(car, V=V, entry=10.0),), road=ParabolicBump(length, height, start=start), approach=V * 10.0 + 20.0,
                       duration=1.2)  # fmt: skip
-    r = simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(car).kind,)), solver=IDAS(rtol=1e-10, atol=1e-13))
-    assert np.all(r.signals["position"] < 0.0)  # never on the span
+    r = simulate_crossing(Span(), traffic, structure=CrossingStructure(N=N, kinds=(Passage(car).kind,)), solver=IDAS(rtol=1e-10, atol=1e-13))
+    assert np.all(r.signals["position"] < 0.0) and r.x.shape[1] == 2 * N + 8  # never on the span; the modes' states, then the vehicle's
+    y_of = r.x[:, 2 * N :]
 
     def ground(t: float) -> tuple[np.ndarray, np.ndarray]:
         xi = 20.0 - d + V * t
@@ -136,7 +140,7 @@ def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
         return np.where(contact, R_if, np.minimum(np.array([x.k_tyre for x in car.axles]) * defl, R_if))
 
     contact = np.ones(2, bool)
-    t_end, y, t0 = 1.2, r.x[0, 2:], 0.0
+    t_end, y, t0 = 1.2, y_of[0], 0.0
     kinks = sorted({(start - 20.0 + di) / V for di in d} | {(start + length - 20.0 + di) / V for di in d})
     switches: list[tuple[float, int, str]] = []
     T = []
@@ -164,10 +168,10 @@ def test_a_rigid_road_with_lift_off_per_axle_against_a_reference() -> None:
     assert [(i, n) for _, i, n in got] == [(i, n) for _, i, n in switches]
     np.testing.assert_allclose([g[0] for g in got], [s[0] for s in switches], rtol=0.0, atol=1e-9)
     # The states at the output points, from the pieces of the reference.
-    scale = np.max(np.abs(r.x[:, 2:]), axis=0)
+    scale = np.max(np.abs(y_of), axis=0)
     for k in range(0, r.t.size, 50):
         piece = next(s for s in T if s.t[0] <= r.t[k] <= s.t[-1])
-        assert np.all(np.abs(r.x[k, 2:] - piece.sol(r.t[k])) <= 1e-6 * scale)
+        assert np.all(np.abs(y_of[k] - piece.sol(r.t[k])) <= 1e-6 * scale)
 
 
 def test_the_paper_road_fixed_vehicle_loads_the_beam_at_each_axle() -> None:

@@ -609,3 +609,24 @@ def test_body_acceleration_peak_is_the_peak() -> None:
     summary = r.summary()
     assert summary["max_deck_deflection"] >= summary["max_midspan_deflection"] > 0.0
     assert 0.0 <= summary["max_deck_deflection_x"] <= SPAN.L and r.t[0] <= summary["max_midspan_deflection_t"] <= r.t[-1]
+
+
+def test_no_span_modes_is_the_rigid_road_of_the_quarter_car() -> None:
+    """N = 0: the crossing model without span modes is the vehicle alone on the rigid road. The
+    paper's quarter car over the paper's bump (met at 0.5 s, 100 km/h) against its own model
+    (``simulate``, N = 0), both by IDAS at rtol 1e-10: the same eight switches to 1e-8 s (their
+    location's tolerance, 1e-10 s, and the two models' rounding: measured within 1e-10 s); the
+    default solver is Adams (no span modes count as fast), its switches within 1e-7 s (its
+    default tolerances: measured within 1e-8 s)."""
+    V = 100.0 / 3.6
+    tight = IDAS(rtol=1e-10, atol=1e-13)
+    q = simulate(Parameters(), Scenario(V=V, tmax=2.0), structure=Structure(N=0), solver=tight)
+    bump = ParabolicBump(0.8, 0.15, start=20.0 + V * 0.5)
+    traffic = Traffic(passages=(Passage(Vehicle(), V=V, entry=10.0),), road=bump, approach=V * 10.0 + 20.0, duration=2.0)
+    r = simulate_crossing(SPAN, traffic, structure=CrossingStructure(N=0), solver=tight)
+    assert r.x.shape[1] == 4 and np.all(r.signals["position"] < 0.0)
+    assert [e.name for e in r.switches()] == [e.name for e in q.switches] and len(q.switches) == 8
+    np.testing.assert_allclose([e.t for e in r.switches()], [e.t for e in q.switches], rtol=0.0, atol=1e-8)
+    default = simulate_crossing(SPAN, traffic, structure=CrossingStructure(N=0))
+    assert default.stats["scheme"].startswith("CVODES, Adams")
+    np.testing.assert_allclose([e.t for e in default.switches()], [e.t for e in q.switches], rtol=0.0, atol=1e-7)
