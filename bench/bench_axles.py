@@ -12,6 +12,7 @@ Run: ``python bench/bench_axles.py [--no-curve]``; the figures go to ``bench/res
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import sys
 import time
@@ -29,6 +30,7 @@ from wheelhop.model.physics.vehicle_library import built_in
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.solvers.exponential import Exponential
 from wheelhop.model.solvers.simulate import simulate
 from wheelhop.model.traffic import Traffic
 
@@ -104,6 +106,24 @@ def half_car_ratios(results: Results) -> None:
         results.value(f"{title}, paper's bump, 5 s: half-car / quarter car (default path), CPU", round(cpu_h / cpu_q, 3), "x", f"<= {limit:g}x")
         print(f"  {title:<20} quarter car {cpu_q:6.3f} s CPU ({wall_q:.3f} wall), half car {cpu_h:6.3f} s CPU ({wall_h:.3f} wall):"
               f" {cpu_h / cpu_q:.2f}x  target <= {limit:g}x: {'OK' if cpu_h <= limit * cpu_q else 'MISSED'}")  # fmt: skip
+        if limit == 2.0:
+            rigid_alternatives(results, cpu_q)
+
+
+def rigid_alternatives(results: Results, cpu_q: float) -> None:
+    """The half car on the rigid road the other ways, against the same quarter car: the
+    exponential integrator (Auto's choice while the rigid road carried a span mode), and the
+    vehicle kept on a span's approach with one mode at rest (N = 1: the state 10 entries, not 8)."""
+    car = built_in("half-car")
+    span, traffic, structure = axle_setup(car, Parameters(), 0, Scenario(V=V, tmax=5.0))
+    for name, run in (
+        ("exponential integrator (N = 0)", lambda: simulate_crossing(span, traffic, structure=structure, solver=Exponential())),
+        ("a span mode at rest (N = 1), default solver", lambda: simulate_crossing(span, traffic, structure=dataclasses.replace(structure, N=1))),
+    ):
+        cpu, wall, r = timed(run)
+        results.time(f"rigid road, paper's bump, 5 s: half-car, {name}", cpu, wall, scheme=r.stats["scheme"].split(",")[0])
+        results.value(f"rigid road, paper's bump, 5 s: half-car, {name} / quarter car (default path), CPU", round(cpu / cpu_q, 3), "x")
+        print(f"    half car, {name:<44} {cpu:6.3f} s CPU ({wall:.3f} wall): {cpu / cpu_q:.2f}x  ({r.stats['scheme'].split(',')[0]})")
 
 
 def main(results: Results) -> None:
@@ -135,8 +155,6 @@ def main(results: Results) -> None:
 
 def amplification_curve(results: Results) -> None:
     """The tractor-semitrailer's amplification over 60 speeds on 2 workers (start-up included)."""
-    import dataclasses
-
     from wheelhop.analysis.studies.bridge import speed_sweep
     from wheelhop.analysis.studies.bridge_case import BridgeCase
 

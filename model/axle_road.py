@@ -9,9 +9,9 @@ a vehicle with axles runs on it through the crossing model
 - N = 0, the rigid road: the vehicle drives the profile, the front axle reading it at V t and
   axle i at V t - d_i (d_i its distance behind the front axle), so each axle meets a bump at its
   own time (a road sampled from xi = 0, as ISO 8608's, is read from the last axle's start: the
-  front axle at d_n + V t, :func:`road_lead`). The crossing model has no rigid road of its own (it
-  needs a span): the vehicle is kept on the rigid approach of a span it never reaches, whose one
-  mode stays at rest.
+  front axle at d_n + V t, :func:`road_lead`). The crossing model runs it with no span modes
+  (``CrossingStructure(N=0)``: the vehicle's states alone), the vehicle on the approach of a span
+  it never reaches.
 - N > 0, the paper's deformable road: the beam of length L (the paper's section, foundation and
   load width) under the vehicle, its centre of gravity fixed above mid-span, axle i's patch loading
   the beam at L/2 + its position, the road moving beneath. ``N`` counts the paper's symmetric modes

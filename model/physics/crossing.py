@@ -94,7 +94,8 @@ class CrossingStructure(Checked):
     Parameters
     ----------
     N : int
-        Number of span modes, all of them: sin(k pi x / L), k = 1..N.
+        Number of span modes, all of them: sin(k pi x / L), k = 1..N; 0: none, the vehicles alone
+        on the rigid road (the deck is rigid everywhere; the state is the vehicles').
     kinds : tuple of str
         The vehicles' kinds in order, names in :data:`~wheelhop.model.physics.vehicles.VEHICLES`
         (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ``"axles"``, ...).

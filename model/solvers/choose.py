@@ -107,7 +107,8 @@ class _Delegating:
 class Auto(_Delegating, SundialsSettings):
     """CVODES-Adams for an oscillatory model, the exponential integrator where its modes are fast,
     IDAS-BDF for a stiff one: :func:`select` on the problem's facts (the quarter car's: the linear
-    model's eigenvalues at the static state, in contact; a crossing's: its modes count as fast).
+    model's eigenvalues at the static state, in contact; a crossing's: its modes count as fast,
+    and with no span modes, N = 0, the vehicles alone as oscillatory).
 
     Its settings (:class:`~wheelhop.model.solvers.idas.SundialsSettings`) are passed to IDAS and
     CVODES, the driver loop's to the exponential integrator, whose accuracy is fixed by its two

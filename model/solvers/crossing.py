@@ -529,7 +529,7 @@ def simulate_crossing(
         :class:`~wheelhop.model.solvers.idas.IDAS`, :class:`~wheelhop.model.solvers.idas.CVODES`
         or :class:`~wheelhop.model.solvers.exponential.Exponential`; default
         :class:`~wheelhop.model.solvers.choose.Auto` (the exponential integrator, or Adams with a
-        moving mass or above 1 ms: :func:`~wheelhop.model.solvers.choose.select`), named in
+        moving mass, above 1 ms or with no span modes: :func:`~wheelhop.model.solvers.choose.select`), named in
         ``result.stats["scheme"]``; with a riding mass its ``atol`` is tightened to
         ``rtol g / omega_N^2`` so that the contact force is as accurate as the displacements
         (a solver given here keeps its own tolerances).
