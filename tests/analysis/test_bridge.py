@@ -197,3 +197,12 @@ def test_bridge_speeds_in_alpha(capsys: pytest.CaptureFixture[str]) -> None:
     found = run_json(capsys, "bridge", "--vehicle", "force", "--modes", "2", "--speeds", "alpha=0.1:0.2:0.1", "--workers", "1")
     assert [r["alpha"] for r in found["rows"]] == pytest.approx([0.1, 0.2], rel=1e-12)
     assert main(["bridge", "--speeds", "10:alpha=0.2:1"]) == 2
+
+
+def test_a_bridge_needs_span_modes(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """``--modes 0`` (the crossing model's rigid road, no span) is refused for a bridge: one line on
+    stderr, exit 2, nothing written."""
+    out = tmp_path / "b.png"
+    assert main(["bridge", "--modes", "0", "--plot", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--modes" in err and "must be >= 1" in err and not out.exists()
