@@ -80,7 +80,8 @@ class BridgeCase:
 
     def __post_init__(self) -> None:
         if self.structure.N == 0:  # the crossing model's N = 0 is the rigid road, no bridge
-            raise ParameterError("N", 0, "must be >= 1 for a bridge crossing (N = 0, no span modes, is the rigid road)")
+            upper = next(f for f in dataclasses.fields(CrossingStructure) if f.name == "N").metadata["upper"]
+            raise ParameterError("N", 0, f"must be an integer from 1 to {upper} for a bridge crossing (N = 0, no span modes, is the rigid road)")
         object.__setattr__(self, "structure", self.structure.fitted(self.passages))  # the vehicles' kinds and shapes
         self.traffic()  # checks the settings and builds the road now, not in a worker
 

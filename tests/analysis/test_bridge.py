@@ -205,4 +205,4 @@ def test_a_bridge_needs_span_modes(capsys: pytest.CaptureFixture[str], tmp_path:
     out = tmp_path / "b.png"
     assert main(["bridge", "--modes", "0", "--plot", str(out)]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "--modes" in err and "must be >= 1" in err and not out.exists()
+    assert len(err.splitlines()) == 1 and "--modes = 0: must be an integer from 1 to 400" in err and not out.exists()
