@@ -12,22 +12,25 @@ Run: ``python bench/bench_axles.py [--no-curve]``; the figures go to ``bench/res
 
 from __future__ import annotations
 
+import dataclasses
 import statistics
 import sys
 import time
 
 from common import Results, cpu_time, machine
 
-from wheelhop.model.physics.axles import Axle, axle_vehicle
+from wheelhop.model.axle_road import axle_setup
+from wheelhop.model.physics.axles import Axle, BodiesOnAxles, axle_vehicle
 from wheelhop.model.physics.crossing import CrossingStructure
 from wheelhop.model.physics.equations import Structure
-from wheelhop.model.physics.parameters import Road, Vehicle
+from wheelhop.model.physics.parameters import Parameters, Road, Vehicle
 from wheelhop.model.physics.roads import ParabolicBump
 from wheelhop.model.physics.span import Span
 from wheelhop.model.physics.vehicle_library import built_in
 from wheelhop.model.physics.vehicles import Passage
 from wheelhop.model.scenario import Scenario
 from wheelhop.model.solvers.crossing import simulate_crossing
+from wheelhop.model.solvers.exponential import Exponential
 from wheelhop.model.solvers.simulate import simulate
 from wheelhop.model.traffic import Traffic
 
@@ -59,10 +62,20 @@ def crossing(vehicle, N: int = 20):  # type: ignore[no-untyped-def]
 
 
 def rigid_road(vehicle):  # type: ignore[no-untyped-def]
+    """The rigid road as the simulator's commands run it (model/axle_road.py ``axle_setup``, N = 0:
+    no span modes, the vehicle alone on the approach): the paper's bump met at t = 0.5 s, 5 s."""
+    if isinstance(vehicle, BodiesOnAxles):
+        span, traffic, structure = axle_setup(vehicle, Parameters(), 0, Scenario(V=V, tmax=5.0))
+    else:
+        span, traffic, structure = rigid_quarter_car(vehicle)
+    return lambda: simulate_crossing(span, traffic, structure=structure)
+
+
+def rigid_quarter_car(vehicle):  # type: ignore[no-untyped-def]
     # The paper's bump (L_E, h_E), met at t = 0.5 s: the vehicle starts V entry before the span, at xi = approach - V entry = 20 m.
     bump = ParabolicBump(0.8, 0.15, start=20.0 + V * 0.5)
     traffic = Traffic(passages=(Passage(vehicle, V=V, entry=10.0),), road=bump, approach=V * 10.0 + 20.0, duration=5.0)
-    return lambda: simulate_crossing(Span(), traffic, structure=CrossingStructure(N=1, kinds=(Passage(vehicle).kind,)))
+    return Span(), traffic, CrossingStructure(N=0, kinds=(Passage(vehicle).kind,))
 
 
 def paper_road(vehicle, N: int = 5):  # type: ignore[no-untyped-def]
@@ -93,6 +106,24 @@ def half_car_ratios(results: Results) -> None:
         results.value(f"{title}, paper's bump, 5 s: half-car / quarter car (default path), CPU", round(cpu_h / cpu_q, 3), "x", f"<= {limit:g}x")
         print(f"  {title:<20} quarter car {cpu_q:6.3f} s CPU ({wall_q:.3f} wall), half car {cpu_h:6.3f} s CPU ({wall_h:.3f} wall):"
               f" {cpu_h / cpu_q:.2f}x  target <= {limit:g}x: {'OK' if cpu_h <= limit * cpu_q else 'MISSED'}")  # fmt: skip
+        if limit == 2.0:
+            rigid_alternatives(results, cpu_q)
+
+
+def rigid_alternatives(results: Results, cpu_q: float) -> None:
+    """The half car on the rigid road the other ways, against the same quarter car: the
+    exponential integrator (Auto's choice while the rigid road carried a span mode), and the
+    vehicle kept on a span's approach with one mode at rest (N = 1: the state 10 entries, not 8)."""
+    car = built_in("half-car")
+    span, traffic, structure = axle_setup(car, Parameters(), 0, Scenario(V=V, tmax=5.0))
+    for name, run in (
+        ("exponential integrator (N = 0)", lambda: simulate_crossing(span, traffic, structure=structure, solver=Exponential())),
+        ("a span mode at rest (N = 1), default solver", lambda: simulate_crossing(span, traffic, structure=dataclasses.replace(structure, N=1))),
+    ):
+        cpu, wall, r = timed(run)
+        results.time(f"rigid road, paper's bump, 5 s: half-car, {name}", cpu, wall, scheme=r.stats["scheme"].split(",")[0])
+        results.value(f"rigid road, paper's bump, 5 s: half-car, {name} / quarter car (default path), CPU", round(cpu / cpu_q, 3), "x")
+        print(f"    half car, {name:<44} {cpu:6.3f} s CPU ({wall:.3f} wall): {cpu / cpu_q:.2f}x  ({r.stats['scheme'].split(',')[0]})")
 
 
 def main(results: Results) -> None:
@@ -124,8 +155,6 @@ def main(results: Results) -> None:
 
 def amplification_curve(results: Results) -> None:
     """The tractor-semitrailer's amplification over 60 speeds on 2 workers (start-up included)."""
-    import dataclasses
-
     from wheelhop.analysis.studies.bridge import speed_sweep
     from wheelhop.analysis.studies.bridge_case import BridgeCase
 

@@ -95,7 +95,8 @@ class CrossingStructure(Checked):
     Parameters
     ----------
     N : int
-        Number of span modes, all of them: sin(k pi x / L), k = 1..N.
+        Number of span modes, all of them: sin(k pi x / L), k = 1..N; 0: none, the vehicles alone
+        on the rigid road (the deck is rigid everywhere; the state is the vehicles').
     kinds : tuple of str
         The vehicles' kinds in order, names in :data:`~wheelhop.model.physics.vehicles.VEHICLES`
         (``"quarter-car"``, ``"sprung-mass"``, ``"force"``, ``"mass"``, ``"axles"``, ...).
@@ -111,7 +112,7 @@ class CrossingStructure(Checked):
         under the paper's rule is unilateral).
     """
 
-    N: int = integer(20, "number of span modes", minimum=1, maximum=400)
+    N: int = integer(20, "number of span modes", minimum=0, maximum=400)
     kinds: tuple[str, ...] = field(default=("quarter-car",))
     shapes: tuple[tuple[int, ...], ...] = field(default=())
     pressure_law: str = choice("uniform", "pressure law over the contact patch", PRESSURE_LAWS.choices)
@@ -165,6 +166,8 @@ def harmonics(theta: ca.SX, N: int) -> tuple[ca.SX, ca.SX]:
     """(sin k theta, cos k theta) for k = 1..N, by the angle-addition recurrence from one sine and
     one cosine (the trigonometric calls had been most of the right-hand side's cost; the
     recurrence's rounding grows like k eps)."""
+    if N == 0:
+        return ca.SX(0, 1), ca.SX(0, 1)
     s1, c1 = ca.sin(theta), ca.cos(theta)
     S, C = [s1], [c1]
     for _ in range(N - 1):

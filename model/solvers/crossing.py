@@ -254,8 +254,14 @@ class CrossingProblem:
         """For the solver choice: the span's modes and each vehicle's own dynamics are exact in
         the exponential integrator whatever their frequency (they count as fast), their coupling
         a remainder - but for a moving mass in contact, which changes the modes' inertia (measured
-        with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late)."""
+        with a mass of half the span's: DAF +1.2 % off, a lift-off 1.7 ms late). With no span
+        modes (N = 0, the rigid road) the vehicles run alone and count as oscillatory, not fast
+        (Adams, as the quarter car's default; their eigenvalues are not computed here: the
+        facts are per parameter set, the vehicles' values per traffic)."""
         split = "a moving mass couples the modes' inertia" if self.structure.riding else None
+        if self.model.N == 0:
+            # Measured, the half car over the paper's bump, 5 s: Adams 0.065 s, the exponential 0.08 s (CPU).
+            return SchemeFacts(0.0, 0.0, "no span modes, the vehicles alone on the rigid road", split)
         return SchemeFacts(0.0, math.inf, "the span's modes exact", split)
 
     # -- numbers of a run ------------------------------------------------------------------------------
@@ -294,8 +300,15 @@ class CrossingProblem:
         return np.array(values, dtype=float)
 
     def load_scale(self, params: tuple[Span, float], traffic: Traffic) -> float:
-        """The heaviest vehicle's weight [N], the scale of the guards."""
-        return max(p.vehicle.weight(params[1]) for p in traffic.passages)
+        """The scale of the guards [N]: the least static load of a contact point that can switch,
+        as the quarter car's static tyre load is its (a solver's ``screen`` is a fraction of it:
+        the heaviest vehicle's weight had screened a half car's axles at twice the quarter car's
+        level, calling CasADi's events on most chunks); the heaviest vehicle's weight where no
+        contact point switches."""
+        g = params[1]
+        loads = [W for p in traffic.passages for W, _ in p.vehicle.static_loads(g)]
+        switching = [W for W, on in zip(loads, self.structure.switching) if on and W > 0.0]
+        return min(switching) if switching else max(p.vehicle.weight(g) for p in traffic.passages)
 
     def window(self, params: tuple[Span, float], traffic: Traffic) -> tuple[float, float]:
         """(dt, tmax) of a run [s]."""
@@ -524,7 +537,7 @@ def simulate_crossing(
         :class:`~wheelhop.model.solvers.idas.IDAS`, :class:`~wheelhop.model.solvers.idas.CVODES`
         or :class:`~wheelhop.model.solvers.exponential.Exponential`; default
         :class:`~wheelhop.model.solvers.choose.Auto` (the exponential integrator, or Adams with a
-        moving mass or above 1 ms: :func:`~wheelhop.model.solvers.choose.select`), named in
+        moving mass, above 1 ms or with no span modes: :func:`~wheelhop.model.solvers.choose.select`), named in
         ``result.stats["scheme"]``; with a riding mass its ``atol`` is tightened to
         ``rtol g / omega_N^2`` so that the contact force is as accurate as the displacements
         (a solver given here keeps its own tolerances).
