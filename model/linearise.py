@@ -21,7 +21,8 @@ deviations from the static state:
 
 from __future__ import annotations
 
-import control
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from wheelhop.model.arguments import checked
@@ -32,6 +33,9 @@ from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import static_state
 from wheelhop.model.solvers.problem import problem_for
+
+if TYPE_CHECKING:  # python-control is imported where a StateSpace is built: a second to load (scipy.signal, matplotlib)
+    import control
 
 INPUTS = ("road_velocity", "u")
 OUTPUTS = ("body_acc", "Q_dyn", "travel", "tyre_deflection", "wC")
@@ -65,6 +69,22 @@ def linearise(
         [m/s] and ``u`` [N]; outputs ``body_acc``, ``Q_dyn``, ``travel``, ``tyre_deflection``,
         ``wC`` (see the module docstring).
     """
+    import control
+
+    A, B, C, D, states = linear_matrices(params, structure, state, cache)
+    return control.ss(A, B, C, D, states=states, inputs=list(INPUTS), outputs=list(OUTPUTS), name="wheelhop")
+
+
+@checked()
+def linear_matrices(
+    params: Parameters,
+    structure: Structure | None = None,
+    state: ContactState = ContactState.CONTACT,
+    cache: Cache | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, list[str]]:
+    """The matrices of :func:`linearise` without python-control: ``(A, B, C, D, states)``, inputs
+    :data:`INPUTS` and outputs :data:`OUTPUTS` in their order (for the linear controllers, which
+    need no StateSpace)."""
     if not isinstance(params, Parameters):
         raise ParameterError("params", type(params).__name__, "must be a Parameters")
     if not isinstance(state, ContactState):
@@ -86,7 +106,7 @@ def linearise(
     C_aug = np.column_stack([C, -Dr])
     D_aug = np.column_stack([-Drd, Du])
     states = model.state_names() + ["z_r"]
-    return control.ss(A_aug, B_aug, C_aug, D_aug, states=states, inputs=list(INPUTS), outputs=list(OUTPUTS), name="wheelhop")
+    return A_aug, B_aug, C_aug, D_aug, states
 
 
 @checked()

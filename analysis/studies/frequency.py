@@ -10,9 +10,8 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 
 from wheelhop.model.arguments import FREQUENCIES, checked
@@ -20,6 +19,9 @@ from wheelhop.model.linearise import OUTPUTS, linearise
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters, to_kmh
 from wheelhop.model.scenario import SPEED
+
+if TYPE_CHECKING:  # python-control is imported where it is used: a second to load (scipy.signal, matplotlib)
+    import control
 
 #: Units of each response per metre of road height.
 UNITS = {"body_acc": "(m/s^2)/m", "Q_dyn": "N/m", "travel": "m/m", "tyre_deflection": "m/m", "wC": "m/m"}
@@ -49,6 +51,8 @@ def frequency_response(sys: control.StateSpace, f_hz: np.ndarray, outputs: Seque
     f_hz = np.asarray(f_hz, dtype=float)
     omega = 2.0 * math.pi * f_hz
     road = sys.input_labels.index("road_velocity")
+    import control
+
     response = control.frequency_response(sys, omega)
     fresp = np.asarray(response.frdata)
     out = {}

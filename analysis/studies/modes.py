@@ -13,15 +13,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
 from wheelhop.model.arguments import checked
 from wheelhop.model.linearise import mechanical_part
 from wheelhop.model.physics.parameters import Parameters
+
+if TYPE_CHECKING:  # for the type hints only: python-control takes a second to import (scipy.signal, matplotlib)
+    import control
 
 # Imaginary parts below this fraction of the modulus are treated as a real pole; moduli below
 # this fraction of the largest as a pole at zero.

@@ -17,9 +17,8 @@ import math
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import control
 import numpy as np
 import scipy.linalg
 from scipy.special import ndtr
@@ -35,6 +34,9 @@ from wheelhop.model.physics.parameters import Parameters, to_kmh
 from wheelhop.model.scenario import SPEED, Scenario
 from wheelhop.model.solvers.base import Solver
 from wheelhop.model.solvers.simulate import simulate
+
+if TYPE_CHECKING:  # for the type hints only: python-control takes a second to import (scipy.signal, matplotlib)
+    import control
 
 #: Order of the Butterworth low-pass that ends the road band in the Lyapunov solve.
 LOWPASS_ORDER = 6

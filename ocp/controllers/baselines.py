@@ -1,8 +1,8 @@
 """Baseline controllers of the active suspension: skyhook, LQR and preview LQR.
 
 - :class:`Skyhook`: u = c_sky * body velocity (a damper to the sky).
-- :class:`LQR`: continuous-time ``control.lqr`` on the road-relative linear model, sampled at the
-  output step.
+- :class:`LQR`: continuous-time LQR on the road-relative linear model (SciPy's Riccati solver, as
+  ``control.lqr`` without slycot), sampled at the output step.
 - :class:`PreviewLQR`: discrete LQR with the road preview as a delay chain of future road
   velocities in the state (Tomizuka's preview control).
 
@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import math
 
-import control
 import numpy as np
 import scipy.linalg
 
@@ -62,8 +61,9 @@ def output_cost(model: RelativeModel, weights: ControlWeights) -> tuple[np.ndarr
 
 @CONTROLLERS.register("lqr")
 class LQR(SampledController):
-    """Continuous-time LQR (``control.lqr``) on the road-relative linear model; no preview;
-    sampled at the output step."""
+    """Continuous-time LQR on the road-relative linear model; no preview; sampled at the output
+    step. The gain as ``control.lqr(A, B, Q, R, N)`` computes it without slycot (SciPy's
+    generalised Riccati solver), without importing python-control (a second at start)."""
 
     name = "lqr"
 
@@ -74,8 +74,11 @@ class LQR(SampledController):
         Q = Cz.T @ Cz
         R = np.array([[Dz @ Dz + weights.w_u]])
         N = (Cz.T @ Dz)[:, None]
-        K, _, self.poles = control.lqr(self.model.A, self.model.B_u[:, None], Q, R, N)
-        self.K = np.asarray(K).ravel()
+        A, B, E = self.model.A, self.model.B_u[:, None], np.eye(self.model.A.shape[0])
+        P = scipy.linalg.solve_continuous_are(A, B, Q, R, s=N, e=E)
+        K = np.linalg.solve(R, B.T @ P @ E + N.T)
+        self.poles = scipy.linalg.eig(A - B @ K, E)[0]
+        self.K = K.ravel()
 
     def sample_time(self, case: ControlCase) -> float:
         return case.scenario.dt

@@ -1,7 +1,8 @@
 """The linear model in coordinates relative to the road, continuous and sampled, for the linear
 controllers (LQR, preview LQR, MPC).
 
-The linear model of :func:`~wheelhop.model.linearise.linearise` carries the road height z_r as a
+The linear model of :func:`~wheelhop.model.linearise.linearise` (its matrices,
+:func:`~wheelhop.model.linearise.linear_matrices`: no python-control here) carries the road height z_r as a
 state with a pole at zero: a constant road height only shifts the equilibrium (the car moves up
 with the road, u1 and u2 fall by z_r, the beam is unchanged). In the coordinates
 x_rel = (x - x0) + z_r [1, 1, 0, ...] that shift is removed, the model is asymptotically stable
@@ -20,7 +21,7 @@ import scipy.linalg
 from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.errors import SolverError
-from wheelhop.model.linearise import linearise
+from wheelhop.model.linearise import INPUTS, OUTPUTS, linear_matrices
 from wheelhop.model.physics.equations import Structure
 from wheelhop.model.physics.parameters import Parameters
 from wheelhop.model.physics.statics import StaticState, static_state
@@ -66,15 +67,14 @@ def relative_model(
 ) -> RelativeModel:
     """The linear model about the static state in road-relative coordinates (``static``: that
     state, if already solved, as a :class:`~wheelhop.ocp.case.ControlCase` holds it)."""
-    sys = linearise(params, structure, cache=cache)
-    A, B, C, D = (np.asarray(m) for m in (sys.A, sys.B, sys.C, sys.D))
+    A, B, C, D, _ = linear_matrices(params, structure, cache=cache)
     n = A.shape[0] - 1
     shift = np.zeros(n)
     shift[:2] = -1.0  # road up by z: u1 and u2 (positive down) fall by z
     residual = A[:n, :n] @ shift + A[:n, n]
     if np.max(np.abs(residual)) > 1e-8 * np.max(np.abs(A)):
         raise SolverError("the road-height shift is not an equilibrium direction of the linear model", 0.0, "contact")
-    iv, iu = sys.input_labels.index("road_velocity"), sys.input_labels.index("u")
+    iv, iu = INPUTS.index("road_velocity"), INPUTS.index("u")
     return RelativeModel(
         A=A[:n, :n],
         B_u=B[:n, iu],
@@ -82,7 +82,7 @@ def relative_model(
         C=C[:, :n],
         D_u=D[:, iu],
         D_w=D[:, iv],
-        outputs=tuple(sys.output_labels),
+        outputs=OUTPUTS,
         shift=shift,
         x0=(static or static_state(params, structure)).x0,
     )

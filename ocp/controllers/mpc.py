@@ -108,9 +108,12 @@ class MPC(PreviewLQR):
         A[:H, :H], A[:H, H : 2 * H] = Tu * lim.u_max / lim.travel_max, -np.eye(H)
         A[H : 2 * H, :H], A[H : 2 * H, H : 2 * H] = -Tu * lim.u_max / lim.travel_max, -np.eye(H)
         A[2 * H :, :H], A[2 * H :, 2 * H :] = Fu * lim.u_max / self._Q0, np.eye(H)
-        self._H, self._A = Hfull, A
+        # The QP's matrices are the same at every sample (a time-invariant model): converted to
+        # CasADi once (converting the two 150 x 150 arrays per call was half the MPC's time), with
+        # their structural zeros dropped; qpOASES hot-starts from the previous sample's active set.
+        self._H, self._A = ca.sparsify(ca.DM(Hfull)), ca.sparsify(ca.DM(A))
         with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
-            self._solver = ca.conic("mpc", "qpoases", {"h": ca.DM(Hfull).sparsity(), "a": ca.DM(A).sparsity()},
+            self._solver = ca.conic("mpc", "qpoases", {"h": self._H.sparsity(), "a": self._A.sparsity()},
                                     {"printLevel": "none", "error_on_fail": False})  # fmt: skip
 
     def report(self) -> dict[str, float]:

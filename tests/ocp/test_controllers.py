@@ -66,6 +66,10 @@ def test_lqr_is_continuous_lqr(small_bump) -> None:
     closed = m.A - np.outer(m.B_u, c.K)
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(closed)), np.sort_complex(np.asarray(c.poles)), rtol=1e-8)
     assert np.linalg.eigvals(closed).real.max() < 0
+    # The gain against python-control's LQR on the same weights (the controller no longer imports it).
+    Cz, Dz, _ = output_cost(m, ControlWeights())
+    K_ref, _, _ = control.lqr(m.A, m.B_u[:, None], Cz.T @ Cz, np.array([[Dz @ Dz + ControlWeights().w_u]]), (Cz.T @ Dz)[:, None])
+    np.testing.assert_allclose(c.K, np.asarray(K_ref).ravel(), rtol=1e-9, atol=1e-12 * np.abs(c.K).max())
 
 
 def test_skyhook_damps_the_body(small_bump) -> None:
