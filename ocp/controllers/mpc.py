@@ -1,6 +1,11 @@
 """Receding-horizon linear MPC with road preview: a condensed QP solved by CasADi's qpOASES
 interface each sample, with the tyre-force and travel constraints softened by slacks (so that a
-sample never fails; the slacks are reported)."""
+sample never fails; the slacks are reported).
+
+Where no constraint is active the QP needs no solver: the unconstrained minimiser (the slacks at
+zero, the forces from the Cholesky factor of the force Hessian, factorised once) satisfies every
+bound and constraint, and is then the strictly convex QP's unique optimum. qpOASES (hot-started
+from its last active set) runs at the other samples, where a limit binds."""
 
 from __future__ import annotations
 
@@ -23,12 +28,13 @@ from wheelhop.ocp.settings import ControlWeights
 
 @dataclass
 class MPCStats:
-    """Per-sample statistics of the MPC: solve times [s], the largest slack (relative to travel_max
-    or Q0) [-], solver failures."""
+    """Per-sample statistics of the MPC: solve times [s] (the unconstrained check included), the
+    largest slack (relative to travel_max or Q0) [-], solver failures, samples solved by qpOASES."""
 
     solve_times: list[float] = field(default_factory=list)
     max_slack: float = 0.0
     failures: int = 0
+    qp_solves: int = 0  # samples where a constraint was active and qpOASES ran
 
 
 @CONTROLLERS.register("mpc")
@@ -112,12 +118,14 @@ class MPC(PreviewLQR):
         # CasADi once (converting the two 150 x 150 arrays per call was half the MPC's time), with
         # their structural zeros dropped; qpOASES hot-starts from the previous sample's active set.
         self._H, self._A = ca.sparsify(ca.DM(Hfull)), ca.sparsify(ca.DM(A))
+        self._A_dense, self._force_factor = A, scipy.linalg.cho_factor(Hfull[:H, :H])
         with native_stderr_silenced(stdout=True):  # qpOASES prints a banner
             self._solver = ca.conic("mpc", "qpoases", {"h": self._H.sparsity(), "a": self._A.sparsity()},
                                     {"printLevel": "none", "error_on_fail": False})  # fmt: skip
 
     def report(self) -> dict[str, float]:
-        """The median QP time [s] and the largest slack [-] over the run."""
+        """The median solve time of a sample [s] (the unconstrained check, and qpOASES where a
+        constraint is active) and the largest slack [-] over the run."""
         times = np.array(self.stats.solve_times) if self.stats.solve_times else np.zeros(1)
         return {"mpc_step_median_s": float(np.median(times)), "mpc_max_slack": self.stats.max_slack}
 
@@ -136,15 +144,32 @@ class MPC(PreviewLQR):
         lbx = np.concatenate([np.full(H, -1.0), np.zeros(2 * H)])
         ubx = np.concatenate([np.full(H, 1.0), np.full(2 * H, np.inf)])
         started = time.perf_counter()
-        if self.stats.solve_times:
+        v = self._unconstrained(g, lba, uba, lbx, ubx)
+        if v is None:
+            v = self._qp(t, state, g, lba, uba, lbx, ubx)
+        self.stats.solve_times.append(time.perf_counter() - started)
+        v = v * scale
+        self.stats.max_slack = max(self.stats.max_slack, float((v[H:] / scale[H:]).max()))
+        return self.clip(float(v[0]))
+
+    def _unconstrained(self, g: np.ndarray, lba: np.ndarray, uba: np.ndarray, lbx: np.ndarray, ubx: np.ndarray) -> np.ndarray | None:
+        """The QP's optimum where no constraint is active (the module docstring), else None."""
+        H = self.horizon
+        v = np.concatenate([-scipy.linalg.cho_solve(self._force_factor, g[:H]), np.zeros(2 * H)])
+        Av = self._A_dense @ v
+        if np.all(v >= lbx) and np.all(v <= ubx) and np.all(Av >= lba) and np.all(Av <= uba):
+            return v
+        return None
+
+    def _qp(self, t: float, state: ContactState, g: np.ndarray, lba: np.ndarray, uba: np.ndarray, lbx: np.ndarray, ubx: np.ndarray) -> np.ndarray:
+        """The QP solved by qpOASES."""
+        if self.stats.qp_solves:
             sol = self._solver(h=self._H, g=g, a=self._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
         else:
             with native_stderr_silenced(stdout=True):  # qpOASES's banner on its first solve
                 sol = self._solver(h=self._H, g=g, a=self._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)
-        self.stats.solve_times.append(time.perf_counter() - started)
+        self.stats.qp_solves += 1
         if not self._solver.stats()["success"]:
             self.stats.failures += 1
             raise SolverError(f"MPC QP failed: {self._solver.stats().get('return_status')}", t, state.label)
-        v = np.array(sol["x"]).ravel() * scale
-        self.stats.max_slack = max(self.stats.max_slack, float((v[H:] / scale[H:]).max()))
-        return self.clip(float(v[0]))
+        return np.array(sol["x"]).ravel()

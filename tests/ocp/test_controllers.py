@@ -90,6 +90,28 @@ def test_mpc_respects_limits_on_a_small_bump(small_bump) -> None:
     assert np.median(mpc.stats.solve_times) < 0.05 and mpc.stats.failures == 0
 
 
+def test_mpc_skips_the_qp_only_at_its_optimum(paper: Parameters) -> None:
+    """Where the MPC takes the unconstrained minimiser without qpOASES, qpOASES on the same QP gives
+    the same point (to its tolerance); and over the paper's bump some samples do need the QP."""
+    road = Scenario(tmax=1.0)
+    mpc = MPC(ControlCase.build(paper, road, RIGID))
+    taken = []
+    check = mpc._unconstrained
+
+    def recording(*qp: np.ndarray) -> np.ndarray | None:
+        v = check(*qp)
+        if v is not None and len(taken) < 20:
+            taken.append((qp, v))
+        return v
+
+    mpc._unconstrained = recording  # type: ignore[method-assign]
+    simulate(paper, road, structure=RIGID, actuator=mpc)
+    assert len(taken) == 20 and 0 < mpc.stats.qp_solves < len(mpc.stats.solve_times)
+    for (g, lba, uba, lbx, ubx), v in taken:
+        x = np.array(mpc._solver(h=mpc._H, g=g, a=mpc._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]).ravel()
+        np.testing.assert_allclose(v, x, rtol=0, atol=1e-8)
+
+
 def test_unconstrained_mpc_is_the_preview_lqr(small_bump) -> None:
     """With no constraint active, the MPC's QP (horizon H, Riccati terminal cost) has the same
     minimiser as the preview LQR with H samples of preview: the two are built independently
