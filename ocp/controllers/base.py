@@ -126,6 +126,7 @@ class SampledController(Controller):
         self.Ts = Ts
         self.model: RelativeModel = relative_model(case.params, case.structure, case.static, self.cache)
         self.saturated = 0
+        self._heights: dict[float, float] | None = None  # the road under the wheel at the samples, by time
 
     def sample_time(self, case: ControlCase) -> float:
         """The sample time [s]: ``sample_time`` of the settings (the output step for the
@@ -136,6 +137,18 @@ class SampledController(Controller):
         return _samples(self.Ts, tmax)
 
     def road_height(self, t: float | np.ndarray) -> np.ndarray:
+        """Road height under the wheel [m]; at the samples (and t = 0) from one evaluation over them
+        all, made on the first call (the same values: the profile evaluated elementwise)."""
+        if np.ndim(t) == 0:
+            if self._heights is None:
+                times = np.concatenate([[0.0], self.sample_times(self.scenario.tmax)])
+                self._heights = dict(zip(times.tolist(), self._profile_height(times).tolist()))
+            h = self._heights.get(float(t))  # type: ignore[arg-type]
+            if h is not None:
+                return np.asarray(h)
+        return self._profile_height(t)
+
+    def _profile_height(self, t: float | np.ndarray) -> np.ndarray:
         return self.scenario.profile.height_at(self.scenario.V * np.asarray(t, dtype=float))
 
     def road_velocity(self, t: float | np.ndarray) -> np.ndarray:
