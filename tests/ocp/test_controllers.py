@@ -66,6 +66,10 @@ def test_lqr_is_continuous_lqr(small_bump) -> None:
     closed = m.A - np.outer(m.B_u, c.K)
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(closed)), np.sort_complex(np.asarray(c.poles)), rtol=1e-8)
     assert np.linalg.eigvals(closed).real.max() < 0
+    # The gain against python-control's LQR on the same weights (the controller no longer imports it).
+    Cz, Dz, _ = output_cost(m, ControlWeights())
+    K_ref, _, _ = control.lqr(m.A, m.B_u[:, None], Cz.T @ Cz, np.array([[Dz @ Dz + ControlWeights().w_u]]), (Cz.T @ Dz)[:, None])
+    np.testing.assert_allclose(c.K, np.asarray(K_ref).ravel(), rtol=1e-9, atol=1e-12 * np.abs(c.K).max())
 
 
 def test_skyhook_damps_the_body(small_bump) -> None:
@@ -84,6 +88,28 @@ def test_mpc_respects_limits_on_a_small_bump(small_bump) -> None:
     assert result.travel_max <= limits.travel_max + 2e-3  # linear model, nonlinear plant
     assert result.t_lc == 0.0
     assert np.median(mpc.stats.solve_times) < 0.05 and mpc.stats.failures == 0
+
+
+def test_mpc_skips_the_qp_only_at_its_optimum(paper: Parameters) -> None:
+    """Where the MPC takes the unconstrained minimiser without qpOASES, qpOASES on the same QP gives
+    the same point (to its tolerance); and over the paper's bump some samples do need the QP."""
+    road = Scenario(tmax=1.0)
+    mpc = MPC(ControlCase.build(paper, road, RIGID))
+    taken = []
+    check = mpc._unconstrained
+
+    def recording(*qp: np.ndarray) -> np.ndarray | None:
+        v = check(*qp)
+        if v is not None and len(taken) < 20:
+            taken.append((qp, v))
+        return v
+
+    mpc._unconstrained = recording  # type: ignore[method-assign]
+    simulate(paper, road, structure=RIGID, actuator=mpc)
+    assert len(taken) == 20 and 0 < mpc.stats.qp_solves < len(mpc.stats.solve_times)
+    for (g, lba, uba, lbx, ubx), v in taken:
+        x = np.array(mpc._solver(h=mpc._H, g=g, a=mpc._A, lba=lba, uba=uba, lbx=lbx, ubx=ubx)["x"]).ravel()
+        np.testing.assert_allclose(v, x, rtol=0, atol=1e-8)
 
 
 def test_unconstrained_mpc_is_the_preview_lqr(small_bump) -> None:
