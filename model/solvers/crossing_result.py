@@ -235,8 +235,22 @@ class CrossingResult:
             "accelerations_read": self.acceleration_note(),
             **dict(zip(("max_deck_acceleration", "max_deck_acceleration_x", "max_deck_acceleration_t"), self.deck_acceleration())),
             "vehicles": [self.vehicle_summary(j) for j in range(len(self.kinds))],
+            "vehicle_accelerations_read": self.vehicle_acceleration_note(),
             "events": [e.as_dict() for e in self.events],
         }
+
+    def vehicle_acceleration_note(self) -> str:
+        """How the vehicles' acceleration peaks (``body_acc_peak``) were read: at the output points,
+        with the angle the vehicles' fastest own mode turns between them (what a peak between two
+        points can differ by: at most a fraction 1 - cos(turn / 2) of a pure mode's amplitude)."""
+        own = [f for p in self.traffic.passages for f in p.vehicle.natural_frequencies()]
+        if not own:
+            return "at the output points (the vehicles have no modes of their own)"
+        f = max(own)
+        turn = 2.0 * math.pi * f * self.traffic.dt
+        return (f"at the output points, {1e3 * self.traffic.dt:g} ms apart: the vehicles' fastest own mode ({f:.3g} Hz) turns {turn:.2g} rad "
+                f"between them (a pure mode's peak read {100 * (1.0 - math.cos(turn / 2.0)):.2g} % low at most); what the deck's fast modes add "
+                f"through the tyres is read there too")  # fmt: skip
 
 
 @checked()

@@ -81,3 +81,23 @@ def test_a_pickled_result_reads_its_accelerations_at_the_output_points() -> None
     back = pickle.loads(pickle.dumps(r))
     assert back.reintegration is None and "output points only" in back.summary()["accelerations_read"]
     assert back.summary()["max_midspan_acceleration"] == pytest.approx(float(np.max(np.abs(r.signals["acc_mid"]))), rel=1e-12)
+
+
+def test_the_vehicles_peaks_say_how_far_off_the_output_points_can_be() -> None:
+    """A vehicle's body_acc_peak is read at the output points, and the summary says by how much a
+    peak can be missed: the fastest own mode of the vehicles (the half car's axle hop, from its
+    M, C, K here) and the angle it turns per step; a cosine sampled every ``turn`` rad has its
+    largest sample at least cos(turn / 2) of the peak (checked on a dense phase sweep)."""
+    from wheelhop.model.physics.vehicle_library import built_in
+
+    car = built_in("half-car")
+    traffic = Traffic(passages=(Passage(car, V=20.0),), dt=2e-3)
+    r = simulate_crossing(SPAN, traffic, structure=CrossingStructure(N=2).fitted(traffic.passages))
+    note = r.summary()["vehicle_accelerations_read"]
+    M, _, K = car.matrices()
+    f = float(np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(M, K)).real)) / (2 * math.pi))  # undamped, the fastest
+    turn = 2 * math.pi * max(car.natural_frequencies()) * traffic.dt
+    assert f"({max(car.natural_frequencies()):.3g} Hz)" in note and f"turns {turn:.2g} rad" in note
+    assert max(car.natural_frequencies()) == pytest.approx(f, rel=0.05)  # damped against undamped
+    worst = min(np.max(np.cos(phase + turn * np.arange(-3, 4))) for phase in np.linspace(0.0, turn, 101))
+    assert worst >= math.cos(turn / 2) - 1e-15 and f"{100 * (1 - math.cos(turn / 2)):.2g} % low at most" in note
