@@ -65,3 +65,24 @@ def test_every_quote_in_the_guide_names_a_recorded_figure() -> None:
     assert quotes, "the guide quotes no recorded figure"
     for target in quotes:
         bench_quote.quote(target)  # raises QuoteError on a stale quote
+
+
+def test_the_readmes_speed_figures_are_the_recorded_ones() -> None:
+    """Every figure in the README's Speed table is the recorded one (docs/readme_bench.py), and
+    the table has rows to check."""
+    import readme_bench
+
+    text = readme_bench.README.read_text(encoding="utf-8")
+    cells = readme_bench.CELL.findall(text)
+    assert len(cells) >= 10
+    for shown, target in cells:
+        assert shown == bench_quote.quote(target.strip())[0], target
+    assert readme_bench.rendered(text) == text
+
+
+def test_the_readme_writer_replaces_a_stale_figure() -> None:
+    import readme_bench
+
+    (shown, target), *_ = readme_bench.CELL.findall(readme_bench.README.read_text(encoding="utf-8"))
+    stale = f"| 1 h wall <!-- bench: {target} --> |"
+    assert readme_bench.rendered(stale) == f"| {shown} <!-- bench: {target} --> |"
