@@ -270,6 +270,7 @@ def test_an_infeasible_axle_ocp_is_a_row_with_its_least_violation(paper: Paramet
     assert row["least_violation"][0]["travel_needed_m"] > 0.10
 
 
+@pytest.mark.slow  # 17 s: the hybrid OCP with its homotopy, run by CI with the slow marker
 def test_the_hybrid_axle_ocp_lets_each_tyre_fly(paper: Parameters) -> None:
     """With the tight limits the OCP cannot keep the tyres on the road; the hybrid OCP (smoothed
     unilateral contact per axle, homotopy to 20 N) is solved instead, and its replay on the hybrid
