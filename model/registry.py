@@ -85,10 +85,16 @@ class Registry(Generic[T]):
     @checked()
     def temporarily(self, name: str, item: T) -> Iterator[T]:
         """Register ``item`` under ``name`` for the ``with`` block (over what the name stood for, if
-        anything), then restore the registry as it was, in its order::
+        anything), then restore the registry as it was, in its order.
 
-            with ROADS.temporarily("hump", Hump):
-                ...
+        Examples
+        --------
+        >>> from wheelhop.model.physics.roads import ROADS, Flat
+        >>> with ROADS.temporarily("level", Flat):
+        ...     "level" in ROADS.names()
+        True
+        >>> "level" in ROADS.names()
+        False
         """
         before = list(self._items.items())
         self.add(name, item, replace=True)
