@@ -578,4 +578,8 @@ def test_ctrl_c_while_the_command_imports_is_an_interrupt(delay: float, workdir:
     _wait_for(lambda: proc.poll() is not None or _cpu_seconds(proc.pid) > delay, 60.0)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and err.strip().splitlines() in (["wheelhop preview: interrupted"], ["wheelhop: interrupted"]), err
+    # 130, or ended by SIGINT itself (-2: a shell reports 130 too) where the signal met the interpreter
+    # as it finished unwinding; either way the one line, no traceback.
+    assert proc.returncode in (130, -signal.SIGINT) and err.strip().splitlines() in (["wheelhop preview: interrupted"], ["wheelhop: interrupted"]), (
+        err
+    )
