@@ -10,8 +10,8 @@ from wheelhop.model.solvers.crossing_result import CrossingResult
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.axle_base import AxleController
 from wheelhop.ocp.controllers.base import CONTROLLERS
+from wheelhop.ocp.controllers.replay import run_preview
 from wheelhop.ocp.optimal.axle_preview import AxlePreviewResult, solve_axle_preview
-from wheelhop.ocp.optimal.preview import PreviewInfeasible
 
 
 @CONTROLLERS.register("ocp-axles")
@@ -30,12 +30,7 @@ class AxleOCPReplay(AxleController):
     def run(self) -> tuple[CrossingResult | None, dict[str, Any]]:  # type: ignore[override]
         """The OCP's replay and its figures; None and the least violation where the limits admit
         no solution."""
-        try:
-            preview = solve_axle_preview(self.case, cache=self.cache, hybrid=self.hybrid)
-        except PreviewInfeasible as exc:
-            return None, {"status": "infeasible", "reason": str(exc), "least_violation": [r.as_dict() for r in exc.reports]}
-        self.preview = preview
-        return preview.replay, self.report()
+        return run_preview(self, lambda: solve_axle_preview(self.case, cache=self.cache, hybrid=self.hybrid))
 
     def report(self) -> dict[str, Any]:
         preview = self.preview

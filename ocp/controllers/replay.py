@@ -3,14 +3,29 @@ loop on the hybrid simulator (:func:`~wheelhop.ocp.optimal.preview.solve_full_pr
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
+from wheelhop.model.arguments import checked
 from wheelhop.model.cache import Cache
 from wheelhop.model.solvers.result import SimulationResult
 from wheelhop.ocp.case import ControlCase
 from wheelhop.ocp.controllers.base import CONTROLLERS, Controller
 from wheelhop.ocp.optimal.discretisation import Discretisation
 from wheelhop.ocp.optimal.preview import PreviewInfeasible, PreviewResult, solve_full_preview
+
+
+@checked()
+def run_preview(controller: Any, solve: Callable[[], Any]) -> tuple[Any, dict[str, Any]]:
+    """Solve a full-preview OCP (``solve()``), keep its solution as ``controller.preview`` and
+    return its replay and ``controller.report()``; None and the least violation where the limits
+    admit no solution (:class:`~wheelhop.ocp.optimal.preview.PreviewInfeasible`)."""
+    try:
+        preview = solve()
+    except PreviewInfeasible as exc:
+        return None, {"status": "infeasible", "reason": str(exc), "least_violation": [r.as_dict() for r in exc.reports]}
+    controller.preview = preview
+    return preview.replay, controller.report()
 
 
 @CONTROLLERS.register("ocp")
@@ -31,12 +46,7 @@ class OCPReplay(Controller):
     def run(self) -> tuple[SimulationResult | None, dict[str, Any]]:
         """The OCP's replay and its figures; None and the least violation where the limits admit
         no solution."""
-        try:
-            preview = solve_full_preview(self.case, self.discretisation, self.hybrid, self.cache)
-        except PreviewInfeasible as exc:
-            return None, {"status": "infeasible", "reason": str(exc), "least_violation": [r.as_dict() for r in exc.reports]}
-        self.preview = preview
-        return preview.replay, self.report()
+        return run_preview(self, lambda: solve_full_preview(self.case, self.discretisation, self.hybrid, self.cache))
 
     def report(self) -> dict[str, Any]:
         preview = self.preview
